@@ -14,6 +14,19 @@ of them alike, and each runs warm as in a user's loop. Rows:
 * ``RTB ik_LM, tol=5e-13`` — RTB stops when ½‖e‖² < tol, so its default accepts ‖e‖ up to
   1.4e-3; this tol makes ‖e‖ < 1e-6, our accuracy.
 
+For the UR5, the analytic solver (``kin.closed_form``) joins in on targets drawn the same way:
+
+* ``closed_form.ur_ik`` — one call per target, all (up to 8) solutions;
+* ``closed_form.ur_ik_batch`` — all targets in one call (the best of ``BATCH_REPEATS`` calls),
+  its time divided by the number of targets.
+
+Its targets are the poses of ``tool0`` in the robot's ``base`` link (DH frame {0}; a constant
+transform from the world, applied before timing). A solve counts as verified if it returns at
+least one solution and every solution puts ``tool0`` on the target within 1e-6 m and 1e-6 rad
+within the limits. The issue asks the analytic solver to be at least ``ANALYTIC_SPEEDUP`` times
+faster per target than ``robot.ik``: that is the batch row; the single call is pure Python,
+so it is shown for scale.
+
 Every answer is checked afterwards with forward kinematics: "verified" counts a solve only if
 its flag says success *and* the pose is within 1e-6 m and 1e-6 rad *and* q is within the
 limits. Times are per solve (perf_counter around the call); "iter" is the median iteration
@@ -32,8 +45,9 @@ RTB is installed only in the benchmark's own virtual environment, never as a dep
     /tmp/rtb-venv/bin/python benchmarks/ik.py --n 200 --robot ur5
 
 Without RTB (e.g. ``/work/venv/bin/python benchmarks/ik.py``) RTB's rows read "not installed".
-Exits 1 if our verified success rate is below 99.5 % or, with RTB present, our median time
-exceeds that of RTB's defaults.
+Exits 1 if our verified success rate is below 99.5 %, if the analytic batch is not
+``ANALYTIC_SPEEDUP`` times faster per target than our median, or, with RTB present, if our
+median time exceeds that of RTB's defaults.
 """
 
 from __future__ import annotations
@@ -55,6 +69,9 @@ and slow drifts of the machine's load reach all solvers alike."""
 RTB_MATCHED_TOL = 0.5 * TOL**2
 """RTB stops when ½‖e‖² < tol; this tol makes ‖e‖ < TOL, so both errors are within TOL like ours."""
 ROBOTS = (("panda", "panda_hand"), ("ur5", "tool0"))
+ANALYTIC_SPEEDUP = 20
+"""The analytic UR solver's batch must be at least this many times faster per target than robot.ik."""
+BATCH_REPEATS = 7
 
 try:
     import roboticstoolbox as rtb
@@ -100,6 +117,49 @@ class Ours:
         position, angle = pose_errors(self.robot.fk(q, self.frame), target)
         inside = bool(np.all(q >= self.lower) and np.all(q <= self.upper))
         return position <= TOL and angle <= TOL and inside
+
+
+class Analytic:
+    label = "closed_form.ur_ik (one call)"
+
+    def __init__(self, robot):
+        self.robot = robot
+        self.lower, self.upper = robot.lower, robot.upper
+        self.base = robot.fk(np.zeros(robot.dof), "base")  # DH frame {0} in the world (constant)
+
+    def targets(self, n: int, rng: np.random.Generator) -> np.ndarray:
+        Q = np.array([self.robot.random_q(rng) for _ in range(n)])
+        return np.linalg.inv(self.base) @ self.robot.fk_batch(Q, "tool0")
+
+    def warm_up(self, target: np.ndarray) -> float:
+        start = time.perf_counter()
+        kin.closed_form.ur_ik(target, "ur5", self.lower, self.upper)
+        return time.perf_counter() - start
+
+    def solve(self, target: np.ndarray):
+        start = time.perf_counter()
+        solutions = kin.closed_form.ur_ik(target, "ur5", self.lower, self.upper)
+        elapsed = time.perf_counter() - start
+        return elapsed, len(solutions) > 0, solutions, 0
+
+    def verify(self, solutions: np.ndarray, target: np.ndarray) -> bool:
+        world = self.base @ target
+        return len(solutions) > 0 and all(
+            max(pose_errors(self.robot.fk(q, "tool0"), world)) <= TOL
+            and bool(np.all(q >= self.lower) and np.all(q <= self.upper)) for q in solutions)
+
+    def batch(self, targets: np.ndarray) -> dict:
+        """The row of ``ur_ik_batch`` on all targets at once: time per target, best of BATCH_REPEATS."""
+        best = np.inf
+        for _ in range(BATCH_REPEATS):
+            start = time.perf_counter()
+            Q = kin.closed_form.ur_ik_batch(targets, "ur5", self.lower, self.upper)
+            best = min(best, time.perf_counter() - start)
+        found = np.isfinite(Q[:, :, 0])
+        verified = np.mean([found[k].any() and self.verify(Q[k][found[k]], t) for k, t in enumerate(targets)])
+        per_target = best / len(targets) * 1e6
+        return dict(label="closed_form.ur_ik_batch (per target)", success=found.any(axis=1).mean(), verified=verified,
+                    median=per_target, mean=per_target, p90=np.nan, max=np.nan, iterations=0, first=np.nan)
 
 
 class RTB:
@@ -167,7 +227,7 @@ def main(argv=None) -> int:
     print(f"{args.n} random reachable targets per robot, joint limits on, verified to {TOL:g} m / {TOL:g} rad")
     if rtb is None:
         print("Robotics Toolbox for Python: not installed (see the commands at the top of this file)")
-    header = f"{'robot':6s} {'solver':32s} {'success':>8s} {'verified':>9s} {'median':>9s} {'mean':>9s} {'p90':>9s} {'max':>9s} {'iter':>5s} {'first':>8s}"
+    header = f"{'robot':6s} {'solver':38s} {'success':>8s} {'verified':>9s} {'median':>9s} {'mean':>9s} {'p90':>9s} {'max':>9s} {'iter':>5s} {'first':>8s}"
     print(header + "\n" + "-" * len(header))
     failed = False
     for name, frame in ROBOTS:
@@ -177,19 +237,30 @@ def main(argv=None) -> int:
         solvers = [Ours(name, frame, rng), Ours(name, frame, rng, q0_random=True)]
         if rtb is not None:
             solvers += [RTB(name), RTB(name, tol=RTB_MATCHED_TOL)]
-        rows = run(solvers, args.n, args.seed)
+        analytic = [Analytic(solvers[0].robot)] if name == "ur5" else []
+        rows = run(solvers + analytic, args.n, args.seed)
+        if analytic:
+            targets = analytic[0].targets(args.n, np.random.default_rng([args.seed, len(solvers)]))  # those of run()
+            rows.append(analytic[0].batch(targets))
         for row in rows:
-            print(f"{name:6s} {row['label']:32s} {100 * row['success']:7.1f}% {100 * row['verified']:8.1f}% "
-                  f"{row['median']:7.0f}µs {row['mean']:7.0f}µs {row['p90']:7.0f}µs {row['max']:7.0f}µs "
-                  f"{row['iterations']:5.0f} {row['first']:6.1f}ms")
+            times = " ".join(f"{'—':>9s}" if np.isnan(row[key]) else f"{row[key]:7.{1 if row[key] < 10 else 0}f}µs"
+                             for key in ("median", "mean", "p90", "max"))
+            first = f"{'—':>8s}" if np.isnan(row["first"]) else f"{row['first']:6.1f}ms"
+            print(f"{name:6s} {row['label']:38s} {100 * row['success']:7.1f}% {100 * row['verified']:8.1f}% "
+                  f"{times} {row['iterations']:5.0f} {first}")
         if rtb is None:
-            print(f"{name:6s} {RTB.label:32s} not installed")
+            print(f"{name:6s} {RTB.label:38s} not installed")
         else:
             ours = rows[0]
-            for theirs in rows[2:]:
+            for theirs in rows[2:4]:  # RTB's two rows
                 print(f"{name:6s} ours/{theirs['label']}: median {ours['median'] / theirs['median']:.2f}, "
                       f"mean {ours['mean'] / theirs['mean']:.2f}")
             failed |= ours["median"] > rows[2]["median"]
+        if analytic:
+            single, batch = rows[-2], rows[-1]
+            print(f"{name:6s} robot.ik median / analytic: one call {rows[0]['median'] / single['median']:.1f}×, "
+                  f"batch {rows[0]['median'] / batch['median']:.1f}× (at least {ANALYTIC_SPEEDUP}× asked)")
+            failed |= rows[0]["median"] < ANALYTIC_SPEEDUP * batch["median"] or min(single["verified"], batch["verified"]) < 1.0
         failed |= rows[0]["verified"] < MIN_SUCCESS
     print("(times per solve; iter = median iterations; first = the first solve, which builds our seed table)")
     return 1 if failed else 0

@@ -249,3 +249,21 @@ def test_ur_ik_rejects_bad_input():
         cf.ur_ik(np.eye(4), model="ur7")
     with pytest.raises(kin.KinematicsError, match="lower must be 6 joint limits"):
         cf.ur_ik(np.eye(4), lower=[0.0, 1.0])
+
+
+def test_ur_batch_trigonometry_and_wrapping_are_exact_to_rounding():
+    # ur_ik_batch takes cos and sin from one tangent of the half angle, and wraps by rounding turns
+    from kinematics.closed_form.ur import _cos_sin, _wrap_array
+
+    rng = np.random.default_rng(17)
+    edges = [0.0, 1e-300, 1e-9, np.pi / 2, np.pi, np.nextafter(np.pi, 0.0), np.pi - 1e-9]
+    angles = np.concatenate([rng.uniform(-np.pi, np.pi, 100_000), edges, np.negative(edges)])
+    c, s = _cos_sin(angles)
+    np.testing.assert_allclose(c, np.cos(angles), rtol=0, atol=4.5e-16)
+    np.testing.assert_allclose(s, np.sin(angles), rtol=0, atol=4.5e-16)
+    wide = np.concatenate([rng.uniform(-20.0, 20.0, 100_000), [np.pi, -np.pi, 3 * np.pi, -3 * np.pi, 0.0]])
+    wrapped = _wrap_array(wide.copy())
+    assert np.all((wrapped > -np.pi) & (wrapped <= np.pi))
+    np.testing.assert_allclose(np.cos(wrapped), np.cos(wide), atol=1e-14)
+    np.testing.assert_allclose(np.sin(wrapped), np.sin(wide), atol=1e-14)
+    assert _wrap_array(np.array([-np.pi]))[0] == np.pi

@@ -43,30 +43,32 @@ def _ur_parameters(model) -> tuple[float, ...]:
 
 def ur_fk(q, model="ur5") -> np.ndarray:
     """Pose (4, 4) of DH frame {6} in frame {0} of a UR arm at ``q`` (6,) [rad]: the product of its six
-    standard DH transforms multiplied out by hand, ``R = R01 R14 R46`` with ``θ234 = θ2 + θ3 + θ4``."""
+    standard DH transforms multiplied out by hand (see :func:`_fk_entries`)."""
     q = check_array(q, "q", (6,), batch=False)
-    return np.array(_ur_fk(q.tolist(), _ur_parameters(model)) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
+    trig = [f(angle) for angle in q.tolist() for f in (cos, sin)]
+    return np.array(_fk_entries(*trig, _ur_parameters(model)) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
 
 
-def _ur_fk(q, params, cos=math.cos, sin=math.sin) -> tuple:
-    """The top three rows of :func:`ur_fk`, flattened row by row: 12 floats, or 12 arrays for
-    six arrays of angles ``q`` with ``cos, sin = np.cos, np.sin``."""
+def _fk_entries(c1, s1, c2, s2, c3, s3, c4, s4, c5, s5, c6, s6, params) -> tuple:
+    """The top three rows of :func:`ur_fk`, flattened row by row (12 entries), from the cosines and sines of
+    the six joint angles: floats, or arrays that broadcast (then products of the coarser arrays come first).
+
+    ``R = Rz(θ1) Rx(π/2) Rz(θ234) Rx(π/2) · R46`` with ``R46 = Rz(θ5) Rx(−π/2) Rz(θ6)`` and
+    ``θ234 = θ2 + θ3 + θ4``; the origin is ``(0, 0, d1) + R01 (p14 + R14 p46)``, where ``p14`` is the
+    planar 2R of a2, a3 plus d4 along ẑ1 and ``p46 = (−d6 s5, d6 c5, d5)``.
+    """
     d1, a2, a3, d4, d5, d6 = params
-    t1, t2, t3, t4, t5, t6 = q
-    c1, s1, c5, s5, c6, s6 = cos(t1), sin(t1), cos(t5), sin(t5), cos(t6), sin(t6)
-    C, S = cos(t2 + t3 + t4), sin(t2 + t3 + t4)
-    # rows of A = R01 R14 = Rz(θ1) Rx(π/2) Rz(θ234) Rx(π/2) and of R46 = Rz(θ5) Rx(−π/2) Rz(θ6)
-    A0, A1, A2 = (c1 * C, s1, c1 * S), (s1 * C, -c1, s1 * S), (S, 0.0, -C)
-    B0, B1, B2 = (c5 * c6, -c5 * s6, -s5), (s5 * c6, -s5 * s6, c5), (-s6, -c6, 0.0)
-    # origin: (0, 0, d1) + R01 (p14 + R14 p46), p14 = (planar 2R of a2, a3; d4), p46 = (−d6 s5, d6 c5, d5)
-    u0 = a2 * cos(t2) + a3 * cos(t2 + t3) - C * d6 * s5 + S * d5
-    u1 = a2 * sin(t2) + a3 * sin(t2 + t3) - S * d6 * s5 - C * d5
+    c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
+    C, S = c23 * c4 - s23 * s4, s23 * c4 + c23 * s4  # cos θ234, sin θ234
+    c5c6, c5s6, s5c6, s5s6, d6s5 = c5 * c6, c5 * s6, s5 * c6, s5 * s6, d6 * s5
+    # rows of R: with P = C b0 + S b2 (b_i the rows of R46), row 0 = c1 P + s1 b1, row 1 = s1 P − c1 b1
+    P0, P1, P2 = C * c5c6 - S * s6, -(C * c5s6 + S * c6), -(C * s5)
+    u0 = a2 * c2 + a3 * c23 - C * d6s5 + S * d5
+    u1 = a2 * s2 + a3 * s23 - S * d6s5 - C * d5
     u2 = d4 + d6 * c5
-    out = []
-    for a, p in ((A0, c1 * u0 + s1 * u2), (A1, s1 * u0 - c1 * u2), (A2, u1 + d1)):
-        out += (a[0] * B0[0] + a[1] * B1[0] + a[2] * B2[0], a[0] * B0[1] + a[1] * B1[1] + a[2] * B2[1],
-                a[0] * B0[2] + a[1] * B1[2] + a[2] * B2[2], p)
-    return tuple(out)
+    return (c1 * P0 + s1 * s5c6, c1 * P1 - s1 * s5s6, c1 * P2 + s1 * c5, c1 * u0 + s1 * u2,
+            s1 * P0 - c1 * s5c6, s1 * P1 + c1 * s5s6, s1 * P2 - c1 * c5, s1 * u0 - c1 * u2,
+            S * c5c6 + C * s6, C * c6 - S * c5s6, -(S * s5), u1 + d1)
 
 
 def _pose_entries(target) -> tuple[float, ...]:
@@ -198,10 +200,13 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
                 continue
             c3 = one_plus - 1.0 if one_plus < one_minus else 1.0 - one_minus
             for t3 in _pair(math.atan2(math.sqrt(max(0.0, one_plus * one_minus)), c3)):
-                t2 = _wrap(math.atan2(Y, X) - math.atan2(a3 * sin(t3), a2 + a3 * cos(t3)))
-                q = [t1, t2, t3, _wrap(t234 - t2 - t3), t5, t6]
-                if max(map(abs, map(sub, _ur_fk(q, params), T))) > tol:
+                c3, s3 = cos(t3), sin(t3)
+                t2 = _wrap(math.atan2(Y, X) - math.atan2(a3 * s3, a2 + a3 * c3))
+                t4 = _wrap(t234 - t2 - t3)
+                H = _fk_entries(c1, s1, cos(t2), sin(t2), c3, s3, cos(t4), sin(t4), c5, s5, c6, s6, params)
+                if max(map(abs, map(sub, H, T))) > tol:  # verified by forward kinematics
                     continue
+                q = [t1, t2, t3, t4, t5, t6]
                 q = _into_limits(q, lower, upper)
                 if q is not None:
                     solutions += q
@@ -213,66 +218,88 @@ def ur_ik_batch(targets, model="ur5", lower=None, upper=None, tol: float = UR_RE
 
     Row ``8·n + b`` of the flattened result is branch b (shoulder θ1, wrist ±θ5, elbow ±θ3, in the
     order of :func:`ur_ik`) for target n, or NaN where that branch has no solution, misses the target
-    by more than ``tol`` (checked by :func:`ur_fk`) or cannot be brought into the limits. Unlike :func:`ur_ik`, branches that coincide (at the
-    boundary of a branch's range) are not merged.
+    by more than ``tol`` (checked by forward kinematics) or cannot be brought into the limits. Unlike
+    :func:`ur_ik`, branches that coincide (at the boundary of a branch's range) are not merged.
     """
     d1, a2, a3, d4, d5, d6 = params = _ur_parameters(model)
     tol = _tol(tol)
     limits = _limits(lower, upper) if lower is not None or upper is not None else None
     T = check_transform(targets, "targets", ROTATION_TOL).reshape(-1, 4, 4)
-    (nx, ox, ax, px), (ny, oy, ay, py), (nz, oz, az, pz) = (T[:, i, :].T for i in range(3))
-    with np.errstate(invalid="ignore"):
+    n = len(T)
+    E = np.ascontiguousarray(T[:, :3, :].reshape(n, 12).T)  # (12, n): the targets' top rows, entry by entry
+    nx, ox, ax, px, ny, oy, ay, py, nz, oz, az, pz = E
+    # The steps of ur_ik on arrays shaped (2, 1, 1, n), (2, 2, 1, n) and (2, 2, 2, n): an axis per branch
+    # choice (θ1, ±θ5, ±θ3), each quantity computed at the coarsest shape it depends on.
+    wrist, elbow = np.array([1.0, -1.0])[:, None, None], np.array([1.0, -1.0])[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):  # NaN marks a branch without a solution
         wx, wy = px - d6 * ax, py - d6 * ay
-        spread = np.arccos(d4 / np.hypot(wx, wy))  # NaN where the wrist centre is too close to ẑ0
-        t1 = _wrap_array(np.arctan2(wy, wx)[:, None] + np.pi / 2 + np.stack([spread, -spread], axis=1))  # (N, 2)
-        s1, c1 = np.sin(t1), np.cos(t1)
-        c5 = (px[:, None] * s1 - py[:, None] * c1 - d4) / d6
-        c5 = np.where(np.abs(c5) > 1.0 + 1e-12, np.nan, np.clip(c5, -1.0, 1.0))
-        zx, zy = s1 * nx[:, None] - c1 * ny[:, None], s1 * ox[:, None] - c1 * oy[:, None]
-        t5 = np.arctan2(np.hypot(zx, zy), c5)[..., None] * np.array([1.0, -1.0])  # (N, 2, 2)
-        s5, zx, zy = np.sin(t5), zx[..., None], zy[..., None]
-        t6 = np.where(s5 > 0.0, np.arctan2(-zy, zx), np.arctan2(zy, -zx))
-        t6 = np.where(np.abs(s5) < 1e-12, 0.0, t6)
-        c5, c6, s6 = np.cos(t5), np.cos(t6), np.sin(t6)
-        n3, o3, a3_ = (v[:, None, None] for v in (nx, ox, ax))
-        vx = c5 * c6 * n3 - c5 * s6 * o3 - s5 * a3_
-        vy = c5 * c6 * ny[:, None, None] - c5 * s6 * oy[:, None, None] - s5 * ay[:, None, None]
-        S = c5 * c6 * nz[:, None, None] - c5 * s6 * oz[:, None, None] - s5 * az[:, None, None]
-        C = c1[..., None] * vx + s1[..., None] * vy
-        X = (c1 * px[:, None] + s1 * py[:, None])[..., None] + d6 * s5 * C - d5 * S
-        Y = (pz - d1)[:, None, None] + d6 * s5 * S + d5 * C
-        r = np.hypot(X, Y)
+        spread = np.arccos(d4 / np.sqrt(wx * wx + wy * wy))
+        psi = np.arctan2(wy, wx) + np.pi / 2
+        t1 = _wrap_array(np.stack([psi + spread, psi - spread]))[:, None, None]
+        c1, s1 = _cos_sin(t1)
+        c5 = (px * s1 - py * c1 - d4) / d6
+        c5[np.abs(c5) > 1.0 + 1e-12] = np.nan
+        np.clip(c5, -1.0, 1.0, out=c5)
+        zx, zy = s1 * nx - c1 * ny, s1 * ox - c1 * oy
+        t5 = np.arctan2(np.sqrt(zx * zx + zy * zy), c5) * wrist
+        c5, s5 = _cos_sin(t5)
+        t6 = np.arctan2(-zy * wrist, zx * wrist)  # atan2(−zy, zx) where s5 > 0, atan2(zy, −zx) where s5 < 0
+        t6[np.abs(s5) < 1e-12] = 0.0
+        c6, s6 = _cos_sin(t6)
+        c5c6, c5s6 = c5 * c6, c5 * s6
+        S = c5c6 * nz - c5s6 * oz - s5 * az
+        C = c1 * (c5c6 * nx - c5s6 * ox - s5 * ax) + s1 * (c5c6 * ny - c5s6 * oy - s5 * ay)
+        t234 = np.arctan2(S, C)
+        X = c1 * px + s1 * py + d6 * s5 * C - d5 * S
+        Y = pz - d1 + d6 * s5 * S + d5 * C
+        r = np.sqrt(X * X + Y * Y)
         one_plus = (r - abs(a2 - a3)) * (r + abs(a2 - a3)) / (2 * a2 * a3)
         one_minus = (abs(a2 + a3) - r) * (abs(a2 + a3) + r) / (2 * a2 * a3)
-        bad = (one_plus < -1e-12) | (one_minus < -1e-12)
-        c3 = np.where(one_plus < one_minus, one_plus - 1.0, 1.0 - one_minus)
-        t3 = np.where(bad, np.nan, np.arctan2(np.sqrt(np.maximum(0.0, one_plus * one_minus)), c3))
-        t3 = t3[..., None] * np.array([1.0, -1.0])  # (N, 2, 2, 2)
-        t2 = _wrap_array(np.arctan2(Y, X)[..., None] - np.arctan2(a3 * np.sin(t3), a2 + a3 * np.cos(t3)))
-        t4 = _wrap_array(np.arctan2(S, C)[..., None] - t2 - t3)
-        Q = np.stack(np.broadcast_arrays(t1[:, :, None, None], t2, t3, t4, t5[..., None], t6[..., None]), axis=-1)
-    Q = Q.reshape(-1, 8, 6)
-    valid = np.isfinite(Q).all(axis=-1)
-    angles = np.ascontiguousarray(np.where(valid[..., None], Q, 0.0).transpose(2, 0, 1))  # (6, N, 8)
-    H = _ur_fk(angles, params, np.cos, np.sin)
-    T12 = T[:, :3, :].reshape(-1, 12)
-    residual = np.abs(H[0] - T12[:, :1])
-    for i in range(1, 12):
-        np.maximum(residual, np.abs(H[i] - T12[:, i : i + 1]), out=residual)
-    valid &= residual <= tol
+        t3 = np.arctan2(np.sqrt(np.maximum(0.0, one_plus * one_minus)),
+                        np.where(one_plus < one_minus, one_plus - 1.0, 1.0 - one_minus))
+        t3[(one_plus < -1e-12) | (one_minus < -1e-12)] = np.nan
+        c3, s3 = _cos_sin(t3)
+        s3 = s3 * elbow  # of ±t3: cos is even, sin odd
+        t3 = t3 * elbow
+        t2 = _wrap_array(np.arctan2(Y, X) - np.arctan2(a3 * s3, a2 + a3 * c3))
+        t4 = _wrap_array(t234 - t2 - t3)
+        H = _fk_entries(c1, s1, *_cos_sin(t2), c3, s3, *_cos_sin(t4), c5, s5, c6, s6, params)
+    residual = np.abs(H[0] - nx)
+    for entry, value in zip(H[1:], E[1:]):
+        np.maximum(residual, np.abs(entry - value), out=residual)
+    valid = (residual <= tol).reshape(8, n)  # False where NaN
+    result = np.empty((n, 2, 2, 2, 6))
+    for i, angle in enumerate((t1, t2, t3, t4, t5, t6)):
+        result[..., i] = np.moveaxis(angle, -1, 0)  # angle i of branch (θ1, ±θ5, ±θ3) of target k
+    result = result.reshape(n, 8, 6)
+    Q = result.transpose(2, 1, 0)  # (6, 8, n), a view
     if limits is not None:
-        lo, hi = np.array(limits[0]), np.array(limits[1])
-        moved = np.full_like(Q, np.nan)
-        for shift in (-2 * np.pi, 2 * np.pi, 0.0):  # the last one written wins: no shift first
-            candidate = Q + shift
-            moved = np.where((candidate >= lo) & (candidate <= hi), candidate, moved)
-        valid &= np.isfinite(moved).all(axis=-1)
-        Q = moved
-    Q[~valid] = np.nan
-    return Q
+        for i, (lo, hi) in enumerate(zip(*limits)):
+            if lo <= -math.pi and hi >= math.pi:  # every angle found is in [−π, π]
+                continue
+            angle = Q[i]
+            angle = np.where(angle < lo, angle + 2 * math.pi, np.where(angle > hi, angle - 2 * math.pi, angle))
+            valid &= (angle >= lo) & (angle <= hi)
+            Q[i] = angle
+    result[~valid.T] = np.nan
+    return result
+
+
+def _cos_sin(angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of ``angle`` [rad] from the tangent of its half, τ: ((1 − τ²), 2τ) / (1 + τ²).
+
+    Accurate to a few 1e-16 everywhere (near ±π, τ is large and the quotients tend to −1 and 2/τ);
+    one ``np.tan``, which numpy vectorises, costs a fifth of ``np.cos`` plus ``np.sin``.
+    """
+    tau = np.tan(0.5 * angle)
+    tau2 = tau * tau
+    scale = 1.0 / (1.0 + tau2)
+    return (1.0 - tau2) * scale, (2.0 * scale) * tau
 
 
 def _wrap_array(angle: np.ndarray) -> np.ndarray:
-    """Angles in (−π, π] [rad], element by element."""
-    wrapped = np.remainder(angle + np.pi, 2 * np.pi) - np.pi
-    return np.where(wrapped == -np.pi, np.pi, wrapped)
+    """Angles in (−π, π] [rad], element by element (in place on a fresh array)."""
+    angle -= 2 * math.pi * np.rint(angle * (0.5 / math.pi))
+    angle[angle <= -math.pi] += 2 * math.pi
+    angle[angle > math.pi] -= 2 * math.pi
+    return angle

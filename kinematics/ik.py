@@ -348,7 +348,12 @@ def _solve(chain, goal, settings, target, mask, q0, max_iter, restarts, solution
             if rng is None:
                 rng = np.random.default_rng()
             q = chain.to_pin(chain.sample(rng))
-        q, errors, steps, error2 = _descend(chain, goal, settings, q, max_iter)
+        if len(goal) == 1:  # the hot loops: a full pose, or a masked target (see the module docstring)
+            q, errors, steps, error2 = _descend_pose(chain, goal[0], settings, q, max_iter)
+        else:
+            q, errors, steps, error2 = _descend_rows(chain, goal, settings, q, max_iter)
+        if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
+            q = chain.project(q)
         total += steps
         if errors is not None:
             found.append((q, errors))
@@ -404,23 +409,12 @@ def _errors(chain: _Chain, goal: tuple, q: np.ndarray) -> tuple[float, float]:
     return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
 
 
-def _descend(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, max_iter: int):
-    """One start from Pinocchio configuration ``q``: steps 5, 2, 1, 3, 4 of the chapter, repeated.
+def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_iter: int):
+    """One start from Pinocchio configuration ``q`` towards a full pose: steps 5, 2, 1, 3, 4 of the chapter, repeated.
 
     Returns (q, errors, steps taken, ‖e‖² at q); errors = (position, orientation) if the start
-    converged, else None. A full pose and a masked target differ only in how the error and the
-    Jacobian are formed (see the module docstring); each has its own loop, the hot path of a solve.
+    converged, else None.
     """
-    if len(goal) == 1:
-        q, errors, steps, e2 = _descend_pose(chain, goal[0], settings, q, max_iter)
-    else:
-        q, errors, steps, e2 = _descend_rows(chain, goal, settings, q, max_iter)
-    if settings[7] and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
-        q = chain.project(q)
-    return q, errors, steps, e2
-
-
-def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_iter: int):
     method, tol_p, tol_o, slow2, beta, damping, patience, limits, callback = settings
     model, data, fid, nv, same_q = chain.model, chain.data, chain.fid, chain.model.nv, chain.same_q
     fk, jacobian, placement, integrate, log6 = _FK, _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG6
@@ -467,6 +461,7 @@ def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_ite
 
 
 def _descend_rows(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, max_iter: int):
+    """:func:`_descend_pose` for a position-only or axis-masked target (world-axes error and Jacobian)."""
     method, tol_p, tol_o, slow2, beta, damping, patience, limits, callback = settings
     model, data, fid, nv, same_q = chain.model, chain.data, chain.fid, chain.model.nv, chain.same_q
     jacobian, placement, integrate, log3 = _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG3

@@ -69,29 +69,24 @@ class SeedTable:
         self._dof = Q.shape[1]
         keys = self.features[:, 0]  # sorted; a coarse table of ranks finds a key's place in O(1)
         self._key0, self._key_scale = float(keys[0]), (RANK_BINS - 1) / max(float(keys[-1] - keys[0]), 1e-12)
-        self._ranks = np.searchsorted(keys, keys[0] + np.arange(RANK_BINS) / self._key_scale).tolist()
-        self._stride = max(window // 4, 1)
+        ranks = np.searchsorted(keys, keys[0] + np.arange(RANK_BINS) / self._key_scale)
+        self._starts = np.clip(ranks - window // 2, 0, max(len(Q) - window, 0)).tolist()  # of the window centred there
         self._scorers: dict[tuple[bool, bool], np.ndarray] = {}
         self._pose_scorer = self._scorer(True, True)
         self._features = np.empty(self.features.shape[1] + 1, dtype=np.float32)  # a target's, reused
 
     def _scorer(self, position: bool, rotation: bool) -> np.ndarray:
-        """S with [f, 1] @ S[i] = ‖f_k − f‖²_W − ‖f‖²_W over the entries k of window i (for a target's
-        features f), windows of ``window`` entries every ``window // 4``, each contiguous; one window of
-        all entries when position does not count. Single precision: it only ranks the entries."""
+        """S with S[k] @ [f, 1] = ‖f_k − f‖²_W − ‖f‖²_W for every entry k (for a target's features f), in
+        single precision (it only ranks the entries): 384 kB for 16000 entries and 6 features, so a search
+        reads its ``window`` contiguous rows from cache."""
         key = (position, rotation)
         if key not in self._scorers:
             w = np.zeros(self.features.shape[1])
             n = len(self._position)
             w[:n], w[n:] = float(position), float(rotation)
             F = self.features
-            S = np.vstack([-2.0 * (F * w).T, np.square(F) @ w])
-            K = len(F)
-            if position and K > self.window:
-                starts = list(range(0, K - self.window, self._stride)) + [K - self.window]
-                self._scorers[key] = np.stack([S[:, a:a + self.window] for a in starts]).astype(np.float32)
-            else:
-                self._scorers[key] = S[None].astype(np.float32)
+            S = np.column_stack([-2.0 * (F * w), np.square(F) @ w])
+            self._scorers[key] = np.ascontiguousarray(S, dtype=np.float32)
         return self._scorers[key]
 
     def seeds(self, target: np.ndarray, position: bool = True, rotation: bool = True):
@@ -122,14 +117,13 @@ class SeedTable:
         else:
             f += [length * x for v in vectors[1:] for x in v] + [1.0]
         scorer = self._pose_scorer if position and rotation else self._scorer(position, rotation)
-        window = 0
-        if len(scorer) > 1:  # the window centred on the target's first feature
-            rank = self._ranks[min(max(int((f[0] - self._key0) * self._key_scale), 0), RANK_BINS - 1)]
-            window = min(max(round((rank - self.window / 2) / self._stride), 0), len(scorer) - 1)
-        start = min(window * self._stride, len(self.Q) - scorer.shape[2])
+        start, stop = 0, len(self.Q)
+        if position:  # the window of entries centred on the target's first feature
+            start = self._starts[min(max(int((f[0] - self._key0) * self._key_scale), 0), RANK_BINS - 1)]
+            stop = start + self.window
         features = self._features
         features[:] = f
-        distances = np.dot(features, scorer[window])
+        distances = np.dot(scorer[start:stop], features)
         base = self.base[2] if self.base is not None else None
         roll = self.roll[1] if self.roll is not None and rotation else None
         dof = self._dof

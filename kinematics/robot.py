@@ -18,6 +18,7 @@ import pinocchio as pin
 from .batch_fk import ChainFK
 from .configuration import ConfigurationSpace, Coordinates
 from .errors import KinematicsError, URDFError
+from .ik import solve_ik
 from .meshes import resolve_mesh
 from .urdf import build_model, read_urdf
 from .validation import check_array, check_choice, check_rng
@@ -211,18 +212,10 @@ class Robot:
 
         return is_singular(task_rows(self.jacobian(q, frame), rows), SINGULARITY_TOL if tol is None else tol)
 
-    def ik(self, target, frame: str | None = None, q0=None, method: str = "dls", tol: float = 1e-6, max_iter=None,
-           restarts=None, respect_limits: bool = True, rng=None, **options):
-        """Joint coordinates that put ``frame`` at ``target`` (a 4×4 pose or a 3-vector position): an ``IKResult``.
-
-        ``method``: ``"dls"`` | ``"pinv"`` | ``"transpose"``; success ⇔ position error <= ``tol`` [m] and
-        orientation error <= ``tol`` [rad]; an unreachable target gives ``success=False``, never an
-        exception. ``options``: ``orientation_tol``, ``mask``, ``step``, ``damping``, ``patience``,
-        ``solutions``, ``callback`` — see :func:`kinematics.ik.solve_ik`.
-        """
-        from .ik import solve_ik
-
-        return solve_ik(self, target, frame, q0, method, tol, max_iter, restarts, respect_limits, rng, **options)
+    ik = solve_ik
+    """``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``: joint coordinates that put
+    ``frame`` at ``target`` (a 4×4 pose or a 3-vector position), an ``IKResult`` — :func:`kinematics.ik.solve_ik`
+    with the robot first (the method itself, so a solve pays for no extra call)."""
 
 
 def _folders(package_dirs) -> tuple[Path, ...]:

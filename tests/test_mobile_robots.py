@@ -193,8 +193,8 @@ ARM_URDF = """<robot name="stick">
 
 def test_manipulator_with_a_urdf_arm_and_the_errors_of_its_references(tmp_path):
     write(tmp_path, "arm.urdf", ARM_URDF)
-    base = write(tmp_path, "base.toml", BASE.format(name="base", drive="omnidirectional", wheels=wheel("w", "omni", 0, 0)))
-    text = f'kind = "mobile_manipulator"\nname = "mm"\nbase = "base.toml"\n[arm]\ndescription = "arm.urdf"\nxyz = [0.2, 0, 0.3]\n'
+    write(tmp_path, "base.toml", BASE.format(name="base", drive="omnidirectional", wheels=wheel("w", "omni", 0, 0)))
+    text = 'kind = "mobile_manipulator"\nname = "mm"\nbase = "base.toml"\n[arm]\ndescription = "arm.urdf"\nxyz = [0.2, 0, 0.3]\n'
     robot = kin.load(write(tmp_path, "mm.toml", text))
     assert robot.joint_names == ["base_x", "base_y", "base_theta", "hinge"] and robot.ee_frame == "tip"
     q = np.array([1.0, 2.0, 0.5, 0.4])

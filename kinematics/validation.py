@@ -97,23 +97,27 @@ def check_choice(value, name: str, choices) -> str:
 
 def rotation_errors(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Per matrix: the largest entry of ``|RᵀR − I|`` and ``|det R − 1|``, shapes ``R.shape[:-2]``."""
-    if R.ndim == 2:
-        return _rotation_errors(R)
+    if R.ndim == 2:  # on Python floats: a dozen numbers are cheaper there than in numpy
+        *gram, det = _deviations(*zip(*R.tolist()))
+        return np.float64(max(map(abs, gram))), np.float64(abs(det))
     flat = R.reshape(-1, 3, 3)
     ortho, det = np.empty(len(flat)), np.empty(len(flat))
     for part in chunks(len(flat)):
-        ortho[part], det[part] = _rotation_errors(entries(flat[part]))
+        e = entries(flat[part])
+        *gram, det[part] = _deviations(e[:, 0], e[:, 1], e[:, 2])
+        ortho[part] = np.abs(gram[0])
+        for deviation in gram[1:]:
+            np.maximum(ortho[part], np.abs(deviation), out=ortho[part])
+    np.abs(det, out=det)
     return ortho.reshape(R.shape[:-2]), det.reshape(R.shape[:-2])
 
 
-def _rotation_errors(e) -> tuple:
-    """:func:`rotation_errors` of the matrices with entries ``e[i, j]`` (numbers or arrays of length M)."""
-    c0, c1, c2 = e[:, 0], e[:, 1], e[:, 2]  # the columns
-    ortho = np.abs(_dot(c0, c0) - 1.0)
-    for gram in (_dot(c1, c1) - 1.0, _dot(c2, c2) - 1.0, _dot(c0, c1), _dot(c0, c2), _dot(c1, c2)):
-        ortho = np.maximum(ortho, np.abs(gram))
+def _deviations(c0, c1, c2) -> tuple:
+    """The entries of RᵀR − I (diagonal, then above it) and det R − 1, for the columns ``c0, c1, c2`` of R
+    (each three numbers, or three arrays of length M)."""
     cross = (c0[1] * c1[2] - c0[2] * c1[1], c0[2] * c1[0] - c0[0] * c1[2], c0[0] * c1[1] - c0[1] * c1[0])
-    return ortho, np.abs(_dot(cross, c2) - 1.0)
+    return (_dot(c0, c0) - 1.0, _dot(c1, c1) - 1.0, _dot(c2, c2) - 1.0, _dot(c0, c1), _dot(c0, c2), _dot(c1, c2),
+            _dot(cross, c2) - 1.0)
 
 
 def _dot(a, b):
@@ -158,7 +162,7 @@ def check_transform(value, name: str = "H", tol: float = ROTATION_TOL) -> np.nda
     """Return a ``(4, 4)`` or ``(N, 4, 4)`` homogeneous transform ``[[R, p], [0, 1]]`` (Eq. 3.133)."""
     H = check_array(value, name, (4, 4))
     bottom = H[..., 3, :]
-    if not np.allclose(bottom, [0.0, 0.0, 0.0, 1.0], rtol=0.0, atol=tol):
+    if (np.abs(bottom - (0.0, 0.0, 0.0, 1.0)) > tol).any():  # np.allclose's test, at a third of its cost
         raise KinematicsError(
             f"{name} must be a homogeneous transform with last row [0, 0, 0, 1]; got {bottom.reshape(-1, 4)[0].tolist()}"
         )

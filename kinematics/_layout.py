@@ -14,9 +14,9 @@ CHUNK = 8192
 """Items per slice: the temporaries of one slice (a few dozen arrays of 64 kB) stay in cache."""
 
 
-def chunks(n: int) -> list[slice]:
-    """Consecutive slices of at most ``CHUNK`` items covering ``range(n)``."""
-    return [slice(start, start + CHUNK) for start in range(0, n, CHUNK)]
+def chunks(n: int, size: int = CHUNK) -> list[slice]:
+    """Consecutive slices of at most ``size`` items covering ``range(n)``."""
+    return [slice(start, start + size) for start in range(0, n, size)]
 
 
 def entries(R: np.ndarray) -> np.ndarray:

@@ -8,6 +8,7 @@ from operator import sub
 
 import numpy as np
 
+from .._layout import CHUNK, chunks
 from ..errors import KinematicsError
 from ..validation import ROTATION_TOL, check_array, check_scalar, check_transform
 from .planar import _wrap
@@ -221,10 +222,19 @@ def ur_ik_batch(targets, model="ur5", lower=None, upper=None, tol: float = UR_RE
     by more than ``tol`` (checked by forward kinematics) or cannot be brought into the limits. Unlike
     :func:`ur_ik`, branches that coincide (at the boundary of a branch's range) are not merged.
     """
-    d1, a2, a3, d4, d5, d6 = params = _ur_parameters(model)
+    params = _ur_parameters(model)
     tol = _tol(tol)
     limits = _limits(lower, upper) if lower is not None or upper is not None else None
     T = check_transform(targets, "targets", ROTATION_TOL).reshape(-1, 4, 4)
+    result = np.empty((len(T), 8, 6))
+    for part in chunks(len(T), CHUNK // 8):  # 8 branches per target
+        result[part] = _ur_ik_arrays(T[part], params, tol, limits)
+    return result
+
+
+def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarray:
+    """The body of :func:`ur_ik_batch` for targets ``T`` (n, 4, 4), already checked: (n, 8, 6)."""
+    d1, a2, a3, d4, d5, d6 = params
     n = len(T)
     E = np.ascontiguousarray(T[:, :3, :].reshape(n, 12).T)  # (12, n): the targets' top rows, entry by entry
     nx, ox, ax, px, ny, oy, ay, py, nz, oz, az, pz = E

@@ -249,6 +249,11 @@ def test_ur_ik_rejects_bad_input():
         cf.ur_ik(np.eye(4), model="ur7")
     with pytest.raises(kin.KinematicsError, match="lower must be 6 joint limits"):
         cf.ur_ik(np.eye(4), lower=[0.0, 1.0])
+    for limits in (np.full(6, np.nan), [np.nan] * 6):
+        with pytest.raises(kin.KinematicsError, match="upper must be 6 joint limits"):
+            cf.ur_ik(np.eye(4), upper=limits)
+        with pytest.raises(kin.KinematicsError, match="upper must be 6 joint limits"):
+            cf.ur_ik_batch(np.eye(4)[None], upper=limits)
 
 
 def test_ur_batch_trigonometry_and_wrapping_are_exact_to_rounding():

@@ -92,11 +92,11 @@ def _pose_entries(target) -> tuple[float, ...]:
     return (r00, r01, r02, px, r10, r11, r12, py, r20, r21, r22, pz)
 
 
-def _into_limits(q: list[float], lower, upper) -> list[float] | None:
-    """``q`` with each angle moved by ±2π into [lower, upper] where needed, or None if one cannot be."""
-    if lower is None:
-        return q
-    for i, (angle, lo, hi) in enumerate(zip(q, lower, upper)):
+def _into_limits(q: list[float], lower: list[float], upper: list[float], joints: list[int]) -> bool:
+    """Move the angles of ``joints`` in ``q`` by ±2π into [lower, upper] where needed (in place);
+    False if one cannot be."""
+    for i in joints:
+        angle, lo, hi = q[i], lower[i], upper[i]
         if lo <= angle <= hi:
             continue
         if lo <= angle + 2 * math.pi <= hi:
@@ -104,14 +104,18 @@ def _into_limits(q: list[float], lower, upper) -> list[float] | None:
         elif lo <= angle - 2 * math.pi <= hi:
             q[i] = angle - 2 * math.pi
         else:
-            return None
-    return q
+            return False
+    return True
 
 
 def _limit(value, name: str, default: float) -> list[float]:
     """Six joint limits [rad] as floats (±inf allowed for unbounded joints); None gives ``default``."""
     if value is None:
         return [default] * 6
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (6,):
+        limit = value.tolist()
+        if not any(map(math.isnan, limit)):
+            return limit
     try:
         limit = np.asarray(value)
         limit = limit.astype(np.float64) if limit.dtype.kind in "iuf" else None
@@ -122,14 +126,15 @@ def _limit(value, name: str, default: float) -> list[float]:
     return limit.tolist()
 
 
-def _limits(lower, upper) -> tuple[list[float], list[float]]:
-    """``lower`` and ``upper`` (see :func:`_limit`), with ``lower <= upper`` joint by joint."""
+def _limits(lower, upper) -> tuple[list[float], list[float], list[int]]:
+    """``lower`` and ``upper`` (see :func:`_limit`), with ``lower <= upper`` joint by joint, and the joints
+    whose limits leave out part of [−π, π], the range of every angle the solvers find (the others need no check)."""
     lower, upper = _limit(lower, "lower", -math.inf), _limit(upper, "upper", math.inf)
     inverted = [i for i, (lo, hi) in enumerate(zip(lower, upper)) if lo > hi]
     if inverted:
         i = inverted[0]
         raise KinematicsError(f"lower must be <= upper for every joint; got lower={lower[i]} > upper={upper[i]} for joint {i + 1}")
-    return lower, upper
+    return lower, upper, [i for i, (lo, hi) in enumerate(zip(lower, upper)) if lo > -math.pi or hi < math.pi]
 
 
 def _tol(tol) -> float:
@@ -157,8 +162,7 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
     """
     d1, a2, a3, d4, d5, d6 = params = _ur_parameters(model)
     tol = _tol(tol)
-    if lower is not None or upper is not None:
-        lower, upper = _limits(lower, upper)
+    limits = _limits(lower, upper) if lower is not None or upper is not None else None
     T = _pose_entries(target)
     nx, ox, ax, px, ny, oy, ay, py, nz, oz, az, pz = T
     solutions: list[float] = []  # flat, 6 per solution
@@ -208,8 +212,7 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
                 if max(map(abs, map(sub, H, T))) > tol:  # verified by forward kinematics
                     continue
                 q = [t1, t2, t3, t4, t5, t6]
-                q = _into_limits(q, lower, upper)
-                if q is not None:
+                if limits is None or _into_limits(q, *limits):
                     solutions += q
     return np.fromiter(solutions, np.float64, len(solutions)).reshape(-1, 6)
 
@@ -284,10 +287,9 @@ def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarra
     result = result.reshape(n, 8, 6)
     Q = result.transpose(2, 1, 0)  # (6, 8, n), a view
     if limits is not None:
-        for i, (lo, hi) in enumerate(zip(*limits)):
-            if lo <= -math.pi and hi >= math.pi:  # every angle found is in [−π, π]
-                continue
-            angle = Q[i]
+        lower, upper, joints = limits
+        for i in joints:
+            lo, hi, angle = lower[i], upper[i], Q[i]
             angle = np.where(angle < lo, angle + 2 * math.pi, np.where(angle > hi, angle - 2 * math.pi, angle))
             valid &= (angle >= lo) & (angle <= hi)
             Q[i] = angle

@@ -224,8 +224,12 @@ class ConfigurationSpace:
         return d
 
     def __str__(self) -> str:
+        """The chapter's notation: ℝⁿ for n lines, 𝕊 × 𝕊 for two circles (a superscript on 𝕊 names a sphere,
+        §3.6.1), 𝕊² for a spherical pair (Fig. 3.20), SO(3) for an orientation (the chapter's 𝕊³)."""
         if not self.factors:
             return "{point}"
+        if self.topology == "sphere":
+            return "𝕊²"
         groups: list[list] = []
         for factor in self.factors:
             if groups and groups[-1][0] == factor:
@@ -236,6 +240,8 @@ class ConfigurationSpace:
         for factor, n in groups:
             if factor == "SO3":  # three coordinates of one orientation
                 text += [_SYMBOLS[factor]] * (n // 3)
+            elif factor == "S":  # n circles: 𝕊 × … × 𝕊, not 𝕊ⁿ
+                text += [_SYMBOLS[factor]] * n
             else:
                 text.append(_SYMBOLS[factor] + (str(n).translate(_SUPERSCRIPTS) if n > 1 else ""))
         return " × ".join(text)

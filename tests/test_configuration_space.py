@@ -21,9 +21,9 @@ def two_joint_robot(first: str, second: str, offset: str = "1 0 0", axis2: str =
     [
         ("prismatic", "prismatic", "1 0 0", "1 0 0", "plane", "ℝ²"),
         ("revolute", "prismatic", "1 0 0", "1 0 0", "cylinder", "𝕊 × ℝ"),
-        ("revolute", "revolute", "1 0 0", "0 0 1", "torus", "𝕊²"),  # planar 2R: parallel axes (Fig. 3.19)
+        ("revolute", "revolute", "1 0 0", "0 0 1", "torus", "𝕊 × 𝕊"),  # planar 2R: parallel axes (Fig. 3.19)
         ("revolute", "continuous", "0 0 1", "0 1 0", "sphere", "𝕊²"),  # axes meet at a point (Fig. 3.20)
-        ("revolute", "revolute", "1 0 0", "0 1 0", "torus", "𝕊²"),  # skew axes: no common point
+        ("revolute", "revolute", "1 0 0", "0 1 0", "torus", "𝕊 × 𝕊"),  # skew axes: no common point
     ],
 )
 def test_two_joint_topologies(first, second, offset, axis2, topology, text):
@@ -48,12 +48,12 @@ def test_a_mobile_manipulator_has_external_and_internal_variables():
     assert robot.dof == space.dimension == 8
     assert space.external == ("base_x", "base_y", "base_theta")  # ℝ² × 𝕊, Eq. 3.153
     assert space.internal == ("a1", "a2", "a3", "a4", "a5")
-    assert str(space) == "ℝ² × 𝕊⁶" and space.topology is None
+    assert str(space) == "ℝ² × " + " × ".join(["𝕊"] * 6) and space.topology is None  # six circles, not 𝕊⁶
 
 
 def test_real_robots_are_products_of_circles_and_lines():
     panda = kin.load("panda").configuration_space()
-    assert str(panda) == "𝕊⁷ × ℝ²"  # seven revolute joints, two prismatic fingers (Eq. 3.155)
+    assert str(panda) == " × ".join(["𝕊"] * 7 + ["ℝ²"])  # seven revolute joints, two prismatic fingers (Eq. 3.155)
     assert panda.internal == tuple(kin.load("panda").joint_names)
 
 

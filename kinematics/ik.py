@@ -80,11 +80,13 @@ LU_STEP_LIMIT = 1e6
 """[rad² or m²] A Gauss–Newton step J⁻¹e of a square J (by LU) longer than this, or not finite, is
 taken by J⁺e instead: J was (nearly) singular."""
 SEED_TABLE_SIZE = 16000
-"""Configurations in the seed table of each robot and frame (built on the first solve, ~30 ms)."""
+"""Configurations in the seed table of each robot and frame (built on the first solve, ~60 ms)."""
 SEED_WINDOW = 1000
 """Entries of the seed table scanned per search (see :class:`~kinematics.ik_seeds.SeedTable`)."""
 SEED_LENGTH = 0.3
 """[m] Weight of orientation against position in the seed-table distance."""
+SEED_CONDITIONING = 0.004
+"""[m²] Weight w of an entry's −w·ln(manipulability) in the seed-table distance: prefers well-conditioned seeds."""
 SEED_TABLE_RNG = 20240615
 """Seed of the generator that draws the seed table, so that solves are reproducible."""
 TABLE_STARTS = 2
@@ -182,7 +184,7 @@ class _Chain:
     def seed_table(self) -> SeedTable:
         if self._seed_table is None:
             Q = self.sample(np.random.default_rng(SEED_TABLE_RNG), SEED_TABLE_SIZE)
-            self._seed_table = SeedTable(self.robot, self.fid, Q, SEED_LENGTH, SEED_WINDOW)
+            self._seed_table = SeedTable(self.robot, self.fid, Q, SEED_LENGTH, SEED_WINDOW, SEED_CONDITIONING)
         return self._seed_table
 
 

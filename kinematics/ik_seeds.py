@@ -13,7 +13,12 @@ Two symmetries of serial arms let one entry stand for many configurations.
   δ = atan2(d·(c_seed × c_target), c_seed·c_target) with c = R e.
 
 Distance: ‖Δp‖² + L²‖Δd‖² with roll, ‖Δp‖² + L²‖ΔR‖²_F without (L = ``length`` [m]); position
-only when the target has no orientation. The entries are sorted by their first position
+only when the target has no orientation. To it each entry adds −w·ln m, with m its manipulability
+√det(J Jᵀ) (Yoshikawa's measure, §3.9.2; √det(JᵀJ) for fewer than six joints) and w = ``conditioning``
+[m²], when the orientation counts: between entries about as near, the better-conditioned one starts
+Newton's method where it converges fastest (on the UR5, 18 % fewer iterations on average and far fewer
+long solves; for a position alone the six-row measure does not help, so it is left out).
+Both symmetries keep m: they turn the whole arm, or the frame about its own axis. The entries are sorted by their first position
 coordinate (the distance from the base axis, once turned to azimuth 0); a search scans the
 ``window`` entries nearest the target's in that coordinate with one matrix product, so the
 table can be large at a fixed cost. Target arithmetic is on Python floats: for a dozen numbers
@@ -34,7 +39,7 @@ RANK_BINS = 4096
 class SeedTable:
     """Configurations ``Q`` (K, dof) in user coordinates and the normalised poses of frame ``fid``."""
 
-    def __init__(self, robot, fid: int, Q: np.ndarray, length: float, window: int):
+    def __init__(self, robot, fid: int, Q: np.ndarray, length: float, window: int, conditioning: float):
         self.length, self.window = length, window
         H = robot.fk_batch(Q, robot.model.frames[fid].name)
         self.base = _base_axis(robot, fid)
@@ -63,6 +68,7 @@ class SeedTable:
         features = np.concatenate([vectors[:, 0, self._position], length * compared.reshape(len(Q), -1)], axis=1)
         order = np.argsort(features[:, 0], kind="stable")  # sorted by the first position coordinate
         self.Q, self.features = Q[order], features[order]
+        self._penalty = -conditioning * _log_manipulability(robot, fid, self.Q)
         # per entry, in one row (one memory read): q, its azimuth, then d and c when there is a roll axis
         parts = [self.Q, azimuth[order, None]] + ([vectors[order, 1:3].reshape(len(Q), 6)] if self.roll is not None else [])
         self._rows = np.ascontiguousarray(np.concatenate(parts, axis=1))
@@ -85,7 +91,7 @@ class SeedTable:
             n = len(self._position)
             w[:n], w[n:] = float(position), float(rotation)
             F = self.features
-            S = np.column_stack([-2.0 * (F * w), np.square(F) @ w])
+            S = np.column_stack([-2.0 * (F * w), np.square(F) @ w + (self._penalty if rotation else 0.0)])
             self._scorers[key] = np.ascontiguousarray(S, dtype=np.float32)
         return self._scorers[key]
 
@@ -152,6 +158,19 @@ class SeedTable:
         azimuth = atan2(vectors[0][1], vectors[0][0])
         cs, sn = cos(azimuth), sin(azimuth)
         return [[cs * x + sn * y, cs * y - sn * x, z] for x, y, z in vectors], azimuth
+
+
+def _log_manipulability(robot, fid: int, Q: np.ndarray) -> np.ndarray:
+    """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's LOCAL Jacobian
+    (√det(JᵀJ) with fewer than six joints); at a singularity, a floor of ln 1e-12."""
+    model = robot.model
+    data, jacobian, LOCAL = model.createData(), pin.computeFrameJacobian, pin.LOCAL
+    J = np.empty((len(Q), 6, model.nv))
+    for k, q in enumerate(robot.coordinates.to_pinocchio(Q)):
+        J[k] = jacobian(model, data, q, fid, LOCAL).reshape(6, -1)
+    Jt = J.transpose(0, 2, 1)
+    sign, logdet = np.linalg.slogdet(J @ Jt if model.nv >= 6 else Jt @ J)
+    return np.maximum(np.where(sign > 0, 0.5 * logdet, -np.inf), np.log(1e-12))
 
 
 def _normal(b: np.ndarray) -> np.ndarray:

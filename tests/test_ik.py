@@ -255,10 +255,13 @@ def test_the_result_is_a_frozen_ikresult_exported_at_the_top_level(ur5):
 
 def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
     """A table entry turned about the base and tool axes is found again, turned to fit (ik_seeds)."""
-    from kinematics.ik import _chain
+    from kinematics.ik import SEED_LENGTH, SEED_WINDOW, _chain
+    from kinematics.ik_seeds import SeedTable
 
     for robot in (ur5, panda, kinova, kin.load("talos_arm")):
-        table = _chain(robot, robot._frame(None)[1]).seed_table()
+        fid = robot._frame(None)[1]
+        Q = _chain(robot, fid).sample(np.random.default_rng(5), 4000)
+        table = SeedTable(robot, fid, Q, SEED_LENGTH, SEED_WINDOW, 0.0)  # distance alone: the entry itself is nearest
         assert table.base is not None and table.roll is not None
         for k in (3, 400, 777):
             q = table.Q[k].copy()
@@ -266,6 +269,26 @@ def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
             q[table.roll[1]] -= 1.1
             seed = next(table.seeds(robot.fk(q)))
             np.testing.assert_allclose(robot.fk(seed), robot.fk(q), atol=1e-12)
+
+
+def test_seed_table_prefers_well_conditioned_entries(ur5):
+    """With the manipulability term, a near-singular entry loses to a nearby better-conditioned one."""
+    from kinematics.ik import SEED_CONDITIONING, SEED_LENGTH, SEED_WINDOW, _chain
+    from kinematics.ik_seeds import SeedTable, _log_manipulability
+
+    fid = ur5._frame(None)[1]
+    Q = _chain(ur5, fid).sample(np.random.default_rng(6), 4000)
+    plain = SeedTable(ur5, fid, Q, SEED_LENGTH, SEED_WINDOW, 0.0)
+    weighted = SeedTable(ur5, fid, Q, SEED_LENGTH, SEED_WINDOW, SEED_CONDITIONING)
+    log_m = _log_manipulability(ur5, fid, plain.Q)
+    # ln m against Yoshikawa's measure from robot.manipulability (the world Jacobian has the same singular values)
+    for k in (0, 1000, 3999):
+        assert log_m[k] == pytest.approx(np.log(ur5.manipulability(plain.Q[k])), abs=1e-9)
+    for k in np.argsort(log_m)[:5]:  # the most nearly singular entries
+        target = ur5.fk(plain.Q[k])
+        np.testing.assert_allclose(next(plain.seeds(target)), plain.Q[k], atol=1e-12)
+        chosen = next(weighted.seeds(target))
+        assert np.log(ur5.manipulability(chosen)) > log_m[k] + 1.0
 
 
 BAD_INPUTS = [

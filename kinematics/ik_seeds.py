@@ -13,16 +13,16 @@ Two symmetries of serial arms let one entry stand for many configurations.
   δ = atan2(d·(c_seed × c_target), c_seed·c_target) with c = R e.
 
 Distance: ‖Δp‖² + L²‖Δd‖² with roll, ‖Δp‖² + L²‖ΔR‖²_F without (L = ``length`` [m]); position
-only when the target has no orientation. To it each entry adds −w·ln m, with m its manipulability
-√det(J Jᵀ) (Yoshikawa's measure, §3.9.2; √det(JᵀJ) for fewer than six joints) and w = ``conditioning``
-[m²], when the orientation counts: between entries about as near, the better-conditioned one starts
-Newton's method where it converges fastest (on the UR5, 18 % fewer iterations on average and far fewer
-long solves; for a position alone the six-row measure does not help, so it is left out).
-Both symmetries keep m: they turn the whole arm, or the frame about its own axis. The entries are sorted by their first position
-coordinate (the distance from the base axis, once turned to azimuth 0); a search scans the
-``window`` entries nearest the target's in that coordinate with one matrix product, so the
-table can be large at a fixed cost. Target arithmetic is on Python floats: for a dozen numbers
-it is cheaper than numpy.
+only when the target has no orientation. When the orientation counts, each entry adds −w·ln m, with
+m its manipulability √det(J Jᵀ) (Yoshikawa's measure, zero at the singular configurations of §3.9.3;
+√det(JᵀJ) for fewer than six joints) and w = ``conditioning`` [m²]: between entries about as near,
+the better-conditioned one starts Newton's method where it converges fastest (on the UR5, 18 % fewer
+iterations on average and far fewer long solves; for a position alone the six-row measure does not
+help, so it is left out). Both symmetries keep m: they turn the whole arm, or the frame about its own
+axis. The entries are sorted by their first position coordinate (the distance from the base axis,
+once turned to azimuth 0); a search scans the ``window`` entries nearest the target's in that
+coordinate with one matrix product, so the table can be large at a fixed cost. Target arithmetic is
+on Python floats: for a dozen numbers it is cheaper than numpy.
 """
 
 from __future__ import annotations

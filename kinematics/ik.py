@@ -33,9 +33,10 @@ a start ends.)
 
 Starts. The first is ``q0`` (projected onto the limits, with a note, if it lies outside). Without
 ``q0`` it is the entry of a seed table (:mod:`kinematics.ik_seeds`: random configurations
-within the limits whose poses are computed once per robot and frame) nearest the target; the
-table's next-nearest entry comes next, then fresh random configurations from ``rng`` (uniform
-within the limits; unbounded angles in [−π, π], unbounded lengths in [−1, 1] m).
+within the limits whose poses and manipulabilities are computed once per robot and frame) nearest
+the target, well-conditioned entries preferred; the table's next entry comes next, then fresh
+random configurations from ``rng`` (uniform within the limits; unbounded angles in [−π, π],
+unbounded lengths in [−1, 1] m).
 
 Several solutions. A start from ``q0`` that converges is returned as it is: the descent from
 ``q0`` stays on ``q0``'s branch when it can. ``solutions=k`` keeps starting until k solutions are

@@ -27,7 +27,10 @@ Robustness. A start ends when both errors are within tolerance, after ``max_iter
 when it stalls (‖e‖ has not dropped by 10 % within ``patience`` steps); up to ``restarts``
 further starts follow. With ``respect_limits`` every iterate is projected onto the joint
 limits — a revolute angle outside them moves by whole turns if that brings it inside (the same
-pose), otherwise it is clamped — so no returned q violates a limit. (Joints whose limits span a
+pose), otherwise it is clamped — so no returned q violates a limit. A joint already at a stop
+that the step pushes further out is held there, and the step is solved again without its column
+(an active set, after the clamping loop of Baerlocher and Boulic, 2004): projection alone would
+leave the descent at a linear rate whenever a solution lies at a stop. (Joints whose limits span a
 full turn only ever need whole turns, which leave the pose alone; they are projected once, when
 a start ends.)
 
@@ -141,6 +144,10 @@ class _Chain:
         # angle inside, with the same pose, so checking it once at the end of a start suffices.
         turnable = angular & (upper - lower >= _TWO_PI)
         self.clamped = bool((np.isfinite(lower) | np.isfinite(upper))[~turnable].any())
+        self.stops = [(joint.idx_q, joint.idx_v) for joint in coordinates.joints
+                      if joint.kind in ("revolute", "prismatic") and not turnable[joint.idx_q]
+                      and (np.isfinite(lower[joint.idx_q]) or np.isfinite(upper[joint.idx_q]))]
+        """(q index, v index) of the joints that a step can push against a stop."""
         self.has_continuous = bool(self.continuous.any())
         self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
         angle = np.array([s == "S" for joint in coordinates.joints for s in joint.spaces], dtype=bool)
@@ -457,9 +464,8 @@ def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_ite
             dq = _increment(chain, method, J, e, e2, e2 < gauss_newton, damping)
         if beta != 1.0:
             dq *= beta
-        q = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
-        if clamp and chain.outside(q):
-            q = chain.project(q)
+        step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
+        q = _onto_limits(chain, q, step, dq, J, e, e2, settings) if clamp and chain.outside(step) else step
     return q, None, steps, e2
 
 
@@ -507,10 +513,30 @@ def _descend_rows(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, ma
         dq = _increment(chain, method, J, e, e2, e2 < gauss_newton, damping)  # step 3
         if beta != 1.0:
             dq *= beta
-        q = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
-        if clamp and chain.outside(q):
-            q = chain.project(q)
+        step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
+        q = _onto_limits(chain, q, step, dq, J, e, e2, settings) if clamp and chain.outside(step) else step
     return q, None, steps, e2
+
+
+def _onto_limits(chain: _Chain, q: np.ndarray, step: np.ndarray, dq: np.ndarray, J: np.ndarray, e: np.ndarray,
+                 e2: float, settings: tuple) -> np.ndarray:
+    """The iterate after ``q`` when ``step`` = q ⊕ dq leaves the limits: joints already at a stop that dq
+    pushes further out are held there and Δq is solved again without their columns (see the module
+    docstring); what still leaves the limits is projected back."""
+    values, rates = q.tolist(), dq.tolist()
+    lower, upper = chain.lower, chain.upper
+    held = [v for i, v in chain.stops
+            if (values[i] <= lower[i] and rates[v] < 0.0) or (values[i] >= upper[i] and rates[v] > 0.0)]
+    if held:
+        method, beta, damping = settings[0], settings[4], settings[5]
+        gauss_newton = e2 < (GAUSS_NEWTON_BELOW if method == "dls" else (inf if method == "pinv" else -inf))
+        J = J.copy()
+        J[:, held] = 0.0
+        dq = _increment(chain, method, J, e, e2, gauss_newton, damping)
+        if beta != 1.0:
+            dq *= beta
+        step = q + dq if chain.same_q else pin.integrate(chain.model, q, dq)
+    return chain.project(step) if chain.outside(step) else step
 
 
 def _increment(chain: _Chain, method: str, J: np.ndarray, e: np.ndarray, e2: float, gauss_newton: bool,

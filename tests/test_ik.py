@@ -333,3 +333,31 @@ def test_bad_input_raises_kinematics_error_naming_the_argument(ur5, kwargs, name
 def test_a_position_target_with_a_rotation_mask_is_bad_input(ur5):
     with pytest.raises(kin.KinematicsError, match="mask"):
         solve_ik(ur5, [0.3, 0.1, 0.4], mask=[1, 1, 1, 0, 0, 1])
+
+
+def test_joints_held_at_their_stops_keep_newton_fast():
+    """The z1's gripper joint (limits [−π/2, 0]) is in the chain to its end effector. Projecting each
+    step onto the limits alone leaves the descent at a linear rate once a joint sits at a stop; holding
+    it there and solving again without its column (ik._onto_limits) keeps Newton's rate."""
+    from kinematics.ik import _chain
+
+    robot, rng = kin.load("z1"), np.random.default_rng(3)
+    targets = [robot.fk(robot.random_q(rng)) for _ in range(120)]
+    chain = _chain(robot, robot._frame(None)[1])
+
+    def mean_iterations():
+        counts = []
+        for target in targets:
+            result = robot.ik(target, rng=0)
+            assert result.success and np.all(result.q >= robot.lower) and np.all(result.q <= robot.upper)
+            np.testing.assert_allclose(robot.fk(result.q), target, atol=3e-6)
+            counts.append(result.iterations)
+        return np.mean(counts)
+
+    held = mean_iterations()
+    stops, chain.stops = chain.stops, []  # projection only
+    try:
+        projected = mean_iterations()
+    finally:
+        chain.stops = stops
+    assert held <= 10 and projected >= 3 * held  # measured: about 7 against 50

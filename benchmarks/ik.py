@@ -71,7 +71,7 @@ RTB_MATCHED_TOL = 0.5 * TOL**2
 ROBOTS = (("panda", "panda_hand"), ("ur5", "tool0"))
 ANALYTIC_SPEEDUP = 20
 """The analytic UR solver's batch must be at least this many times faster per target than robot.ik."""
-BATCH_REPEATS = 7
+BATCH_REPEATS = 15
 
 try:
     import roboticstoolbox as rtb

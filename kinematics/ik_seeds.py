@@ -135,9 +135,7 @@ class SeedTable:
         dof = self._dof
         while True:
             k = int(distances.argmin())
-            distances[k] = inf
-            k += start
-            row = self._rows[k].tolist()
+            row = self._rows[start + k].tolist()
             q = row[:dof]
             if base is not None:
                 q[base] += azimuth - row[dof]
@@ -147,6 +145,7 @@ class SeedTable:
                 cross = d0 * (c1 * t2 - c2 * t1) + d1 * (c2 * t0 - c0 * t2) + d2 * (c0 * t1 - c1 * t0)
                 q[roll] += atan2(cross, c0 * t0 + c1 * t1 + c2 * t2)
             yield np.array(q)
+            distances[k] = inf  # the next seed is the next nearest
 
     def _normalise(self, vectors: list) -> tuple[list, float]:
         """Vectors of a target (its position first) in the base axis basis, turned back to azimuth 0; the azimuth."""

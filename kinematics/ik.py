@@ -78,6 +78,8 @@ MIN_DAMPING = 1e-12
 GAUSS_NEWTON_BELOW = 0.1
 """``"dls"`` takes undamped Gauss–Newton steps J⁺e once ‖e‖² is below this (measured: the same
 number of iterations as damped steps, which cost more each; the damping matters far away)."""
+_GAUSS_NEWTON = {"dls": GAUSS_NEWTON_BELOW, "pinv": inf, "transpose": -inf}
+"""Per method, the ‖e‖² below which a step is J⁺e: "dls" near the target, "pinv" always, "transpose" never."""
 PINV_RCOND = 1e-6
 """Pivots below this fraction of the largest count as zero in J⁺e."""
 LU_STEP_LIMIT = 1e6
@@ -429,7 +431,7 @@ def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_ite
     model, data, fid, nv, same_q = chain.model, chain.data, chain.fid, chain.model.nv, chain.same_q
     fk, jacobian, placement, integrate, log6 = _FK, _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG6
     LOCAL, clamp, square, lu, cod = pin.LOCAL, limits and chain.clamped, nv == 6, chain.lu, chain.cod
-    gauss_newton = GAUSS_NEWTON_BELOW if method == "dls" else (inf if method == "pinv" else -inf)
+    gauss_newton = _GAUSS_NEWTON[method]
     best, stalled = inf, 0
     for steps in range(max_iter + 1):
         fk(model, data, q)  # steps 5 and 2: forward kinematics and the error twist e = log6(H⁻¹G)
@@ -477,7 +479,7 @@ def _descend_rows(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, ma
     p_target, R_target, rows, split = goal
     position_only, all_rows, WORLD = split == len(rows), len(rows) == 6, pin.LOCAL_WORLD_ALIGNED
     clamp, world_error = limits and chain.clamped, np.empty(6)
-    gauss_newton = GAUSS_NEWTON_BELOW if method == "dls" else (inf if method == "pinv" else -inf)
+    gauss_newton = _GAUSS_NEWTON[method]
     best, stalled = inf, 0
     for steps in range(max_iter + 1):
         # Steps 5, 2 and 1 at once: the world Jacobian's pass also updates data.oMi and data.oMf.
@@ -529,7 +531,7 @@ def _onto_limits(chain: _Chain, q: np.ndarray, step: np.ndarray, dq: np.ndarray,
             if (values[i] <= lower[i] and rates[v] < 0.0) or (values[i] >= upper[i] and rates[v] > 0.0)]
     if held:
         method, beta, damping = settings[0], settings[4], settings[5]
-        gauss_newton = e2 < (GAUSS_NEWTON_BELOW if method == "dls" else (inf if method == "pinv" else -inf))
+        gauss_newton = e2 < _GAUSS_NEWTON[method]
         J = J.copy()
         J[:, held] = 0.0
         dq = _increment(chain, method, J, e, e2, gauss_newton, damping)

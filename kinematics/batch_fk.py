@@ -75,7 +75,36 @@ class ChainFK:
             self._fill(Q[start:start + chunk], H[start:start + chunk])
         return H
 
-    def _fill(self, Q: np.ndarray, H: np.ndarray) -> None:
+    @property
+    def has_jacobians(self) -> bool:
+        """Whether :meth:`jacobians` applies: no free-flying joint on the chain."""
+        return all(step.kind != "free" for step in self._steps)
+
+    def jacobians(self, Q: np.ndarray, chunk: int = CHUNK) -> np.ndarray:
+        """World-axes geometric Jacobians ``(N, 6, dof)`` of the frame (Pinocchio ``LOCAL_WORLD_ALIGNED``,
+        columns ∂/∂ user coordinates): a joint with unit axis a through o moves the frame's origin p at
+        a × (p − o) and turns it at a per unit rate (Eq. 3.216); a slide along a moves it at a. Chains
+        with a free-flying joint are not covered (see :attr:`has_jacobians`)."""
+        J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
+        for start in range(0, len(Q), chunk):
+            part = slice(start, start + chunk)
+            H, columns = np.empty((len(Q[part]), 4, 4)), []
+            self._fill(Q[part], H, columns)
+            p = H[:, :3, 3].T
+            for index, a, origin in columns:
+                if origin is None:
+                    J[:3, index, part] = a
+                    continue
+                r = p - origin
+                J[0, index, part] = a[1] * r[2] - a[2] * r[1]
+                J[1, index, part] = a[2] * r[0] - a[0] * r[2]
+                J[2, index, part] = a[0] * r[1] - a[1] * r[0]
+                J[3:, index, part] = a
+        return np.ascontiguousarray(J.transpose(2, 0, 1))
+
+    def _fill(self, Q: np.ndarray, H: np.ndarray, columns: list | None = None) -> None:
+        """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,
+        origin of the turn or None for a slide), for :meth:`jacobians`."""
         # S and p are kept as columns of shape (3, n): S[:, j] over all n configurations
         # (shape (3, 1) while still constant, so numpy broadcasting does the rest)
         S = [np.eye(3)[:, j:j + 1] for j in range(3)]
@@ -85,16 +114,26 @@ class ChainFK:
             S = [_combine(S, step.C[:, j]) for j in range(3)]
             q = Q[:, step.idx_user]
             if step.kind == "prismatic":
+                if columns is not None:
+                    columns.append((step.idx_user, S[2], None))
                 p = p + S[2] * q
                 continue
             if step.kind == "free":  # a translation, then the rotation of the rotation vector
+                if columns is not None:
+                    raise ValueError("jacobians: a free-flying joint is not covered")
                 p = p + S[0] * q + S[1] * Q[:, step.idx_user + 1] + S[2] * Q[:, step.idx_user + 2]
                 R = rotvec_to_matrix(Q[:, step.idx_user + 3:step.idx_user + 6])
                 S = [S[0] * R[:, 0, j] + S[1] * R[:, 1, j] + S[2] * R[:, 2, j] for j in range(3)]
                 continue
-            if step.kind == "planar":
-                p = p + S[0] * q + S[1] * Q[:, step.idx_user + 1]
-                q = Q[:, step.idx_user + 2]
+            index = step.idx_user
+            if step.kind == "planar":  # x, y along the parent's axes, then θ about its z
+                if columns is not None:
+                    columns += [(index, S[0], None), (index + 1, S[1], None)]
+                p = p + S[0] * q + S[1] * Q[:, index + 1]
+                index += 2
+                q = Q[:, index]
+            if columns is not None:
+                columns.append((index, S[2], p))
             c, s = np.cos(q), np.sin(q)
             S = [c * S[0] + s * S[1], c * S[1] - s * S[0], S[2]]
         for j in range(3):

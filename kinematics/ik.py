@@ -86,7 +86,7 @@ LU_STEP_LIMIT = 1e6
 """[rad² or m²] A Gauss–Newton step J⁻¹e of a square J (by LU) longer than this, or not finite, is
 taken by J⁺e instead: J was (nearly) singular."""
 SEED_TABLE_SIZE = 16000
-"""Configurations in the seed table of each robot and frame (built on the first solve, ~60 ms)."""
+"""Configurations in the seed table of each robot and frame (built on the first solve, ~45 ms)."""
 SEED_WINDOW = 1000
 """Entries of the seed table scanned per search (see :class:`~kinematics.ik_seeds.SeedTable`)."""
 SEED_LENGTH = 0.3

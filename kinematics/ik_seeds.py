@@ -160,16 +160,16 @@ class SeedTable:
 
 
 def _log_manipulability(robot, fid: int, Q: np.ndarray) -> np.ndarray:
-    """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's LOCAL Jacobian
+    """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's Jacobian
     (√det(JᵀJ) with fewer than six joints); at a singularity, a floor of ln 1e-12."""
-    model = robot.model
-    data, jacobian, LOCAL = model.createData(), pin.computeFrameJacobian, pin.LOCAL
-    J = np.empty((len(Q), 6, model.nv))
-    for k, q in enumerate(robot.coordinates.to_pinocchio(Q)):
-        J[k] = jacobian(model, data, q, fid, LOCAL).reshape(6, -1)
-    Jt = J.transpose(0, 2, 1)
-    sign, logdet = np.linalg.slogdet(J @ Jt if model.nv >= 6 else Jt @ J)
-    return np.maximum(np.where(sign > 0, 0.5 * logdet, -np.inf), np.log(1e-12))
+    J = robot.jacobian_batch(Q, robot.model.frames[fid].name)
+    if J.shape[2] == 6:  # square: m = |det J|
+        sign, log_m = np.linalg.slogdet(J)
+    else:
+        Jt = J.transpose(0, 2, 1)
+        sign, log_m = np.linalg.slogdet(J @ Jt if J.shape[2] > 6 else Jt @ J)
+        log_m *= 0.5
+    return np.maximum(np.where(sign != 0, log_m, -np.inf), np.log(1e-12))
 
 
 def _normal(b: np.ndarray) -> np.ndarray:

@@ -167,10 +167,26 @@ class Robot:
     def fk_batch(self, Q, frame: str | None = None) -> np.ndarray:
         """Poses ``(N, 4, 4)`` of ``frame`` for configurations ``Q`` of shape ``(N, dof)``, vectorised over N."""
         Q = check_array(Q, "Q", (None, self.dof), batch=False)
-        fid = self._frame(frame)[1]
+        return self._chain_fk(self._frame(frame)[1])(Q)
+
+    def jacobian_batch(self, Q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+        """Jacobians ``(N, 6, dof)`` of ``frame`` at configurations ``Q`` ``(N, dof)``, as :meth:`jacobian`
+        gives them one by one; vectorised over N (a chain with a free-flying joint loops)."""
+        Q = check_array(Q, "Q", (None, self.dof), batch=False)
+        check_choice(reference, "reference", tuple(REFERENCE_FRAMES))
+        chain = self._chain_fk(self._frame(frame)[1])
+        if not chain.has_jacobians:
+            return np.array([self.jacobian(q, frame, reference) for q in Q]).reshape(len(Q), 6, self.dof)
+        J = chain.jacobians(Q)
+        if reference == "local":  # both rows in the frame's own axes: Rᵀ J_v, Rᵀ J_ω
+            R = chain(Q)[:, :3, :3]
+            J = np.concatenate([np.einsum("nji,njk->nik", R, J[:, :3]), np.einsum("nji,njk->nik", R, J[:, 3:])], axis=1)
+        return J
+
+    def _chain_fk(self, fid: int) -> ChainFK:
         if fid not in self._batch_fk:
             self._batch_fk[fid] = ChainFK(self, fid)
-        return self._batch_fk[fid](Q)
+        return self._batch_fk[fid]
 
     def jacobian(self, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
         """Geometric Jacobian ``(6, dof)`` of ``frame``, rows ``[vx, vy, vz, ωx, ωy, ωz]``.

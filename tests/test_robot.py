@@ -115,6 +115,32 @@ def test_fk_frames_and_fk_batch_agree_with_fk(panda):
         np.testing.assert_array_equal(frames[panda.ee_frame], panda.fk(q))
 
 
+FLYER = """<robot name="flyer"><link name="world"/><link name="body"/><link name="arm"/>
+  <joint name="float" type="floating"><parent link="world"/><child link="body"/><origin xyz="0 0 0.5"/></joint>
+  <joint name="j" type="revolute"><parent link="body"/><child link="arm"/><origin xyz="0.3 0 0.1"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"""
+
+
+@pytest.mark.parametrize("source", ["panda", "tiago", "robots/stanford_arm.toml", "mobile_arm", "flyer"])
+def test_jacobian_batch_agrees_with_jacobian(source, mobile_arm):
+    # revolute, prismatic, continuous and planar joints go through ChainFK's columns (Eq. 3.216);
+    # a free-flying base through the loop over robot.jacobian
+    robot = {"mobile_arm": mobile_arm, "flyer": kin.Robot.from_urdf(FLYER)}.get(source) or kin.load(source)
+    rng = np.random.default_rng(8)
+    Q = np.array([robot.random_q(rng) for _ in range(40)])
+    frame = robot.frame_names[len(robot.frame_names) // 2]  # a frame partway along as well as the default
+    for reference in ("world", "local"):
+        for f in (None, frame):
+            batch = robot.jacobian_batch(Q, f, reference)
+            assert batch.shape == (40, 6, robot.dof)
+            one_by_one = np.array([robot.jacobian(q, f, reference) for q in Q])
+            np.testing.assert_allclose(batch, one_by_one, rtol=0, atol=1e-12)
+    with pytest.raises(kin.KinematicsError, match="Q"):
+        robot.jacobian_batch(Q[:, :-1])
+    with pytest.raises(kin.KinematicsError, match="reference"):
+        robot.jacobian_batch(Q, reference="body")
+
+
 def test_results_are_copies_not_views_into_pinocchio_data(panda):
     q = panda.neutral()
     H = panda.fk(q)

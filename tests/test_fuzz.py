@@ -140,6 +140,7 @@ def test_a_mutated_urdf_loads_and_computes_finite_results_or_raises_urdf_error(m
             assert_finite(H, J)
             assert kin.is_rotation_matrix(H[:3, :3], tol=1e-9)
             np.testing.assert_allclose(robot.fk_batch(np.stack([q, q]), frame), [H, H], atol=1e-9)
+            np.testing.assert_allclose(robot.jacobian_batch(np.stack([q, q]), frame, reference), [J, J], atol=1e-9)
         result = robot.ik(H, frame, q0=robot.random_q(rng), method=method, max_iter=20, restarts=0)
         assert result.q.shape == (robot.dof,)
         assert_finite(result.q, result.position_error, result.orientation_error)
@@ -471,6 +472,7 @@ def _robot_calls(robot):
         "jacobian": (lambda **k: robot.jacobian(**k), {"q": q, "frame": None, "reference": "world"}),
         "fk_frames": (lambda **k: robot.fk_frames(**k), {"q": q}),
         "fk_batch": (lambda **k: robot.fk_batch(**k), {"Q": np.stack([q, q]), "frame": None}),
+        "jacobian_batch": (lambda **k: robot.jacobian_batch(**k), {"Q": np.stack([q, q]), "frame": None, "reference": "world"}),
         "pinocchio_q": (lambda **k: robot.pinocchio_q(**k), {"q": q}),
         "manipulability": (lambda **k: robot.manipulability(**k), {"q": q, "frame": None, "rows": None}),
         "is_singular": (lambda **k: robot.is_singular(**k), {"q": q, "frame": None, "tol": 1e-6, "rows": None}),
@@ -485,11 +487,11 @@ BAD_FRAMES = st.sampled_from(["", "no_such_frame", "TOOL0", 0, 1.5, ["tool0"], {
 @st.composite
 def bad_robot_calls(draw):
     robot_name = draw(st.sampled_from(["planar_2r", "one_joint", "ur5", "mobile"]))
-    method = draw(st.sampled_from(["fk", "jacobian", "fk_frames", "fk_batch", "pinocchio_q", "manipulability", "is_singular",
-                                   "random_q", "difference"]))
+    method = draw(st.sampled_from(["fk", "jacobian", "fk_frames", "fk_batch", "jacobian_batch", "pinocchio_q", "manipulability",
+                                   "is_singular", "random_q", "difference"]))
     argument = draw(st.sampled_from({
         "fk": ["q", "frame"], "jacobian": ["q", "frame", "reference"], "fk_frames": ["q"], "fk_batch": ["Q", "frame"],
-        "pinocchio_q": ["q"], "manipulability": ["q", "frame", "rows"], "is_singular": ["q", "frame", "tol", "rows"],
+        "jacobian_batch": ["Q", "frame", "reference"], "pinocchio_q": ["q"], "manipulability": ["q", "frame", "rows"], "is_singular": ["q", "frame", "tol", "rows"],
         "random_q": ["rng"], "difference": ["q1", "q0"],
     }[method]))
     return robot_name, method, argument, draw(st.data())
@@ -540,6 +542,7 @@ def test_robot_results_near_singular_configurations_are_finite_and_shaped(robots
         assert robot.fk_batch(q[None]).shape == (1, 4, 4)
         assert_finite(H, J, robot.manipulability(q), robot.fk_batch(q[None]))
         np.testing.assert_allclose(robot.fk_batch(q[None])[0], H, atol=1e-9)
+        np.testing.assert_allclose(robot.jacobian_batch(q[None], reference=reference)[0], J, atol=1e-9)
 
 
 @examples(15, 500)

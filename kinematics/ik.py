@@ -360,10 +360,7 @@ def _solve(chain, goal, settings, target, mask, q0, max_iter, restarts, solution
             if rng is None:
                 rng = np.random.default_rng()
             q = chain.to_pin(chain.sample(rng))
-        if len(goal) == 1:  # the hot loops: a full pose, or a masked target (see the module docstring)
-            q, errors, steps, error2 = _descend_pose(chain, goal[0], settings, q, max_iter)
-        else:
-            q, errors, steps, error2 = _descend_rows(chain, goal, settings, q, max_iter)
+        q, errors, steps, error2 = _descend(chain, goal, settings, q, max_iter)
         if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
             q = chain.project(q)
         total += steps
@@ -421,27 +418,49 @@ def _errors(chain: _Chain, goal: tuple, q: np.ndarray) -> tuple[float, float]:
     return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
 
 
-def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_iter: int):
-    """One start from Pinocchio configuration ``q`` towards a full pose: steps 5, 2, 1, 3, 4 of the chapter, repeated.
+def _descend(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, max_iter: int):
+    """One start from Pinocchio configuration ``q``: steps 5, 2, 1, 3, 4 of the chapter, repeated.
 
-    Returns (q, errors, steps taken, ‖e‖² at q); errors = (position, orientation) if the start
-    converged, else None.
+    A full pose (``goal`` = (SE3,)) and a masked target differ only in how the error and the Jacobian
+    are formed (see the module docstring). Returns (q, errors, steps taken, ‖e‖² at q); errors =
+    (position, orientation) if the start converged, else None.
     """
     method, tol_p, tol_o, slow2, beta, damping, patience, limits, callback = settings
     model, data, fid, nv, same_q = chain.model, chain.data, chain.fid, chain.model.nv, chain.same_q
-    fk, jacobian, placement, integrate, log6 = _FK, _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG6
-    LOCAL, clamp, square, lu, cod = pin.LOCAL, limits and chain.clamped, nv == 6, chain.lu, chain.cod
+    fk, jacobian, placement, integrate, log3, log6 = _FK, _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG3, _LOG6
+    pose, clamp, square, lu, cod = len(goal) == 1, limits and chain.clamped, nv == 6, chain.lu, chain.cod
+    if pose:
+        target, LOCAL = goal[0], pin.LOCAL
+    else:
+        p_target, R_target, rows, split = goal
+        position_only, all_rows, WORLD = split == len(rows), len(rows) == 6, pin.LOCAL_WORLD_ALIGNED
+        world_error = np.empty(6)
     gauss_newton = _GAUSS_NEWTON[method]
     best, stalled = inf, 0
     for steps in range(max_iter + 1):
-        fk(model, data, q)  # steps 5 and 2: forward kinematics and the error twist e = log6(H⁻¹G)
-        dM = placement(model, data, fid).actInv(target)
-        e = log6(dM).vector
+        if pose:  # steps 5 and 2: forward kinematics and the error twist e = log6(H⁻¹G)
+            fk(model, data, q)
+            dM = placement(model, data, fid).actInv(target)
+            e = log6(dM).vector
+        else:  # steps 5, 2 and 1 at once: the world Jacobian's pass also updates data.oMi and data.oMf
+            J = jacobian(model, data, q, fid, WORLD)
+            if nv == 1:
+                J = J.reshape(6, 1)  # Pinocchio hands a one-column Jacobian back as a vector
+            H = placement(model, data, fid)
+            if position_only:
+                e = (p_target - H.translation)[rows]
+                J = J[:3] if split == 3 else J[rows]
+            else:
+                e = world_error
+                e[:3] = p_target - H.translation
+                e[3:] = log3(R_target @ H.rotation.T)
+                if not all_rows:
+                    e, J = e[rows], J[rows]
         e2 = e.dot(e)
         if callback is not None:
-            _show(callback, chain, (target,), q, limits)
-        if e2 <= slow2:  # exact errors: dM's translation; log6's rotation part is log3 exactly
-            dp, dr = dM.translation, e[3:]
+            _show(callback, chain, goal, q, limits)
+        if e2 <= slow2:  # exact errors: dM's translation and log6's rotation part (log3), or the world rows
+            dp, dr = (dM.translation, e[3:]) if pose else (e[:split], e[split:])
             errors = (sqrt(dp.dot(dp)), sqrt(dr.dot(dr)))
             if errors[0] <= tol_p and errors[1] <= tol_o:
                 return q, errors, steps, e2
@@ -453,10 +472,11 @@ def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_ite
             stalled += 1
             if stalled >= patience:
                 break
-        J = jacobian(model, data, q, fid, LOCAL)  # step 1 (its own kinematic pass)
-        if nv == 1:
-            J = J.reshape(6, 1)  # Pinocchio hands a one-column Jacobian back as a vector
-        if e2 < gauss_newton and square:  # step 3; an LU is half the price of J⁺ when J is square
+        if pose:
+            J = jacobian(model, data, q, fid, LOCAL)  # step 1 (its own kinematic pass)
+            if nv == 1:
+                J = J.reshape(6, 1)
+        if pose and square and e2 < gauss_newton:  # step 3; an LU is half the price of J⁺ when J is square
             lu.compute(J)
             dq = lu.solve(e)
             if not dq.dot(dq) < LU_STEP_LIMIT:  # J (nearly) singular
@@ -464,55 +484,6 @@ def _descend_pose(chain: _Chain, target, settings: tuple, q: np.ndarray, max_ite
                 dq = cod.solve(e)
         else:
             dq = _increment(chain, method, J, e, e2, e2 < gauss_newton, damping)
-        if beta != 1.0:
-            dq *= beta
-        step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
-        q = _onto_limits(chain, q, step, dq, J, e, e2, settings) if clamp and chain.outside(step) else step
-    return q, None, steps, e2
-
-
-def _descend_rows(chain: _Chain, goal: tuple, settings: tuple, q: np.ndarray, max_iter: int):
-    """:func:`_descend_pose` for a position-only or axis-masked target (world-axes error and Jacobian)."""
-    method, tol_p, tol_o, slow2, beta, damping, patience, limits, callback = settings
-    model, data, fid, nv, same_q = chain.model, chain.data, chain.fid, chain.model.nv, chain.same_q
-    jacobian, placement, integrate, log3 = _JACOBIAN, _PLACEMENT, _INTEGRATE, _LOG3
-    p_target, R_target, rows, split = goal
-    position_only, all_rows, WORLD = split == len(rows), len(rows) == 6, pin.LOCAL_WORLD_ALIGNED
-    clamp, world_error = limits and chain.clamped, np.empty(6)
-    gauss_newton = _GAUSS_NEWTON[method]
-    best, stalled = inf, 0
-    for steps in range(max_iter + 1):
-        # Steps 5, 2 and 1 at once: the world Jacobian's pass also updates data.oMi and data.oMf.
-        J = jacobian(model, data, q, fid, WORLD)
-        if nv == 1:
-            J = J.reshape(6, 1)
-        H = placement(model, data, fid)
-        if position_only:
-            e = (p_target - H.translation)[rows]
-            J = J[:3] if split == 3 else J[rows]
-        else:
-            e = world_error
-            e[:3] = p_target - H.translation
-            e[3:] = log3(R_target @ H.rotation.T)
-            if not all_rows:
-                e, J = e[rows], J[rows]
-        e2 = e.dot(e)
-        if callback is not None:
-            _show(callback, chain, goal, q, limits)
-        if e2 <= slow2:  # the world error's position and rotation rows are the exact errors
-            dp, dr = e[:split], e[split:]
-            errors = (sqrt(dp.dot(dp)), sqrt(dr.dot(dr)))
-            if errors[0] <= tol_p and errors[1] <= tol_o:
-                return q, errors, steps, e2
-        if steps == max_iter:
-            break
-        if e2 < PROGRESS * best:
-            best, stalled = e2, 0
-        else:
-            stalled += 1
-            if stalled >= patience:
-                break
-        dq = _increment(chain, method, J, e, e2, e2 < gauss_newton, damping)  # step 3
         if beta != 1.0:
             dq *= beta
         step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits

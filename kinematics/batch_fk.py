@@ -80,16 +80,19 @@ class ChainFK:
         """Whether :meth:`jacobians` applies: no free-flying joint on the chain."""
         return all(step.kind != "free" for step in self._steps)
 
-    def jacobians(self, Q: np.ndarray, chunk: int = CHUNK) -> np.ndarray:
+    def jacobians(self, Q: np.ndarray, chunk: int = CHUNK) -> tuple[np.ndarray, np.ndarray]:
         """World-axes geometric Jacobians ``(N, 6, dof)`` of the frame (Pinocchio ``LOCAL_WORLD_ALIGNED``,
-        columns ∂/∂ user coordinates): a joint with unit axis a through o moves the frame's origin p at
-        a × (p − o) and turns it at a per unit rate (Eq. 3.216); a slide along a moves it at a. Chains
-        with a free-flying joint are not covered (see :attr:`has_jacobians`)."""
+        columns ∂/∂ user coordinates), and the frame's rotations ``(N, 3, 3)`` from the same pass: a
+        joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per
+        unit rate (Eq. 3.216); a slide along a moves it at a. Chains with a free-flying joint are not
+        covered (see :attr:`has_jacobians`)."""
         J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
+        R = np.empty((len(Q), 3, 3))
         for start in range(0, len(Q), chunk):
             part = slice(start, start + chunk)
             H, columns = np.empty((len(Q[part]), 4, 4)), []
             self._fill(Q[part], H, columns)
+            R[part] = H[:, :3, :3]
             p = H[:, :3, 3].T
             for index, a, origin in columns:
                 if origin is None:
@@ -100,7 +103,7 @@ class ChainFK:
                 J[1, index, part] = a[2] * r[0] - a[0] * r[2]
                 J[2, index, part] = a[0] * r[1] - a[1] * r[0]
                 J[3:, index, part] = a
-        return np.ascontiguousarray(J.transpose(2, 0, 1))
+        return np.ascontiguousarray(J.transpose(2, 0, 1)), R
 
     def _fill(self, Q: np.ndarray, H: np.ndarray, columns: list | None = None) -> None:
         """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,

@@ -177,9 +177,8 @@ class Robot:
         chain = self._chain_fk(self._frame(frame)[1])
         if not chain.has_jacobians:
             return np.array([self.jacobian(q, frame, reference) for q in Q]).reshape(len(Q), 6, self.dof)
-        J = chain.jacobians(Q)
+        J, R = chain.jacobians(Q)
         if reference == "local":  # both rows in the frame's own axes: Rᵀ J_v, Rᵀ J_ω
-            R = chain(Q)[:, :3, :3]
             J = np.concatenate([np.einsum("nji,njk->nik", R, J[:, :3]), np.einsum("nji,njk->nik", R, J[:, 3:])], axis=1)
         return J
 

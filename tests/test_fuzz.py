@@ -19,7 +19,6 @@ import io
 import math
 import os
 import re
-import signal
 import sys
 import warnings
 from collections import Counter
@@ -32,6 +31,7 @@ from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).parent))
 import strategies as S  # noqa: E402
+from timing import time_limit  # noqa: E402
 
 import kinematics as kin  # noqa: E402
 from kinematics import closed_form, mobile  # noqa: E402
@@ -58,18 +58,9 @@ def examples(ci: int, fuzz: int):
 @contextlib.contextmanager
 def case(category: str):
     """Count one case of ``category`` and fail it if it runs longer than CASE_SECONDS."""
-
-    def expired(*_):
-        raise TimeoutError(f"a {category} case ran longer than {CASE_SECONDS} s (a hang)")
-
     CASES[category] += 1
-    previous = signal.signal(signal.SIGALRM, expired)
-    signal.setitimer(signal.ITIMER_REAL, CASE_SECONDS)
-    try:
+    with time_limit(CASE_SECONDS, f"{category} case"):
         yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 @atexit.register

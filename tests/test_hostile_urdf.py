@@ -13,17 +13,16 @@ import json
 import re
 import resource
 import secrets
-import signal
 import subprocess
 import sys
 import time
 import tomllib
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
 
 import kinematics as kin
+from timing import time_limit
 
 HOSTILE = Path(__file__).parent / "data" / "hostile"
 EXPECTED = tomllib.loads((HOSTILE / "EXPECTED.toml").read_text(encoding="utf-8"))
@@ -40,20 +39,6 @@ MESSAGE_CHARS = 1200
 """Longest error message accepted: hostile names and urdfdom's output are cut."""
 
 
-@contextmanager
-def time_limit(seconds: float):
-    """Fail with TimeoutError if the block runs longer than ``seconds`` (interrupts Python code)."""
-
-    def expired(*_):
-        raise TimeoutError(f"case took longer than {seconds} s")
-
-    previous = signal.signal(signal.SIGALRM, expired)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 def routes(path: Path) -> dict:

@@ -3,17 +3,33 @@
 Conventions (one place, used everywhere): SI units and radians; quaternions ``[w, x, y, z]``;
 Euler ``frame="current"`` postmultiplies, ``frame="fixed"`` premultiplies; homogeneous
 transforms ``[[R, p], [0, 1]]``; Jacobian rows linear first.
+
+The subpackages, each importing only those before it:
+``spatial`` (rotations and transforms, pure numpy) → ``dh`` (DH tables) and ``urdf`` (reading and
+writing URDF) → ``descriptions`` (``robots/*.toml``) → ``robot`` (Pinocchio: Robot, load) with the
+algorithms it binds, ``ik`` and ``velocity`` → ``closed_form``, ``workspace``, ``mobile``,
+``crosscheck`` → ``viewer`` → ``cli``. Importing ``kinematics`` loads neither Pinocchio nor meshcat:
+the names that need them (``Robot``, ``load``, ``viewer`` …) load on first use.
 """
 
+import importlib
+
 from . import closed_form
-from .axis_angle import axis_angle_to_matrix, matrix_to_axis_angle, matrix_to_rotvec, rotvec_to_matrix
-from .description import load_description
+from .descriptions import load_description
 from .dh import DHLink, DHTable, dh_transform
 from .errors import GimbalLockWarning, KinematicsError, UnreachableError, URDFError
-from .euler import euler_to_matrix, matrix_to_euler
-from .quaternions import (
+from .spatial import (
+    axis_angle_to_matrix,
     axis_angle_to_quat,
+    compose,
+    euler_to_matrix,
+    invert_transform,
+    is_rotation_matrix,
+    make_transform,
+    matrix_to_axis_angle,
+    matrix_to_euler,
     matrix_to_quat,
+    matrix_to_rotvec,
     quat_canonical,
     quat_conjugate,
     quat_inverse,
@@ -22,32 +38,39 @@ from .quaternions import (
     quat_slerp,
     quat_to_axis_angle,
     quat_to_matrix,
+    rot_2d,
+    rot_x,
+    rot_y,
+    rot_z,
+    rotvec_to_matrix,
+    skew,
+    transform_directions,
+    transform_points,
+    wrap_angle,
 )
-from .rotations import is_rotation_matrix, rot_2d, rot_x, rot_y, rot_z, skew
-from .transforms import compose, invert_transform, make_transform, transform_directions, transform_points
 from .velocity import inverse_velocity, null_space, point_velocity
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
-# Loaded on first use, so that `import kinematics` stays fast and imports no Pinocchio
-# (nor meshcat for the viewer).
-_SUBMODULES = ("mobile", "viewer")
+_SUBMODULES = ("mobile", "viewer", "workspace")
+"""Reachable as ``kin.<name>`` right after ``import kinematics``, imported on first use."""
 _LAZY = {
     "Robot": "robot",
     "load": "robot",
-    "dh_from_robot": "dh_extract",
+    "dh_from_robot": "robot",
+    "robot_to_dh": "robot",
     "IKResult": "ik",
 }
+"""Names whose modules import Pinocchio: imported on first use, so that ``import kinematics`` stays light."""
 
 
 def __getattr__(name: str):
-    import importlib
-
     if name in _SUBMODULES:
         return importlib.import_module(f".{name}", __name__)
     if name in _LAZY:
         return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
     raise AttributeError(f"module 'kinematics' has no attribute {name!r}")
+
 
 __all__ = [
     "DHLink",
@@ -84,6 +107,7 @@ __all__ = [
     "quat_slerp",
     "quat_to_axis_angle",
     "quat_to_matrix",
+    "robot_to_dh",
     "rot_2d",
     "rot_x",
     "rot_y",
@@ -92,4 +116,5 @@ __all__ = [
     "skew",
     "transform_directions",
     "transform_points",
+    "wrap_angle",
 ]

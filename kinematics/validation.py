@@ -6,6 +6,9 @@ message that names the argument, states what was expected and shows what was rec
 
 from __future__ import annotations
 
+import math
+import re
+
 import numpy as np
 
 from ._layout import chunks, entries, normalised
@@ -72,6 +75,26 @@ def check_scalar(value, name: str, positive: bool = False, nonnegative: bool = F
     if nonnegative and not number >= 0:
         raise KinematicsError(f"{name} must be >= 0, got {number}")
     return number
+
+
+def check_count(value, name: str, minimum: int = 1) -> int:
+    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise KinematicsError(f"{name} must be an integer >= {minimum}; got {_describe(value)}")
+    return int(value)
+
+
+NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+"""Names the package writes into URDF (robots, joints, links): a letter or ``_``, then letters, digits, ``_ . -``."""
+
+
+def check_name(value, name: str) -> str:
+    """Return ``value`` if it matches :data:`NAME_PATTERN`, else raise naming the argument ``name``."""
+    if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
+        raise KinematicsError(
+            f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; got {value!r}"
+        )
+    return value
 
 
 def check_rng(rng, name: str = "rng") -> np.random.Generator:
@@ -159,7 +182,13 @@ def check_unit_quaternion(value, name: str = "q", tol: float = QUATERNION_TOL) -
 
 
 def check_transform(value, name: str = "H", tol: float = ROTATION_TOL) -> np.ndarray:
-    """Return a ``(4, 4)`` or ``(N, 4, 4)`` homogeneous transform ``[[R, p], [0, 1]]`` (Eq. 3.133)."""
+    """Return a ``(4, 4)`` or ``(N, 4, 4)`` homogeneous transform ``[[R, p], [0, 1]]`` (Eq. 3.133).
+
+    One float64 4×4 array is tested on Python floats first (a dozen numbers are cheaper there than in
+    numpy) and returned as it is when it passes; anything else goes through the full checks.
+    """
+    if type(value) is np.ndarray and value.shape == (4, 4) and value.dtype == np.float64 and _is_transform(value.tolist(), tol):
+        return value
     H = check_array(value, name, (4, 4))
     bottom = H[..., 3, :]
     if (np.abs(bottom - (0.0, 0.0, 0.0, 1.0)) > tol).any():  # np.allclose's test, at a third of its cost
@@ -168,6 +197,15 @@ def check_transform(value, name: str = "H", tol: float = ROTATION_TOL) -> np.nda
         )
     check_rotation(H[..., :3, :3], f"rotation part of {name}", tol)
     return H
+
+
+def _is_transform(rows: list, tol: float) -> bool:
+    """Whether the nested list ``rows`` of a 4×4 is a finite homogeneous transform within ``tol``."""
+    (a, b, c, x), (d, e, f, y), (g, h, i, z), bottom = rows
+    if bottom != [0.0, 0.0, 0.0, 1.0] or not math.isfinite(a + b + c + x + d + e + f + y + g + h + i + z):
+        return False
+    *gram, det = _deviations((a, d, g), (b, e, h), (c, f, i))
+    return max(map(abs, gram)) <= tol and abs(det) <= tol
 
 
 def check_axis_angle(axis, angle) -> tuple[np.ndarray, np.ndarray]:

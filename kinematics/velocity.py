@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import KinematicsError
-from .axis_angle import matrix_to_rotvec
-from .validation import check_array, check_choice, check_rotation, check_scalar
+from .spatial.axis_angle import matrix_to_rotvec
+from .validation import check_array, check_choice, check_count, check_rotation, check_scalar
 
 METHODS = ("inverse", "pinv", "transpose", "dls")
 NULL_SPACE_TOL = 1e-10
@@ -165,7 +165,7 @@ def null_space_motion(robot, q, steps: int, step: float = 0.01, frame=None, join
     H_goal = robot.fk(q, frame)
     d = None if direction is None else check_array(direction, "direction", (len(joints),), batch=False)
     path = [q.copy()]
-    for k in range(int(steps)):
+    for k in range(check_count(steps, "steps", 0)):
         N = null_space(task_rows(robot.jacobian(q, frame), rows)[:, joints])
         if N.shape[1] == 0:
             raise KinematicsError(f"the Jacobian of {frame or robot.ee_frame} has no null space at step {k}: no self-motion")

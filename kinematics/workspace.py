@@ -2,7 +2,7 @@
 
 The *reachable* workspace is the set of positions a frame reaches in at least one orientation;
 the *dexterous* workspace the positions it reaches in every orientation. Both are estimated
-from ``n`` configurations drawn uniformly within the joint limits (``robot.random_q``).
+from ``n`` configurations drawn uniformly within the joint limits (``robot.random_q_batch``).
 
 The dexterous estimate bins positions into cubic voxels and asks, per voxel, how much of the
 robot's own orientation set it covers: a reference set of orientations is drawn from all
@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .quaternions import matrix_to_quat
-from .validation import check_rng, check_scalar
+from .spatial.quaternions import matrix_to_quat
+from .validation import check_array, check_rng, check_scalar
 
 DEXTERITY_ANGLE = 0.2
 """[rad] An orientation counts as reached in a voxel if one sample there lies within this angle."""
@@ -28,22 +28,9 @@ REFERENCE_ORIENTATIONS = 200
 """Size of the reference set of orientations that a voxel's dexterity is measured against."""
 
 
-def _configurations(robot, n: int, rng) -> np.ndarray:
-    try:
-        valid = not isinstance(n, (bool, str)) and int(n) == n and n >= 1
-    except (TypeError, ValueError, OverflowError):  # None, NaN, ±inf
-        valid = False
-    if not valid:
-        from .errors import KinematicsError
-
-        raise KinematicsError(f"n must be a positive integer number of samples; got {n!r:.40}")
-    rng = check_rng(rng)
-    return np.array([robot.random_q(rng) for _ in range(int(n))])
-
-
 def sample_workspace(robot, n: int, frame: str | None = None, rng=None) -> np.ndarray:
     """Positions (n, 3) [m] of ``frame`` (default ``robot.ee_frame``) at n random configurations within the limits."""
-    return robot.fk_batch(_configurations(robot, n, rng), frame)[:, :3, 3]
+    return robot.fk_batch(robot.random_q_batch(n, rng), frame)[:, :3, 3]
 
 
 @dataclass(frozen=True)
@@ -66,8 +53,8 @@ def dexterity_map(robot, n: int, voxel: float, frame: str | None = None, angle: 
     """
     voxel = check_scalar(voxel, "voxel", positive=True)
     angle = check_scalar(angle, "angle", positive=True)
-    rng = np.random.default_rng(rng)
-    H = robot.fk_batch(_configurations(robot, n, rng), frame)
+    rng = check_rng(rng)
+    H = robot.fk_batch(robot.random_q_batch(n, rng), frame)
     keys = np.floor(H[:, :3, 3] / voxel + 0.5).astype(np.int64)
     quats = matrix_to_quat(H[:, :3, :3])
     ref = quats[rng.choice(len(quats), size=min(int(references), len(quats)), replace=False)]
@@ -99,8 +86,6 @@ def plot_workspace(points, ax=None, **scatter):
     ``ax.scatter`` (e.g. ``c=dexterity``, ``s=2``). Returns the axes. Imports matplotlib on use.
     """
     import matplotlib.pyplot as plt
-
-    from .validation import check_array
 
     points = check_array(points, "points", (None, 3), batch=False)
     planar = len(points) == 0 or np.ptp(points[:, 2]) < 1e-12

@@ -200,7 +200,7 @@ def dh_tables() -> st.SearchStrategy[dict]:
 @lru_cache(maxsize=1)
 def urdf_sources() -> dict[str, ET.Element]:
     """Parsed source URDFs: the shipped ``urdf/*.urdf`` and ``ROBOT_DATA`` from example-robot-data."""
-    from kinematics.robot_data import urdf_path
+    from kinematics.robot.example_robot_data import urdf_path
 
     paths = sorted((ROOT / "urdf").glob("*.urdf")) + [urdf_path(name) for name in ROBOT_DATA]
     return {path.stem: ET.fromstring(path.read_bytes()) for path in paths}

@@ -273,3 +273,15 @@ def test_non_rotations_raise(bad):
         kin.matrix_to_axis_angle(bad)
     with pytest.raises(kin.KinematicsError):
         kin.matrix_to_rotvec(bad)
+
+
+@pytest.mark.parametrize("rot, axis", [(kin.rot_x, 0), (kin.rot_y, 1), (kin.rot_z, 2)])
+def test_half_turns_about_coordinate_axes_are_canonical_under_rounding(rot, axis):
+    """rot(−π) carries sin(−π) = −1.2e-16: still angle π and the axis whose first non-zero entry is positive."""
+    for angle in (np.pi, -np.pi):
+        k, theta = kin.matrix_to_axis_angle(rot(angle))
+        assert theta == np.pi
+        np.testing.assert_array_equal(k, np.eye(3)[axis])
+    k, theta = kin.quat_to_axis_angle([6e-17, *-np.eye(3)[axis]])
+    assert theta == np.pi
+    np.testing.assert_array_equal(k, np.eye(3)[axis])

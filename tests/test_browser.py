@@ -19,7 +19,7 @@ import pytest
 
 import kinematics as kin
 from kinematics.viewer import Viewer
-from kinematics.viewer_scene import unpack
+from kinematics.viewer.scene import unpack
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMEDRIVER = shutil.which("chromedriver")

@@ -230,7 +230,7 @@ def test_check_passes_on_a_urdf_robot_and_a_dh_description(capsys):
 
 
 def test_check_in_chunks_compares_the_same_samples_as_one_call(capsys):
-    from kinematics.check import check_robot
+    from kinematics.crosscheck import check_robot
 
     robot = kin.load("robots/puma560.toml")
     whole = check_robot(robot, samples=45, rng=np.random.default_rng(5))
@@ -245,7 +245,7 @@ def test_check_exits_1_on_a_mismatch(monkeypatch, capsys):
 
     robot = kin.Robot.from_dh(DHTable([DHLink(0.5, 0, 0, 0), DHLink(0.5, 0, 0, 0)]))
     robot.dh = DHTable([DHLink(0.5, 0, 0, 0), DHLink(0.4, 0, 0, 0)])  # a table that disagrees with the model
-    monkeypatch.setattr("kinematics.robot.load", lambda source: robot)
+    monkeypatch.setattr("kinematics.cli.commands.load", lambda source: robot)
     assert main(["check", "tampered", "--samples", "5"]) == 1
     assert "MISMATCH" in capsys.readouterr().out
 
@@ -278,7 +278,7 @@ def servers_of(pid: int) -> list[int]:
             state = open(f"/proc/{entry}/stat").read().rsplit(")", 1)[1].split()[0]
         except OSError:
             continue
-        if b"kinematics.viewer_server" in cmdline and f"--parent\0{pid}\0".encode() in cmdline and state != "Z":
+        if b"kinematics.viewer.server" in cmdline and f"--parent\0{pid}\0".encode() in cmdline and state != "Z":
             found.append(int(entry))
     return found
 
@@ -310,7 +310,7 @@ def test_demo_prints_fk_jacobian_ik_and_the_url_then_stops_without_a_terminal():
 
     import yourdfpy
 
-    from kinematics.demo import READY
+    from kinematics.cli.demo import READY
 
     start = time.monotonic()
     result = run_cli("demo")

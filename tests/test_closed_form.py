@@ -5,7 +5,7 @@ import pytest
 
 import kinematics as kin
 from kinematics import closed_form as cf
-from kinematics.check import axis_jacobian, check_robot, format_rows
+from kinematics.crosscheck import axis_jacobian, check_robot, format_rows
 
 L1, L2 = 0.7, 0.45
 

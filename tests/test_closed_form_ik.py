@@ -152,7 +152,7 @@ def test_ur5_ik_finds_every_random_configuration_and_only_exact_solutions():
     table = kin.load_description(ROOT / "robots" / "ur5.toml")
     lower, upper = robot.lower, robot.upper
     rng = np.random.default_rng(14)
-    Q = np.array([robot.random_q(rng) for _ in range(1000)])
+    Q = robot.random_q_batch(1000, rng)
     targets = table.fk(Q)
     for q, target in zip(Q, targets):
         solutions = cf.ur_ik(target, "ur5", lower, upper)
@@ -167,7 +167,7 @@ def test_ur5_ik_finds_every_random_configuration_and_only_exact_solutions():
 @pytest.mark.parametrize("model", sorted(cf.UR_PARAMETERS))
 def test_ur_ik_batch_gives_the_same_solutions_as_single_calls(model):
     robot, rng = kin.load(model), np.random.default_rng(16)
-    Q = np.array([robot.random_q(rng) for _ in range(300)])
+    Q = robot.random_q_batch(300, rng)
     Q[:20, 4] = 0.0  # wrist singular
     targets = ur_table(model).fk(Q)
     targets[-1] = kin.make_transform(p=[3.0, 0.0, 0.0])  # out of reach
@@ -246,7 +246,7 @@ def test_ur_ik_rejects_bad_input():
     with pytest.raises(kin.KinematicsError, match="shape"):
         cf.ur_ik(np.eye(3))
     with pytest.raises(kin.KinematicsError, match="ur3, ur5, ur10"):
-        cf.ur_ik(np.eye(4), model="ur7")
+        cf.ur_ik(np.eye(4), arm="ur7")
     with pytest.raises(kin.KinematicsError, match="lower must be 6 joint limits"):
         cf.ur_ik(np.eye(4), lower=[0.0, 1.0])
     for limits in (np.full(6, np.nan), [np.nan] * 6):
@@ -256,9 +256,9 @@ def test_ur_ik_rejects_bad_input():
             cf.ur_ik_batch(np.eye(4)[None], upper=limits)
 
 
-def test_ur_batch_trigonometry_and_wrapping_are_exact_to_rounding():
-    # ur_ik_batch takes cos and sin from one tangent of the half angle, and wraps by rounding turns
-    from kinematics.closed_form.ur import _cos_sin, _wrap_array
+def test_ur_batch_trigonometry_is_exact_to_rounding():
+    # ur_ik_batch takes cos and sin from one tangent of the half angle (its wrapping is kin.wrap_angle's, tests/test_angles.py)
+    from kinematics.closed_form.ur import _cos_sin
 
     rng = np.random.default_rng(17)
     edges = [0.0, 1e-300, 1e-9, np.pi / 2, np.pi, np.nextafter(np.pi, 0.0), np.pi - 1e-9]
@@ -266,9 +266,3 @@ def test_ur_batch_trigonometry_and_wrapping_are_exact_to_rounding():
     c, s = _cos_sin(angles)
     np.testing.assert_allclose(c, np.cos(angles), rtol=0, atol=4.5e-16)
     np.testing.assert_allclose(s, np.sin(angles), rtol=0, atol=4.5e-16)
-    wide = np.concatenate([rng.uniform(-20.0, 20.0, 100_000), [np.pi, -np.pi, 3 * np.pi, -3 * np.pi, 0.0]])
-    wrapped = _wrap_array(wide.copy())
-    assert np.all((wrapped > -np.pi) & (wrapped <= np.pi))
-    np.testing.assert_allclose(np.cos(wrapped), np.cos(wide), atol=1e-14)
-    np.testing.assert_allclose(np.sin(wrapped), np.sin(wide), atol=1e-14)
-    assert _wrap_array(np.array([-np.pi]))[0] == np.pi

@@ -78,7 +78,7 @@ FREE_FLYER = """<robot name="flyer"><link name="world"/><link name="body"/><link
 
 
 def test_a_free_flying_base_is_r3_times_so3_with_rotation_vector_coordinates():
-    from kinematics.check import user_fd_jacobian
+    from kinematics.crosscheck import user_fd_jacobian
 
     robot = kin.Robot.from_urdf(FREE_FLYER)
     space = robot.configuration_space()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kinematics import KinematicsError
-from kinematics.description import load_description
+from kinematics.descriptions import load_description
 from kinematics.dh import DHLink, DHTable
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -244,12 +244,3 @@ def test_bad_dh_transform_arguments():
         dh_transform(0, 0, 0, np.nan)
     with pytest.raises(KinematicsError, match="matching batch sizes"):
         dh_transform(np.zeros(3), 0, 0, np.zeros(4))
-
-
-def test_docstring_examples_run():
-    import doctest
-
-    import kinematics.dh
-
-    result = doctest.testmod(kinematics.dh)
-    assert result.attempted >= 2 and result.failed == 0

@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 import kinematics as kin
 from kinematics.closed_form import planar_2r_fk
 from kinematics.dh import DHLink, DHTable
-from kinematics import dh_extract
-from kinematics.dh_extract import dh_from_robot
+from kinematics.robot import dh_table as dh_extract
+from kinematics.robot.dh_table import dh_from_robot
 
 # (robot, tip, base): every serial arm of example-robot-data with its default tip, and
 # limbs of legged robots, humanoids and mobile manipulators as sub-chains.
@@ -349,8 +349,3 @@ def test_a_dh_robot_gives_back_its_table(rows, convention):
         assert abs(wrap(new.offset - old.theta - shift)) < 1e-9
     first, old = table.links[0], original.links[0]  # row 1's a, α depend only on axes 1 and 2
     assert abs(first.a - abs(old.a)) < 1e-9 and abs(wrap(first.alpha - signs[0] * old.alpha)) < 1e-9
-
-
-def test_docstring_example_runs():
-    result = doctest.testmod(dh_extract)
-    assert result.attempted > 0 and result.failed == 0

@@ -12,9 +12,9 @@ import pytest
 import yourdfpy
 
 from kinematics.cli import main
-from kinematics.description import load_description
+from kinematics.descriptions import load_description
 from kinematics.dh import DHLink, DHTable
-from kinematics.dh_urdf import UNBOUNDED
+from kinematics.urdf.write import NO_LIMIT as UNBOUNDED
 
 ROOT = Path(__file__).resolve().parents[1]
 ALL_DESCRIPTIONS = sorted((ROOT / "robots").glob("*.toml"))

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import kinematics as kin
-from kinematics.euler import LOCK_TOL
+from kinematics.spatial.euler import LOCK_TOL
 
 ORDERS = ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ"]
 FRAMES = ["current", "fixed"]

@@ -393,13 +393,13 @@ FUNCTIONS = {
                            {"axes": [[0, 0, 1.0], [0, 0, 1.0]], "origins": [[0, 0, 0.0], [1.0, 0, 0]], "kinds": ["revolute", "prismatic"], "p_end": [2.0, 0, 0]},
                            {"axes": S.bad_arrays([[0, 0, 1.0], [0, 0, 1.0]]), "origins": S.bad_arrays([[0, 0, 0.0], [1.0, 0, 0]]),
                             "kinds": st.sampled_from([["revolute"], ["revolute", "helical"], "rr", [1, 2]]), "p_end": S.bad_arrays([2.0, 0, 0])}),
-    "ur_fk": (closed_form.ur_fk, {"q": [0.1] * 6, "model": "ur5"},
-              {"q": S.bad_arrays([0.1] * 6), "model": st.one_of(BAD_CHOICES, S.bad_arrays([0.1] * 6), st.just([0.1, 0, 0.3, 0.1, 0.1, 0.1]))}),
-    "ur_ik": (closed_form.ur_ik, {"target": UR_TARGET, "model": "ur5", "lower": [-6.0] * 6, "upper": [6.0] * 6, "tol": 1e-9},
-              {"target": _transform(), "model": BAD_CHOICES, "lower": st.one_of(S.bad_arrays([-6.0] * 6).filter(lambda v: not _infinite(v)), st.just([7.0] * 6)),
+    "ur_fk": (closed_form.ur_fk, {"q": [0.1] * 6, "arm": "ur5"},
+              {"q": S.bad_arrays([0.1] * 6), "arm": st.one_of(BAD_CHOICES, S.bad_arrays([0.1] * 6), st.just([0.1, 0, 0.3, 0.1, 0.1, 0.1]))}),
+    "ur_ik": (closed_form.ur_ik, {"target": UR_TARGET, "arm": "ur5", "lower": [-6.0] * 6, "upper": [6.0] * 6, "tol": 1e-9},
+              {"target": _transform(), "arm": BAD_CHOICES, "lower": st.one_of(S.bad_arrays([-6.0] * 6).filter(lambda v: not _infinite(v)), st.just([7.0] * 6)),
                "upper": st.one_of(S.bad_arrays([6.0] * 6).filter(lambda v: not _infinite(v)), st.just([-7.0] * 6)), "tol": _positive()}),
-    "ur_ik_batch": (closed_form.ur_ik_batch, {"targets": UR_TARGET[None], "model": "ur5", "tol": 1e-9},
-                    {"targets": _transform(), "model": BAD_CHOICES, "tol": _positive()}),
+    "ur_ik_batch": (closed_form.ur_ik_batch, {"targets": UR_TARGET[None], "arm": "ur5", "tol": 1e-9},
+                    {"targets": _transform(), "arm": BAD_CHOICES, "tol": _positive()}),
 }
 
 
@@ -558,7 +558,7 @@ def test_from_urdf_names_a_bad_package_dirs_or_ee_frame(argument, bad):
 
 @pytest.mark.parametrize("samples", [0, -3, 2.5, "10", True, None])
 def test_check_robot_names_a_bad_sample_count(robots, samples):
-    from kinematics.check import check_robot
+    from kinematics.crosscheck import check_robot
 
     with case("Robot API"):
         assert_rejected(lambda: check_robot(robots["planar_2r"], samples=samples), "samples")

@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 import kinematics as kin
 from kinematics import closed_form as cf
-from kinematics.ik import solve_ik
+from kinematics.ik.solver import solve_ik
 from samples import MOBILE_ARM
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -255,12 +255,12 @@ def test_the_result_is_a_frozen_ikresult_exported_at_the_top_level(ur5):
 
 def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
     """A table entry turned about the base and tool axes is found again, turned to fit (ik_seeds)."""
-    from kinematics.ik import SEED_LENGTH, SEED_WINDOW, _chain
-    from kinematics.ik_seeds import SeedTable
+    from kinematics.ik.solver import SEED_LENGTH, SEED_WINDOW
+    from kinematics.ik.seeds import SeedTable
 
     for robot in (ur5, panda, kinova, kin.load("talos_arm")):
-        fid = robot._frame(None)[1]
-        Q = _chain(robot, fid).sample(np.random.default_rng(5), 4000)
+        fid = robot.frame_id()
+        Q = robot.coordinates.sample(np.random.default_rng(5), 4000)
         table = SeedTable(robot, fid, Q, SEED_LENGTH, SEED_WINDOW, 0.0)  # distance alone: the entry itself is nearest
         assert table.base is not None and table.roll is not None
         for k in (3, 400, 777):
@@ -273,11 +273,11 @@ def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
 
 def test_seed_table_prefers_well_conditioned_entries(ur5):
     """With the manipulability term, a near-singular entry loses to a nearby better-conditioned one."""
-    from kinematics.ik import SEED_CONDITIONING, SEED_LENGTH, SEED_WINDOW, _chain
-    from kinematics.ik_seeds import SeedTable, _log_manipulability
+    from kinematics.ik.solver import SEED_CONDITIONING, SEED_LENGTH, SEED_WINDOW
+    from kinematics.ik.seeds import SeedTable, _log_manipulability
 
-    fid = ur5._frame(None)[1]
-    Q = _chain(ur5, fid).sample(np.random.default_rng(6), 4000)
+    fid = ur5.frame_id()
+    Q = ur5.coordinates.sample(np.random.default_rng(6), 4000)
     plain = SeedTable(ur5, fid, Q, SEED_LENGTH, SEED_WINDOW, 0.0)
     weighted = SeedTable(ur5, fid, Q, SEED_LENGTH, SEED_WINDOW, SEED_CONDITIONING)
     log_m = _log_manipulability(ur5, fid, plain.Q)
@@ -339,11 +339,11 @@ def test_joints_held_at_their_stops_keep_newton_fast():
     """The z1's gripper joint (limits [−π/2, 0]) is in the chain to its end effector. Projecting each
     step onto the limits alone leaves the descent at a linear rate once a joint sits at a stop; holding
     it there and solving again without its column (ik._onto_limits) keeps Newton's rate."""
-    from kinematics.ik import _chain
+    from kinematics.ik.solver import chain as ik_chain
 
     robot, rng = kin.load("z1"), np.random.default_rng(3)
     targets = [robot.fk(robot.random_q(rng)) for _ in range(120)]
-    chain = _chain(robot, robot._frame(None)[1])
+    chain = ik_chain(robot, robot.frame_id())
 
     def mean_iterations():
         counts = []

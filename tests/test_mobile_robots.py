@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 import kinematics as kin
-from kinematics.check import user_fd_jacobian
-from kinematics.description import load_description
+from kinematics.crosscheck import user_fd_jacobian
+from kinematics.descriptions import load_description
 from kinematics.mobile import (
     DifferentialDrive, Omnidirectional, Unicycle, whole_body_jacobian, whole_body_names, whole_body_velocity_map,
 )
-from kinematics.mobile.description import MobileBase, MobileManipulator
+from kinematics.descriptions.mobile import MobileBase, MobileManipulator
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "robots"
@@ -41,9 +41,9 @@ def planar(x, y, theta):
 def test_descriptions_give_the_drive_models_and_coordinates(youbot, diff_arm):
     base = load_description(ROBOTS / "diff_drive_base.toml")
     assert isinstance(base, MobileBase) and base.drive == "differential"
-    model = base.model()
+    model = kin.mobile.drive_model(base)
     assert isinstance(model, DifferentialDrive) and model.b == pytest.approx(0.4)
-    assert isinstance(load_description(ROBOTS / "youbot_base.toml").model(), Omnidirectional)
+    assert isinstance(kin.mobile.drive_model(load_description(ROBOTS / "youbot_base.toml")), Omnidirectional)
     assert youbot.dof == 8 and diff_arm.dof == 8  # §3.6.4: 3 base + 5 arm
     assert youbot.joint_names == ["base_x", "base_y", "base_theta"] + [f"arm_joint_{i}" for i in range(1, 6)]
     assert youbot.configuration_space().external == ("base_x", "base_y", "base_theta")
@@ -78,7 +78,7 @@ def test_jacobians_match_finite_differences(youbot):
 
 def test_whole_body_jacobian_of_a_differential_drive_follows_the_constrained_motion(diff_arm):
     """J_wb (v, ω, q̇_arm) = d/dt FK along the motion the base can really make: an exact step of the drive."""
-    model = load_description(ROBOTS / "diff_drive_manipulator.toml").model()
+    model = kin.mobile.drive_model(load_description(ROBOTS / "diff_drive_manipulator.toml"))
     rng = np.random.default_rng(32)
     h = 1e-6
     for _ in range(20):
@@ -158,7 +158,7 @@ def wheel(name, kind, x, y, yaw=0.0):
 def test_ackermann_base_gives_the_bicycle_half_model(tmp_path):
     wheels = wheel("rl", "fixed", 0, 0.3) + wheel("rr", "fixed", 0, -0.3) + wheel("fl", "steered", 1.2, 0.3) + wheel("fr", "steered", 1.2, -0.3)
     path = write(tmp_path, "car.toml", BASE.format(name="car", drive="ackermann", wheels=wheels))
-    model = load_description(path).model()
+    model = kin.mobile.drive_model(load_description(path))
     assert isinstance(model, kin.mobile.Bicycle) and model.b == pytest.approx(1.2)
     robot = kin.load(path)
     assert robot.dof == 3

@@ -1,6 +1,9 @@
 """The package as a whole: a light import, a complete ``__all__``, one exception root."""
 
+import doctest
+import importlib
 import json
+import pkgutil
 import subprocess
 import sys
 
@@ -53,3 +56,15 @@ def test_exception_hierarchy():
     assert issubclass(kin.URDFError, kin.KinematicsError)
     assert issubclass(kin.UnreachableError, kin.KinematicsError)
     assert issubclass(kin.GimbalLockWarning, UserWarning)
+
+
+def test_every_docstring_example_runs():
+    """The examples in the docstrings are doctests: each module's run, none fails."""
+    attempted = 0
+    for info in pkgutil.walk_packages(kin.__path__, "kinematics."):
+        if info.name.endswith("__main__"):
+            continue
+        result = doctest.testmod(importlib.import_module(info.name), optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.failed == 0, info.name
+        attempted += result.attempted
+    assert attempted >= 5

@@ -546,3 +546,19 @@ def test_property_slerp_is_unit_and_splits_the_angle(q0, q1, t):
     total = rotation_angle(q0, q1)
     np.testing.assert_allclose(rotation_angle(q0, q), t * total, atol=1e-9)
     np.testing.assert_allclose(rotation_angle(q, q1), (1 - t) * total, atol=1e-9)
+
+
+@pytest.mark.parametrize("rot, axis", [(kin.rot_x, 0), (kin.rot_y, 1), (kin.rot_z, 2)])
+def test_half_turns_are_canonical_under_rounding(rot, axis):
+    """rot(π) and rot(−π) differ only by the sign of sin(±π) ≈ ±1.2e-16: one half turn, one answer."""
+    expected = np.zeros(4)
+    expected[1 + axis] = 1.0
+    for angle in (np.pi, -np.pi):
+        q = kin.matrix_to_quat(rot(angle))
+        assert q[0] == 0.0
+        np.testing.assert_allclose(q, expected, atol=1e-16)
+    np.testing.assert_array_equal(kin.matrix_to_quat(rot(np.pi)), kin.matrix_to_quat(rot(-np.pi)))
+    # the same through the other canonicalising conversions
+    for q in (kin.axis_angle_to_quat(np.eye(3)[axis], -np.pi), kin.quat_canonical([6e-17, *-np.eye(3)[axis]])):
+        assert q[0] == 0.0
+        np.testing.assert_allclose(q, expected, atol=1e-16)

@@ -9,8 +9,8 @@ import pinocchio as pin
 import pytest
 
 import kinematics as kin
-from kinematics.check import user_fd_jacobian
-from kinematics.robot_data import ROBOTS, share_dir
+from kinematics.crosscheck import user_fd_jacobian
+from kinematics.robot.example_robot_data import ROBOTS, share_dir
 from samples import MOBILE_ARM
 
 
@@ -41,7 +41,7 @@ def test_fk_of_a_planar_base_continuous_and_prismatic_chain_equals_the_hand_prod
 
 def test_user_coordinates_round_trip_through_pinocchio(mobile_arm):
     rng = np.random.default_rng(2)
-    Q = np.array([mobile_arm.random_q(rng) for _ in range(100)])
+    Q = mobile_arm.random_q_batch(100, rng)
     back = mobile_arm.coordinates.from_pinocchio(mobile_arm.coordinates.to_pinocchio(Q))
     np.testing.assert_allclose(back, Q, atol=1e-14)
     q_pin = mobile_arm.pinocchio_q(Q[0])
@@ -105,7 +105,7 @@ def test_fk_agrees_with_yourdfpy_for_every_frame(ur5):
 
 def test_fk_frames_and_fk_batch_agree_with_fk(panda):
     rng = np.random.default_rng(7)
-    Q = np.array([panda.random_q(rng) for _ in range(25)])
+    Q = panda.random_q_batch(25, rng)
     batch = panda.fk_batch(Q, "panda_link5")
     assert batch.shape == (25, 4, 4)
     for q, H in zip(Q, batch):
@@ -127,7 +127,7 @@ def test_jacobian_batch_agrees_with_jacobian(source, mobile_arm):
     # a free-flying base through the loop over robot.jacobian
     robot = {"mobile_arm": mobile_arm, "flyer": kin.Robot.from_urdf(FLYER)}.get(source) or kin.load(source)
     rng = np.random.default_rng(8)
-    Q = np.array([robot.random_q(rng) for _ in range(40)])
+    Q = robot.random_q_batch(40, rng)
     frame = robot.frame_names[len(robot.frame_names) // 2]  # a frame partway along as well as the default
     for reference in ("world", "local"):
         for f in (None, frame):
@@ -164,7 +164,7 @@ def test_limits_neutral_and_random_configurations(panda):
     np.testing.assert_array_equal(panda.upper, model.upperPositionLimit)
     np.testing.assert_array_equal(panda.neutral(), pin.neutral(model))
     rng = np.random.default_rng(8)
-    Q = np.array([panda.random_q(rng) for _ in range(500)])
+    Q = panda.random_q_batch(500, rng)
     assert ((Q >= panda.lower) & (Q <= panda.upper)).all()
     np.testing.assert_array_equal(panda.random_q(3), panda.random_q(3))
 
@@ -234,3 +234,22 @@ def test_to_urdf_rebuilds_the_same_robot(ur5):
     again = kin.Robot.from_urdf(ur5.to_urdf())
     q = ur5.random_q(9)
     np.testing.assert_array_equal(again.fk(q), ur5.fk(q))
+
+
+def test_every_method_follows_a_new_ee_frame_at_once():
+    robot = kin.load("ur5")
+    q = robot.random_q(4)
+    wrist = robot.fk(q, "wrist_1_link")
+    robot.ee_frame = "wrist_1_link"
+    assert robot.ee_frame == "wrist_1_link"
+    for H in (robot.fk(q), robot.fk(list(q)), robot.fk_batch(q[None])[0], robot.fk_frames(q)["wrist_1_link"]):
+        np.testing.assert_allclose(H, wrist, atol=1e-12)
+    np.testing.assert_allclose(robot.jacobian(q), robot.jacobian(q, "wrist_1_link"), atol=1e-12)
+    np.testing.assert_allclose(robot.jacobian(list(q)), robot.jacobian(q, "wrist_1_link"), atol=1e-12)
+    np.testing.assert_allclose(robot.jacobian_batch(q[None])[0], robot.jacobian(q, "wrist_1_link"), atol=1e-12)
+    result = robot.ik(wrist[:3, 3], rng=0)
+    assert result.success
+    np.testing.assert_allclose(robot.fk(result.q, "wrist_1_link")[:3, 3], wrist[:3, 3], atol=1e-6)
+    with pytest.raises(kin.KinematicsError, match="ee_frame"):
+        robot.ee_frame = "no_such_link"
+    assert robot.ee_frame == "wrist_1_link"

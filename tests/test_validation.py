@@ -10,7 +10,8 @@ import pytest
 
 import kinematics as kin
 
-FOUNDATION = {f"kinematics.{m}" for m in ("rotations", "euler", "axis_angle", "quaternions", "transforms")}
+FOUNDATION = {f"kinematics.spatial.{m}" for m in ("rotations", "euler", "axis_angle", "quaternions", "transforms")}
+"""The spatial modules whose functions take fixed shapes (wrap_angle takes any shape: tests/test_angles.py)."""
 
 R0 = kin.rot_z(0.3) @ kin.rot_x(-0.2)
 Q0 = np.array([0.5, 0.5, -0.5, 0.5])

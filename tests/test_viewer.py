@@ -20,7 +20,7 @@ import pytest
 
 import kinematics as kin
 from kinematics.viewer import Viewer
-from kinematics.viewer_scene import unpack
+from kinematics.viewer.scene import unpack
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 ROOT = ROBOTS.parent
@@ -156,7 +156,7 @@ def test_point_cloud_of_workspace_samples():
     robot = kin.load(str(ROBOTS / "planar_2r.toml"))
     viewer = Viewer(robot, serve=False)
     rng = np.random.default_rng(0)
-    points = robot.fk_batch(np.array([robot.random_q(rng) for _ in range(300)]))[:, :3, 3]
+    points = robot.fk_batch(robot.random_q_batch(300, rng))[:, :3, 3]
     viewer.show_points(points, name="workspace")
     cloud = scene_object(viewer, "points/workspace")
     assert cloud["object"]["type"] == "Points"

@@ -124,7 +124,7 @@
   <joint name="tool_joint" type="fixed">
     <parent link="frame_8"/>
     <child link="tool"/>
-    <origin xyz="0 0 0.1034" rpy="0 0 -0.7853981633974483"/>
+    <origin xyz="0 0 0.1034" rpy="0 0 -0.7853981633974484"/>
   </joint>
   <link name="tool">
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0449"/></geometry><material name="dh_tool"><color rgba="0.95 0.55 0.1 1"/></material></visual>

@@ -11,7 +11,9 @@ import math
 import numpy as np
 
 from ..errors import UnreachableError
+from ..spatial.angles import wrap
 from ..validation import check_array, check_scalar
+
 
 def _lengths(l1, l2) -> tuple[float, float]:
     return check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
@@ -55,19 +57,23 @@ SINGULAR_TOL = 1e-9
 """|sin θ2| below this marks the planar 2R singular set θ2 ∈ {0, π}."""
 
 
-def _wrap(angle: float) -> float:
-    """The angle in (−π, π] [rad]."""
-    wrapped = math.remainder(angle, 2 * math.pi)
-    return math.pi if wrapped == -math.pi else wrapped
+def elbow_factors(l1, l2, r):
+    """``(1 + cos θ2, 1 − cos θ2)`` of a planar 2R arm (links l1, l2 > 0 [m]) whose tip is at distance r
+    from its base (Eq. 3.170), as products of the distances to the two circles of its workspace annulus,
+    ``1 + c2 = (r − |l1 − l2|)(r + |l1 − l2|) / (2 l1 l2)`` and ``1 − c2 = (l1 + l2 − r)(l1 + l2 + r) / (2 l1 l2)``:
+    Eq. 3.170 without its cancellation near the boundary. Floats or arrays; negative outside the annulus."""
+    inner, outer, twice = abs(l1 - l2), l1 + l2, 2 * l1 * l2
+    return (r - inner) * (r + inner) / twice, (outer - r) * (outer + r) / twice
+
+
+def elbow_cosine(one_plus, one_minus):
+    """cos θ2 from :func:`elbow_factors`, taken from the smaller factor (the accurate one)."""
+    return one_plus - 1.0 if one_plus < one_minus else 1.0 - one_minus
 
 
 def _elbow(l1: float, l2: float, x: float, y: float, tol: float) -> tuple[float, float, float]:
-    """``(c2, |s2|, 1 + c2)`` of Eqs. 3.170–3.171; ``UnreachableError`` outside the annulus, ``s2 = 0`` on its boundary.
-
-    ``1 ± c2`` are formed as products of the distances to the two boundary circles,
-    ``1 + c2 = (r − |l1 − l2|)(r + |l1 − l2|) / (2 l1 l2)`` and ``1 − c2 = (l1 + l2 − r)(l1 + l2 + r) / (2 l1 l2)``,
-    which is Eq. 3.170 without its cancellation near the boundary.
-    """
+    """``(c2, |s2|, 1 + c2)`` of Eqs. 3.170–3.171 (by :func:`elbow_factors`); ``UnreachableError`` outside
+    the annulus, ``s2 = 0`` on its boundary."""
     r = math.hypot(x, y)
     outer, inner = l1 + l2, abs(l1 - l2)
     slack = tol * outer
@@ -80,10 +86,8 @@ def _elbow(l1: float, l2: float, x: float, y: float, tol: float) -> tuple[float,
         return 1.0, 0.0, 2.0
     if abs(r - inner) <= slack:
         return -1.0, 0.0, 0.0
-    one_plus = (r - inner) * (r + inner) / (2 * l1 * l2)
-    one_minus = (outer - r) * (outer + r) / (2 * l1 * l2)
-    c2 = one_plus - 1.0 if one_plus < one_minus else 1.0 - one_minus
-    return c2, math.sqrt(one_plus * one_minus), one_plus
+    one_plus, one_minus = elbow_factors(l1, l2, r)
+    return elbow_cosine(one_plus, one_minus), math.sqrt(one_plus * one_minus), one_plus
 
 
 def _target(l1, l2, x, y, tol) -> tuple[float, float, float, float, float]:
@@ -106,7 +110,7 @@ def planar_2r_ik(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tuple[float, f
     for s2 in (0.0,) if s2 == 0.0 else (-s2, s2):
         k1, k2 = (l1 - l2) + l2 * one_plus, l2 * s2  # k1 = l1 + l2 c2, without cancellation
         theta1 = math.atan2(y, x) - math.atan2(k2, k1)
-        solutions.append((_wrap(theta1), math.atan2(s2, c2)))
+        solutions.append((wrap(theta1), math.atan2(s2, c2)))
     return solutions
 
 
@@ -125,9 +129,9 @@ def planar_2r_ik_geometric(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tupl
     beta = math.atan2(y, x)
     if s2 == 0.0:  # on the boundary: the triangle is flat, ψ is 0 or π, both branches coincide
         psi = math.pi if c2 == -1.0 and l1 < l2 else 0.0
-        return [(_wrap(beta + psi), abs(theta2))]
+        return [(wrap(beta + psi), abs(theta2))]
     psi = math.acos(min(1.0, max(-1.0, (r2 + l1 * l1 - l2 * l2) / (2 * l1 * math.sqrt(r2)))))
-    return [(_wrap(beta + psi), theta2), (_wrap(beta - psi), -theta2)]
+    return [(wrap(beta + psi), theta2), (wrap(beta - psi), -theta2)]
 
 
 def planar_2r_singular(theta2, tol: float = SINGULAR_TOL) -> np.ndarray:
@@ -154,7 +158,7 @@ def planar_3r_ik(l1, l2, l3, x, y, phi, tol: float = BOUNDARY_TOL) -> list[tuple
         arm = planar_2r_ik(l1, l2, wx, wy, tol)
     except UnreachableError as error:
         raise UnreachableError(f"with orientation phi = {phi:g} rad the wrist {error}") from None
-    return [(t1, t2, _wrap(phi - t1 - t2)) for t1, t2 in arm]
+    return [(t1, t2, wrap(phi - t1 - t2)) for t1, t2 in arm]
 
 
 # -- the Universal Robots family ------------------------------------------------------------------

@@ -11,7 +11,8 @@ import numpy as np
 from .._layout import CHUNK, chunks
 from ..errors import KinematicsError
 from ..validation import ROTATION_TOL, check_array, check_scalar, check_transform
-from .planar import _wrap
+from ..spatial.angles import wrap, wrap_array
+from .planar import elbow_cosine, elbow_factors
 
 # Derived for the standard DH table of a UR arm (α = π/2, 0, 0, π/2, −π/2, 0; a = 0, a2, a3, 0, 0, 0;
 # d = d1, 0, 0, d4, d5, d6), following the order of K. P. Hawkins, "Analytic inverse kinematics
@@ -26,28 +27,28 @@ UR_PARAMETERS = {
     "ur5": (0.089159, -0.425, -0.39225, 0.10915, 0.09465, 0.0823),
     "ur10": (0.1273, -0.612, -0.5723, 0.163941, 0.1157, 0.0922),
 }
-"""``(d1, a2, a3, d4, d5, d6)`` [m] of each UR model, the nonzero entries of its standard DH table."""
+"""``(d1, a2, a3, d4, d5, d6)`` [m] of each UR arm, the nonzero entries of its standard DH table."""
 UR_RESIDUAL_TOL = 1e-9
 """A UR solution is kept only if its forward kinematics reproduces the target to this (max |ΔH| entry)."""
 
 
-def _ur_parameters(model) -> tuple[float, ...]:
-    if isinstance(model, str):
-        if model not in UR_PARAMETERS:
-            raise KinematicsError(f"model must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {model!r}")
-        return UR_PARAMETERS[model]
-    values = check_array(model, "model", (6,), batch=False)
+def _ur_parameters(arm) -> tuple[float, ...]:
+    if isinstance(arm, str):
+        if arm not in UR_PARAMETERS:
+            raise KinematicsError(f"arm must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {arm!r}")
+        return UR_PARAMETERS[arm]
+    values = check_array(arm, "arm", (6,), batch=False)
     if values[4] == 0.0 or values[1] == 0.0 or values[2] == 0.0:
-        raise KinematicsError(f"model needs a2, a3 and d5 nonzero (d1, a2, a3, d4, d5, d6); got {values.tolist()}")
+        raise KinematicsError(f"arm needs a2, a3 and d5 nonzero (d1, a2, a3, d4, d5, d6); got {values.tolist()}")
     return tuple(values.tolist())
 
 
-def ur_fk(q, model="ur5") -> np.ndarray:
+def ur_fk(q, arm="ur5") -> np.ndarray:
     """Pose (4, 4) of DH frame {6} in frame {0} of a UR arm at ``q`` (6,) [rad]: the product of its six
     standard DH transforms multiplied out by hand (see :func:`_fk_entries`)."""
     q = check_array(q, "q", (6,), batch=False)
     trig = [f(angle) for angle in q.tolist() for f in (cos, sin)]
-    return np.array(_fk_entries(*trig, _ur_parameters(model)) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
+    return np.array(_fk_entries(*trig, _ur_parameters(arm)) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
 
 
 def _fk_entries(c1, s1, c2, s2, c3, s3, c4, s4, c5, s5, c6, s6, params) -> tuple:
@@ -73,22 +74,8 @@ def _fk_entries(c1, s1, c2, s2, c3, s3, c4, s4, c5, s5, c6, s6, params) -> tuple
 
 
 def _pose_entries(target) -> tuple[float, ...]:
-    """The top three rows of a 4×4 pose, flattened (12 floats); ``check_transform`` runs only when a quick test fails."""
-    try:
-        rows = target.tolist() if type(target) is np.ndarray and target.shape == (4, 4) else np.asarray(target).tolist()
-        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), bottom = rows
-        gram = max(
-            abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0), abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0),
-            abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0), abs(r00 * r01 + r10 * r11 + r20 * r21),
-            abs(r00 * r02 + r10 * r12 + r20 * r22), abs(r01 * r02 + r11 * r12 + r21 * r22),
-        )
-        det = r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20) + r02 * (r10 * r21 - r11 * r20)
-        fine = gram <= ROTATION_TOL and abs(det - 1.0) <= ROTATION_TOL and math.isfinite(px + py + pz) and bottom == [0, 0, 0, 1]
-    except (TypeError, ValueError):
-        fine = False
-    if not fine:
-        check_transform(target, "target", ROTATION_TOL)  # raises, saying what is wrong
-        check_array(target, "target", (4, 4), batch=False)
+    """The top three rows of a 4×4 pose, flattened (12 floats)."""
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = check_transform(target, "target", ROTATION_TOL).tolist()
     return (r00, r01, r02, px, r10, r11, r12, py, r20, r21, r22, pz)
 
 
@@ -147,11 +134,11 @@ def _pair(angle: float) -> tuple[float, ...]:
     return (angle,) if angle == 0.0 or angle == math.pi else (angle, -angle)
 
 
-def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
+def ur_ik(target, arm="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
     """Every joint vector (k, 6) [rad], k <= 8, that puts DH frame {6} of a UR arm at ``target`` (4, 4).
 
     ``target`` is the pose of frame {6} in DH frame {0} (for example-robot-data's ``ur5``: of
-    ``tool0`` in the ``base`` link, see :func:`ur_fk`). ``model`` is a name in ``UR_PARAMETERS``
+    ``tool0`` in the ``base`` link, see :func:`ur_fk`). ``arm`` is a name in ``UR_PARAMETERS``
     or a tuple ``(d1, a2, a3, d4, d5, d6)`` [m]. The branches are shoulder (θ1), wrist (±θ5) and
     elbow (±θ3). Each solution is checked by forward kinematics (:func:`ur_fk`) and dropped if an
     entry of its pose misses the target by more than ``tol``; with ``lower``/``upper`` (6,) [rad]
@@ -160,7 +147,7 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
     determined and θ6 = 0 is returned. An unreachable target gives an empty (0, 6) array.
     For many targets, :func:`ur_ik_batch` is vectorised.
     """
-    d1, a2, a3, d4, d5, d6 = params = _ur_parameters(model)
+    d1, a2, a3, d4, d5, d6 = params = _ur_parameters(arm)
     tol = _tol(tol)
     limits = _limits(lower, upper) if lower is not None or upper is not None else None
     T = _pose_entries(target)
@@ -173,7 +160,7 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
         return np.empty((0, 6))
     psi = math.atan2(wy, wx) + math.pi / 2
     for spread in _pair(math.acos(d4 / rho)):
-        t1 = _wrap(psi + spread)
+        t1 = wrap(psi + spread)
         s1, c1 = sin(t1), cos(t1)
         # θ5: the tool's offset along ẑ1 is P6 · ẑ1 = d4 + d6 cos θ5
         c5 = (px * s1 - py * c1 - d4) / d6
@@ -198,16 +185,14 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
             X = c1 * px + s1 * py + d6 * s5 * C - d5 * S
             Y = pz - d1 + d6 * s5 * S + d5 * C
             # 1 ± c3 (Eq. 3.170) as products of distances to the circles of the 2R annulus, as in planar_2r_ik
-            r = math.hypot(X, Y)
-            one_plus = (r - abs(a2 - a3)) * (r + abs(a2 - a3)) / (2 * a2 * a3)
-            one_minus = (abs(a2 + a3) - r) * (abs(a2 + a3) + r) / (2 * a2 * a3)
+            one_plus, one_minus = elbow_factors(abs(a2), abs(a3), math.hypot(X, Y))
             if one_plus < -1e-12 or one_minus < -1e-12:
                 continue
-            c3 = one_plus - 1.0 if one_plus < one_minus else 1.0 - one_minus
+            c3 = elbow_cosine(one_plus, one_minus)
             for t3 in _pair(math.atan2(math.sqrt(max(0.0, one_plus * one_minus)), c3)):
                 c3, s3 = cos(t3), sin(t3)
-                t2 = _wrap(math.atan2(Y, X) - math.atan2(a3 * s3, a2 + a3 * c3))
-                t4 = _wrap(t234 - t2 - t3)
+                t2 = wrap(math.atan2(Y, X) - math.atan2(a3 * s3, a2 + a3 * c3))
+                t4 = wrap(t234 - t2 - t3)
                 H = _fk_entries(c1, s1, cos(t2), sin(t2), c3, s3, cos(t4), sin(t4), c5, s5, c6, s6, params)
                 if max(map(abs, map(sub, H, T))) > tol:  # verified by forward kinematics
                     continue
@@ -217,7 +202,7 @@ def ur_ik(target, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_
     return np.fromiter(solutions, np.float64, len(solutions)).reshape(-1, 6)
 
 
-def ur_ik_batch(targets, model="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
+def ur_ik_batch(targets, arm="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
     """:func:`ur_ik` for many targets at once, vectorised: ``targets`` (N, 4, 4) → (N, 8, 6) [rad].
 
     Row ``8·n + b`` of the flattened result is branch b (shoulder θ1, wrist ±θ5, elbow ±θ3, in the
@@ -225,7 +210,7 @@ def ur_ik_batch(targets, model="ur5", lower=None, upper=None, tol: float = UR_RE
     by more than ``tol`` (checked by forward kinematics) or cannot be brought into the limits. Unlike
     :func:`ur_ik`, branches that coincide (at the boundary of a branch's range) are not merged.
     """
-    params = _ur_parameters(model)
+    params = _ur_parameters(arm)
     tol = _tol(tol)
     limits = _limits(lower, upper) if lower is not None or upper is not None else None
     T = check_transform(targets, "targets", ROTATION_TOL).reshape(-1, 4, 4)
@@ -248,7 +233,7 @@ def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarra
         wx, wy = px - d6 * ax, py - d6 * ay
         spread = np.arccos(d4 / np.sqrt(wx * wx + wy * wy))
         psi = np.arctan2(wy, wx) + np.pi / 2
-        t1 = _wrap_array(np.stack([psi + spread, psi - spread]))[:, None, None]
+        t1 = wrap_array(np.stack([psi + spread, psi - spread]))[:, None, None]
         c1, s1 = _cos_sin(t1)
         c5 = (px * s1 - py * c1 - d4) / d6
         c5[np.abs(c5) > 1.0 + 1e-12] = np.nan
@@ -265,17 +250,15 @@ def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarra
         t234 = np.arctan2(S, C)
         X = c1 * px + s1 * py + d6 * s5 * C - d5 * S
         Y = pz - d1 + d6 * s5 * S + d5 * C
-        r = np.sqrt(X * X + Y * Y)
-        one_plus = (r - abs(a2 - a3)) * (r + abs(a2 - a3)) / (2 * a2 * a3)
-        one_minus = (abs(a2 + a3) - r) * (abs(a2 + a3) + r) / (2 * a2 * a3)
+        one_plus, one_minus = elbow_factors(abs(a2), abs(a3), np.sqrt(X * X + Y * Y))
         t3 = np.arctan2(np.sqrt(np.maximum(0.0, one_plus * one_minus)),
                         np.where(one_plus < one_minus, one_plus - 1.0, 1.0 - one_minus))
         t3[(one_plus < -1e-12) | (one_minus < -1e-12)] = np.nan
         c3, s3 = _cos_sin(t3)
         s3 = s3 * elbow  # of ±t3: cos is even, sin odd
         t3 = t3 * elbow
-        t2 = _wrap_array(np.arctan2(Y, X) - np.arctan2(a3 * s3, a2 + a3 * c3))
-        t4 = _wrap_array(t234 - t2 - t3)
+        t2 = wrap_array(np.arctan2(Y, X) - np.arctan2(a3 * s3, a2 + a3 * c3))
+        t4 = wrap_array(t234 - t2 - t3)
         H = _fk_entries(c1, s1, *_cos_sin(t2), c3, s3, *_cos_sin(t4), c5, s5, c6, s6, params)
     residual = np.abs(H[0] - nx)
     for entry, value in zip(H[1:], E[1:]):
@@ -307,11 +290,3 @@ def _cos_sin(angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     tau2 = tau * tau
     scale = 1.0 / (1.0 + tau2)
     return (1.0 - tau2) * scale, (2.0 * scale) * tau
-
-
-def _wrap_array(angle: np.ndarray) -> np.ndarray:
-    """Angles in (−π, π] [rad], element by element (in place on a fresh array)."""
-    angle -= 2 * math.pi * np.rint(angle * (0.5 / math.pi))
-    angle[angle <= -math.pi] += 2 * math.pi
-    angle[angle > math.pi] -= 2 * math.pi
-    return angle

@@ -7,6 +7,7 @@ are ``q = (x, y, θ)`` [m, m, rad] with θ the heading of the body x-axis; contr
 
 * models: ``G(q)`` (Eq. 3.5), ``W(q)`` (Eq. 3.6), ``qdot``, ``satisfies_constraints``,
   ``instantaneous_dof`` / ``reachable_dof`` / ``is_holonomic()`` (Lie algebra rank), exact ``step``;
+  :func:`drive_model` — the model of a ``robots/`` mobile base's drive;
 * :func:`instantaneous_center` — the common rotation centre of n wheels (Eqs. 3.19–3.24);
 * :func:`simulate`, :func:`wrap_angle`; :func:`lie_bracket`, :func:`lie_algebra_rank`;
 * :func:`whole_body_jacobian` — a manipulator on a wheeled base, in (base controls, arm rates).
@@ -16,7 +17,7 @@ Nothing here imports Pinocchio or matplotlib; the whole-body functions use the R
 
 from .holonomy import lie_algebra_rank, lie_bracket
 from .icr import ICRResult, icr_system, instantaneous_center
-from .models import Bicycle, DifferentialDrive, Omnidirectional, UnsteeredCart, Unicycle, WheeledRobot
+from .models import Bicycle, DifferentialDrive, Omnidirectional, UnsteeredCart, Unicycle, WheeledRobot, drive_model
 from .motion import integrate_body_velocity, simulate, wrap_angle
 from .whole_body import whole_body_jacobian, whole_body_names, whole_body_velocity_map
 
@@ -28,6 +29,7 @@ __all__ = [
     "Unicycle",
     "UnsteeredCart",
     "WheeledRobot",
+    "drive_model",
     "icr_system",
     "instantaneous_center",
     "integrate_body_velocity",

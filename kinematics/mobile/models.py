@@ -218,6 +218,18 @@ class Bicycle(Unicycle):
         return _out(v / (self.b * np.cos(alpha) ** 2))
 
 
+DRIVES = {"differential": DifferentialDrive, "ackermann": Bicycle}
+"""The model of each drive a description names (see :attr:`MobileBase.drive_length` for b)."""
+
+
+def drive_model(description) -> WheeledRobot:
+    """The kinematic model of a mobile base's drive: ``DifferentialDrive(b)``, ``Bicycle(b)`` (Ackermann) or
+    ``Omnidirectional()``, for a :class:`~kinematics.descriptions.mobile.MobileBase` or ``MobileManipulator``."""
+    if description.drive == "omnidirectional":
+        return Omnidirectional()
+    return DRIVES[description.drive](description.drive_length)
+
+
 def _numbers(value, name: str) -> np.ndarray:
     return check_array(value, name, ())
 

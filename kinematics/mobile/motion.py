@@ -15,20 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..spatial.angles import wrap_angle, wrap_array
 from ..validation import check_array, check_scalar
-
-
-def wrap_angle(theta):
-    """Angle(s) [rad], a number or an array of any shape, wrapped to (−π, π]."""
-    try:
-        shape = np.shape(theta)
-    except ValueError:  # a ragged list
-        shape = (None,)
-    return _wrapped(check_array(theta, "theta", (None,) * len(shape), batch=False))
-
-
-def _wrapped(theta: np.ndarray) -> np.ndarray:
-    return np.pi - np.mod(np.pi - theta, 2.0 * np.pi)
 
 
 def integrate_body_velocity(q, xi, dt) -> np.ndarray:
@@ -48,7 +36,7 @@ def integrate_body_velocity(q, xi, dt) -> np.ndarray:
     out = np.empty(np.broadcast_shapes(q.shape, xi.shape))
     out[..., 0] = q[..., 0] + scale * (c * vx - s * vy)
     out[..., 1] = q[..., 1] + scale * (s * vx + c * vy)
-    out[..., 2] = _wrapped(q[..., 2] + 2.0 * half)
+    out[..., 2] = wrap_array(q[..., 2] + 2.0 * half)
     return out
 
 
@@ -65,7 +53,7 @@ def simulate(model, q0, controls, dt) -> np.ndarray:
     else:
         steps = np.full(len(controls), check_scalar(dt, "dt"))
     path = np.empty((len(controls) + 1, 3))
-    path[0] = q[0], q[1], _wrapped(q[2])
+    path[0] = q[0], q[1], wrap_array(q[2])
     for k, (u, h) in enumerate(zip(controls, steps)):
         path[k + 1] = model.step(path[k], u, float(h))
     return path

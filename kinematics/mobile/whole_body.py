@@ -29,32 +29,32 @@ def _base_joint(robot):
     return planar[0]
 
 
-def whole_body_velocity_map(robot, model, q) -> np.ndarray:
+def whole_body_velocity_map(robot, base, q) -> np.ndarray:
     """``T(q)`` ``(dof, dof − 3 + m)``: (base controls u, other joint rates) → q̇ of every coordinate."""
     q = check_array(q, "q", (robot.dof,), batch=False)
     u = _base_joint(robot).idx_user
-    m = model.m
+    m = base.m
     T = np.zeros((robot.dof, robot.dof - 3 + m))
-    T[u : u + 3, u : u + m] = model.G(q[u : u + 3])
+    T[u : u + 3, u : u + m] = base.G(q[u : u + 3])
     rest_rows = [i for i in range(robot.dof) if not u <= i < u + 3]
     rest_cols = [j for j in range(T.shape[1]) if not u <= j < u + m]
     T[rest_rows, rest_cols] = 1.0
     return T
 
 
-def whole_body_names(robot, model) -> list[str]:
+def whole_body_names(robot, base) -> list[str]:
     """Names of the columns of :func:`whole_body_jacobian`: the base controls, then the other joints."""
     joint = _base_joint(robot)
     names = robot.joint_names
     u = joint.idx_user
-    return names[:u] + [f"{joint.name}_{c}" for c in model.controls] + names[u + 3 :]
+    return names[:u] + [f"{joint.name}_{c}" for c in base.controls] + names[u + 3 :]
 
 
-def whole_body_jacobian(robot, model, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+def whole_body_jacobian(robot, base, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
     """``J_wb = J(q) T(q)`` ``(6, dof − 3 + m)``, rows ``[vx, vy, vz, ωx, ωy, ωz]`` of ``frame``.
 
     ``reference`` as for ``robot.jacobian`` (``"world"``: frame-origin velocity and angular
     velocity in world axes). Columns: see :func:`whole_body_names`; units per unit of each
     control (m/s, rad/s) and of each joint rate.
     """
-    return robot.jacobian(q, frame, reference) @ whole_body_velocity_map(robot, model, q)
+    return robot.jacobian(q, frame, reference) @ whole_body_velocity_map(robot, base, q)

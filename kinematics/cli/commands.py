@@ -1,0 +1,395 @@
+"""The ``kinematics`` command line (commands and ``--json`` keys as in the project's contract).
+
+Exit status: 0 success, 1 an IK or check that did not succeed, 2 bad input (one line on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import sys
+
+import numpy as np
+from tqdm import tqdm
+
+from ..descriptions import load_description
+from ..errors import KinematicsError
+from ..robot import load
+from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_matrix
+from ..validation import check_unit_quaternion
+from .demo import has_display, robot_demo, rotation_examples
+from .tables import format_matrix, format_table, number
+
+EXAMPLES = """examples:
+  kinematics demo                                   the main job: FK, Jacobian, IK and the browser preview on the Panda
+  kinematics demo --rotations                       the chapter's worked rotation examples (3.4, 3.5)
+  kinematics info ur5                               joints, limits and frames of a robot
+  kinematics fk panda --q 0 -0.785 0 -2.356 0 1.571 0.785 0 0
+  kinematics fk robots/planar_2r.toml --q -1e-05 0.3 --json
+  kinematics jacobian robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --reference local
+  kinematics ik robots/planar_2r.toml --position 0.6 0.4 0
+  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0 --json
+  kinematics urdf robots/puma560.toml -o puma560.urdf
+  kinematics view panda --port 7001                 serve the robot on http://127.0.0.1:7001/static/
+  kinematics check robots/scara.toml                Pinocchio vs the DH product and finite differences
+
+ROBOT is an example-robot-data name (panda, ur5, ...), a .urdf file, or a robots/*.toml description.
+exit status: 0 success, 1 an IK or check that did not succeed, 2 bad input
+"""
+CHECK_CHUNK = 20
+"""Configurations per progress-bar step of ``check``."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with usage errors as one line on stderr and exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see `{self.prog} --help`)\n")
+
+
+def finite_number(text: str) -> float:
+    """An argparse type: a finite float (``-1e-05`` included)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text.strip()!r}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text.strip()!r}")
+    return value
+
+
+MAX_SAMPLES = 1_000_000
+"""Most configurations `check` compares (about an hour on a small robot)."""
+
+
+def sample_count(text: str) -> int:
+    value = positive_int(text)
+    if value > MAX_SAMPLES:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_SAMPLES} samples, got {value}")
+    return value
+
+
+def seed_number(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer seed, got {text.strip()!r}")
+    return value
+
+
+def port_number(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 0 < value < 65536:
+        raise argparse.ArgumentTypeError(f"expected a port number in 1..65535, got {text.strip()!r}")
+    return value
+
+
+def shield_negative_numbers(argv: list[str]) -> list[str]:
+    """Prefix a space to negative numbers such as ``-1e-05`` (and ``-inf``), which argparse would take for options.
+
+    argparse reads a token that does not start with ``-`` as a value, and ``float`` ignores the
+    space; non-finite values then get finite_number's message.
+    """
+    out = []
+    for token in argv:
+        if token.startswith("-") and not token.startswith("--"):
+            try:
+                float(token)
+                token = " " + token
+            except ValueError:
+                pass
+        out.append(token)
+    return out
+
+
+# -- output -----------------------------------------------------------------------------------
+def _json(payload: dict) -> None:
+    def clean(value):
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if isinstance(value, (list, tuple)):
+            return [clean(v) for v in value]
+        if isinstance(value, (float, np.floating)):
+            return float(value) if math.isfinite(value) else None
+        if isinstance(value, np.bool_):
+            return bool(value)
+        if isinstance(value, np.integer):
+            return int(value)
+        return value
+
+    print(json.dumps({key: clean(value) for key, value in payload.items()}, allow_nan=False))
+
+
+def _vector(v) -> str:
+    return "[" + ", ".join(f"{float(x):.6g}" for x in v) + "]"
+
+
+def _load(source: str):
+    return load(source)
+
+
+def _q(robot, q, name: str = "--q") -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    if q.shape != (robot.dof,):
+        raise KinematicsError(
+            f"{name} must give {robot.dof} numbers for {robot.name} ({', '.join(robot.joint_names)}); got {q.size}")
+    return q
+
+
+# -- commands ---------------------------------------------------------------------------------
+def demo(args: argparse.Namespace) -> int:
+    """The main job on a bundled robot, or the chapter's rotation examples."""
+    return rotation_examples() if args.rotations else robot_demo(port=args.port)
+
+
+def info(args: argparse.Namespace) -> int:
+    """Name, degrees of freedom, joints with their limits, frames and (for DH robots) the DH table."""
+    robot = _load(args.robot)
+    print(f"robot     {robot.name}")
+    print(f"dof       {robot.dof}")
+    print(f"ee frame  {robot.ee_frame}")
+    rows = [[name, number(lo), number(hi)] for name, lo, hi in zip(robot.joint_names, robot.lower, robot.upper)]
+    print("joints (limits in rad or m)")
+    print(format_table(rows, ["joint", "lower", "upper"]))
+    print(f"frames ({len(robot.frame_names)}): {' '.join(robot.frame_names)}")
+    if robot.dh is not None:
+        table = robot.dh
+        print(f"DH table ({table.convention} convention; a, d [m], alpha, theta [rad])")
+        rows = [[str(k + 1), link.joint, *(number(getattr(link, f)) for f in ("a", "alpha", "d", "theta", "offset"))]
+                for k, link in enumerate(table.links)]
+        print(format_table(rows, ["link", "joint", "a", "alpha", "d", "theta", "offset"]))
+    return 0
+
+
+def fk(args: argparse.Namespace) -> int:
+    """Pose of a frame (default: the end effector) at q."""
+    robot = _load(args.robot)
+    q = _q(robot, args.q)
+    frame = args.frame or robot.ee_frame
+    H = robot.fk(q, frame)
+    quaternion = matrix_to_quat(H[:3, :3])
+    if args.json:
+        _json({"robot": args.robot, "frame": frame, "q": q, "transform": H, "position": H[:3, 3], "quaternion_wxyz": quaternion})
+        return 0
+    print(f"{robot.name}: pose of {frame} in the world at q = {_vector(q)}")
+    print("  H =")
+    print(format_matrix(H, digits=6))
+    print(format_table([
+        ["position [m]", *(number(v, 6) for v in H[:3, 3])],
+        ["quaternion [w x y z]", *(number(v, 6) for v in quaternion)],
+    ]))
+    return 0
+
+
+def jacobian(args: argparse.Namespace) -> int:
+    """Geometric Jacobian 6 × dof, rows vx vy vz ωx ωy ωz."""
+    robot = _load(args.robot)
+    q = _q(robot, args.q)
+    frame = args.frame or robot.ee_frame
+    J = robot.jacobian(q, frame, reference=args.reference)
+    if args.json:
+        _json({"robot": args.robot, "frame": frame, "q": q, "reference": args.reference, "jacobian": J})
+        return 0
+    axes = "world axes" if args.reference == "world" else f"the axes of {frame}"
+    print(f"{robot.name}: Jacobian of {frame} ({axes}) at q = {_vector(q)}")
+    print(format_matrix(J, ["vx", "vy", "vz", "ωx", "ωy", "ωz"], robot.joint_names, digits=6))
+    return 0
+
+
+def ik(args: argparse.Namespace) -> int:
+    """Joint coordinates that put a frame at a position (and orientation); exit 1 if not solved."""
+    robot = _load(args.robot)
+    frame = args.frame or robot.ee_frame
+    q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
+    if args.rpy is not None:  # roll, pitch, yaw about the fixed x, y, z axes: R = Rz(yaw) Ry(pitch) Rx(roll)
+        target = make_transform(euler_to_matrix(args.rpy, "XYZ", "fixed"), args.position)
+    elif args.quat is not None:
+        target = make_transform(quat_to_matrix(check_unit_quaternion(args.quat, "--quat")), args.position)
+    else:
+        target = np.asarray(args.position)
+    result = robot.ik(target, frame=frame, q0=q0, rng=args.seed)
+    if args.json:
+        _json({"robot": args.robot, "frame": frame, "success": bool(result.success), "q": result.q,
+               "iterations": int(result.iterations), "position_error": result.position_error,
+               "orientation_error": result.orientation_error})
+    else:
+        kind = "position only" if target.ndim == 1 else "position and orientation"
+        print(f"{robot.name}: IK of {frame} to {_vector(args.position)} m ({kind})")
+        print(format_table([
+            ["success", "yes" if result.success else "no"],
+            ["iterations", str(result.iterations)],
+            ["position error [m]", f"{result.position_error:.3e}"],
+            ["orientation error [rad]", f"{result.orientation_error:.3e}"],
+        ]))
+        print(format_table([[name, number(v, 6)] for name, v in zip(robot.joint_names, result.q)], ["joint", "q"]))
+        if not result.success:
+            print(f"  {result.message}")
+    return 0 if result.success else 1
+
+
+def urdf(args: argparse.Namespace) -> int:
+    """Print the URDF of a robots/ description file, or write it to ``-o FILE``."""
+    text = load_description(args.description).to_urdf()
+    if args.output is None:
+        sys.stdout.write(text)
+        return 0
+    try:
+        with open(args.output, "w", encoding="utf-8") as file:
+            file.write(text)
+    except OSError as error:
+        raise KinematicsError(f"cannot write {args.output}: {error.strerror or error}") from None
+    return 0
+
+
+def view(args: argparse.Namespace) -> int:
+    """Serve the robot at q in the browser until Enter (on a terminal), Ctrl-C or SIGTERM."""
+    from ..viewer import Viewer  # meshcat: only for the commands that serve a page
+
+    robot = _load(args.robot)
+    q = None if args.q is None else _q(robot, args.q)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # unwinds through the viewer's `with`
+    with Viewer(robot, q, port=args.port, open_browser=has_display()):
+        try:
+            if sys.stdin.isatty():
+                input("Press Enter (or Ctrl-C) to stop. ")
+            else:
+                print("Serving until interrupted (Ctrl-C or SIGTERM).", flush=True)
+                while True:
+                    signal.pause()
+        except (EOFError, KeyboardInterrupt):
+            pass
+    return 0
+
+
+def check(args: argparse.Namespace) -> int:
+    """Compare Pinocchio's FK and Jacobian with independent references; exit 1 on a mismatch."""
+    from ..crosscheck import CheckRow, check_robot, format_rows  # yourdfpy and trimesh: only for `check`
+
+    robot = _load(args.robot)
+    rng = np.random.default_rng(args.seed)  # one generator through every chunk: the same samples as one call
+    rows: dict[str, CheckRow] = {}
+    with tqdm(total=args.samples, desc="check", unit="q", file=sys.stderr, disable=not sys.stderr.isatty()) as bar:
+        for start in range(0, args.samples, CHECK_CHUNK):
+            n = min(CHECK_CHUNK, args.samples - start)
+            for row in check_robot(robot, samples=n, rng=rng, frame=args.frame):
+                old = rows.get(row.name)
+                rows[row.name] = row if old is None else CheckRow(
+                    row.name, old.samples + n, max(old.deviation, row.deviation), row.tolerance)
+            bar.update(n)
+    rows = list(rows.values())
+    print(f"{robot.name}: {robot.dof} degrees of freedom, frame {args.frame or robot.ee_frame}")
+    print(format_rows(rows))
+    return 0 if all(row.ok for row in rows) else 1
+
+
+# -- parser -----------------------------------------------------------------------------------
+def build_parser() -> Parser:
+    parser = Parser(prog="kinematics", description="Robot kinematics from the command line.", epilog=EXAMPLES,
+                    formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def command(name: str, run, help: str, examples: str):
+        sub = commands.add_parser(name, help=help, description=help, epilog="examples:\n" + examples,
+                                  formatter_class=argparse.RawDescriptionHelpFormatter)
+        sub.set_defaults(run=run)
+        return sub
+
+    def robot_argument(sub):
+        sub.add_argument("robot", metavar="ROBOT", help="an example-robot-data name, a URDF file or a robots/*.toml description")
+
+    def frame_argument(sub):
+        sub.add_argument("--frame", metavar="F", help="frame name (default: the end effector)")
+
+    sub = command("demo", demo, "the main job: FK, Jacobian, IK and the browser preview on the Panda",
+                  "  kinematics demo\n  kinematics demo --rotations\n")
+    sub.add_argument("--rotations", action="store_true", help="print the chapter's Examples 3.4 and 3.5 instead")
+    sub.add_argument("--port", type=port_number, metavar="P", help="viewer HTTP port (default: the first free one from 7000)")
+
+    sub = command("info", info, "joints, limits, frames (and the DH table) of a robot", "  kinematics info panda\n  kinematics info robots/puma560.toml\n")
+    robot_argument(sub)
+
+    sub = command("fk", fk, "forward kinematics: the pose of a frame at q",
+                  "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --frame wrist_1_link --json\n")
+    robot_argument(sub)
+    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q", help="joint coordinates [rad or m], one per degree of freedom")
+    frame_argument(sub)
+    sub.add_argument("--json", action="store_true", help="print one JSON object")
+
+    sub = command("jacobian", jacobian, "the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q",
+                  "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n  kinematics jacobian panda --q 0 0 0 -1.5 0 1.5 0 0 0 --reference local --json\n")
+    robot_argument(sub)
+    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q", help="joint coordinates [rad or m]")
+    frame_argument(sub)
+    sub.add_argument("--reference", choices=("world", "local"), default="world",
+                     help="world: origin velocity and ω in world axes (default); local: both in the frame's axes")
+    sub.add_argument("--json", action="store_true", help="print one JSON object")
+
+    sub = command("ik", ik, "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
+                  "  kinematics ik robots/planar_2r.toml --position 0.6 0.4 0\n"
+                  "  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0\n"
+                  "  kinematics ik panda --position 0.4 0 0.5 --quat 0 1 0 0 --json\n")
+    robot_argument(sub)
+    sub.add_argument("--position", nargs=3, type=finite_number, required=True, metavar=("X", "Y", "Z"), help="target position [m] in the world")
+    orientation = sub.add_mutually_exclusive_group()
+    orientation.add_argument("--rpy", nargs=3, type=finite_number, metavar=("R", "P", "Y"),
+                             help="target roll, pitch, yaw [rad] about the fixed x, y, z axes (R = Rz Ry Rx)")
+    orientation.add_argument("--quat", nargs=4, type=finite_number, metavar=("W", "X", "Y", "Z"), help="target orientation, unit quaternion [w x y z]")
+    frame_argument(sub)
+    sub.add_argument("--q0", nargs="+", type=finite_number, metavar="Q", help="initial guess (default: the nearest of a table of samples)")
+    sub.add_argument("--seed", type=seed_number, default=0, help="random seed for restarts (default 0)")
+    sub.add_argument("--json", action="store_true", help="print one JSON object")
+
+    sub = command("urdf", urdf, "the URDF of a DH description file (robots/*.toml)",
+                  "  kinematics urdf robots/puma560.toml\n  kinematics urdf robots/puma560.toml -o puma560.urdf\n")
+    sub.add_argument("description", metavar="DESCRIPTION", help="path to a description file")
+    sub.add_argument("-o", "--output", metavar="FILE", help="write the URDF to FILE instead of printing it")
+
+    sub = command("view", view, "show a robot at q in the browser (meshcat, bound to 127.0.0.1)",
+                  "  kinematics view panda\n  kinematics view robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
+    robot_argument(sub)
+    sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q", help="joint coordinates (default: the neutral configuration)")
+    sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
+
+    sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",
+                  "  kinematics check panda\n  kinematics check robots/scara.toml --samples 1000\n")
+    robot_argument(sub)
+    sub.add_argument("--samples", type=sample_count, default=200, help=f"random configurations to compare (default 200, at most {MAX_SAMPLES})")
+    sub.add_argument("--seed", type=seed_number, default=0, help="random seed (default 0)")
+    frame_argument(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``kinematics`` console script; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser().parse_args(shield_negative_numbers(argv))
+    try:
+        return args.run(args)
+    except BrokenPipeError:  # the reader went away (`kinematics info panda | head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except (KinematicsError, OSError) as error:
+        message = " ".join(str(error).split())
+        print(f"kinematics {args.command}: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(file=sys.stderr)
+        return 130

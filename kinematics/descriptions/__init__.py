@@ -1,0 +1,45 @@
+"""Robot description files (``robots/*.toml``, format in ``robots/README.md``): the one place that
+dispatches on a file's ``kind``.
+
+* ``kind = "dh"`` → a :class:`~kinematics.dh.DHTable` (:mod:`.dh`);
+* ``kind = "mobile_base"`` → a :class:`~kinematics.descriptions.mobile.MobileBase`, and
+  ``kind = "mobile_manipulator"`` → a :class:`~kinematics.descriptions.mobile.MobileManipulator`
+  (:mod:`.mobile`): wheeled bases, alone or carrying an arm.
+
+Each has ``to_urdf()``, which is how a description becomes a Pinocchio model. Every problem is a
+:class:`~kinematics.errors.KinematicsError` that starts with the file name.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import KinematicsError
+from .dh import table_from_description
+from .fields import read_toml, string
+from .mobile import MobileBase, MobileManipulator, base_from_description, manipulator_from_description
+
+KINDS = ("dh", "mobile_base", "mobile_manipulator")
+
+
+def load_description(path):
+    """The description in the file at ``path``: a DHTable, a MobileBase or a MobileManipulator (by its ``kind``).
+
+    Files a description refers to (a manipulator's base and arm) are read relative to its folder.
+    """
+    path = Path(path)
+    data = read_toml(path)
+    try:
+        kind = string(data.get("kind"), "kind")
+        if kind == "dh":
+            return table_from_description(data)
+        if kind == "mobile_base":
+            return base_from_description(data)
+        if kind == "mobile_manipulator":
+            return manipulator_from_description(data, path.parent)
+        raise KinematicsError(f"kind must be one of {', '.join(KINDS)}; got {kind!r}")
+    except KinematicsError as error:
+        raise KinematicsError(f"{path}: {error}") from None
+
+
+__all__ = ["KINDS", "MobileBase", "MobileManipulator", "load_description"]

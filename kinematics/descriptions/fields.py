@@ -1,0 +1,97 @@
+"""Reading description files (``robots/*.toml``) and checking their values, for every kind.
+
+Every problem is a :class:`~kinematics.errors.KinematicsError` that names the key (``links[2].alpha``).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import KinematicsError
+from ..spatial.euler import euler_to_matrix
+from ..spatial.transforms import make_transform
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+ANGLE_UNITS = ("rad", "deg")
+POSE_KEYS = ("xyz", "rpy")
+
+
+def read_toml(path: Path, what: str = "description file") -> dict:
+    """The parsed TOML of the file at ``path``; ``what`` names it in messages."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise KinematicsError(f"{what} not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise KinematicsError(f"cannot read {what} {path}: {error}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise KinematicsError(f"{path}: not valid TOML: {error}") from None
+
+
+def angle_unit(data: dict):
+    """The converter to radians for the file's ``angle_unit`` (``"rad"``, the default, or ``"deg"``)."""
+    unit = string(data.get("angle_unit", "rad"), "angle_unit")
+    if unit not in ANGLE_UNITS:
+        raise KinematicsError(f"angle_unit must be one of {', '.join(ANGLE_UNITS)}; got {unit!r}")
+    return math.radians if unit == "deg" else float
+
+
+def pose(section, where: str, to_rad) -> np.ndarray | None:
+    """``[base]``/``[tool]``: ``xyz`` [m] and ``rpy`` (URDF roll-pitch-yaw, R = Rz(y) Ry(p) Rx(r))."""
+    if section is None:
+        return None
+    if not isinstance(section, dict):
+        raise KinematicsError(f"{where} must be a table with keys xyz and rpy; got {describe(section)}")
+    check_keys(section, (), POSE_KEYS, where)
+    xyz = vector(section.get("xyz", [0.0, 0.0, 0.0]), f"{where}.xyz")
+    roll, pitch, yaw = (to_rad(v) for v in vector(section.get("rpy", [0.0, 0.0, 0.0]), f"{where}.rpy"))
+    return make_transform(euler_to_matrix([yaw, pitch, roll], "ZYX", "current"), xyz)
+
+
+def check_keys(table: dict, required, optional, where: str) -> None:
+    """No unknown keys and every required one in the TOML table ``table`` (named ``where``)."""
+    unknown = sorted(set(table) - set(required) - set(optional))
+    if unknown:
+        valid = ", ".join((*required, *optional))
+        raise KinematicsError(f"unknown key(s) {', '.join(unknown)} in {where}; valid keys are {valid}")
+    missing = [key for key in required if key not in table]
+    if missing:
+        raise KinematicsError(f"missing key(s) {', '.join(missing)} in {where}")
+
+
+def describe(value) -> str:
+    """The type and value of ``value``, for messages."""
+    return f"{type(value).__name__} {value!r}"
+
+
+def number(value, where: str) -> float:
+    """``value`` as a float: a finite TOML integer or float (not a bool)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise KinematicsError(f"{where} must be a number; got {describe(value)}")
+    if not math.isfinite(value):
+        raise KinematicsError(f"{where} must be finite; got {value}")
+    return float(value)
+
+
+def string(value, where: str) -> str:
+    """``value`` if it is a string."""
+    if not isinstance(value, str):
+        raise KinematicsError(f"{where} must be a string; got {describe(value)}")
+    return value
+
+
+def vector(value, where: str) -> list[float]:
+    """``value`` as 3 floats."""
+    if not isinstance(value, list) or len(value) != 3:
+        raise KinematicsError(f"{where} must be an array of 3 numbers; got {describe(value)}")
+    return [number(v, f"{where}[{i}]") for i, v in enumerate(value)]

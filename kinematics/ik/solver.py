@@ -1,0 +1,547 @@
+"""Numerical inverse kinematics: the chapter's iterative loop (§3.9.3, steps 1–5), made robust.
+
+Each start repeats: forward kinematics and the error e between the target g and the current
+pose (steps 5 and 2, the increment Δe = β e with the step factor β = ``step``); the Jacobian J
+(step 1); Δq from an approximate inverse of J (step 3); q ← q ⊕ Δq (step 4, ``pin.integrate``
+in Pinocchio's tangent space, so continuous joints stay on their circles). The approximate
+inverses (``method``):
+
+* ``"dls"`` — damped least squares, Levenberg–Marquardt with the damping λ = w·E of Chan and
+  Sugihara (E = ½‖e‖², w = ``damping``): Δq = Jᵀ(JJᵀ + λI)⁻¹e, or (JᵀJ + λI)⁻¹Jᵀe when J has
+  more rows than columns, by a Cholesky factorisation. Near the target, where λ is negligible
+  (‖e‖² < GAUSS_NEWTON_BELOW), the undamped Gauss–Newton step J⁺e is taken instead: as many
+  iterations, each cheaper, and quadratic convergence (for a square J by an LU factorisation,
+  J⁻¹e, falling back to J⁺e when J is singular).
+* ``"pinv"`` — Δq = J⁺e, the Moore–Penrose pseudoinverse (a complete orthogonal decomposition).
+* ``"transpose"`` — Δq = αJᵀe with Buss's step α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩, the length that
+  minimises ‖e − αJJᵀe‖ along the transpose direction.
+
+Errors. A full pose uses e = log6(H⁻¹G), the twist that carries the current pose H to the
+target G, in the frame's own axes, with the LOCAL Jacobian. A position-only or axis-masked
+target uses world axes, e = [p_G − p, log3(R_G Rᵀ)] with the world Jacobian
+(``LOCAL_WORLD_ALIGNED``), keeping the rows of ``mask`` = [x y z rx ry rz]. The reported errors
+are exact: ``position_error`` = ‖p_G − p‖ [m], ``orientation_error`` = the angle of R_G Rᵀ
+[rad] (over the masked components when a mask is given; 0 when no rotation is constrained).
+
+Robustness. A start ends when both errors are within tolerance, after ``max_iter`` steps, or
+when it stalls (‖e‖ has not dropped by 10 % within ``patience`` steps); up to ``restarts``
+further starts follow. With ``respect_limits`` every iterate is projected onto the joint
+limits — a revolute angle outside them moves by whole turns if that brings it inside (the same
+pose), otherwise it is clamped — so no returned q violates a limit. A joint already at a stop
+that the step pushes further out is held there, and the step is solved again without its column
+(an active set, after the clamping loop of Baerlocher and Boulic, 2004): projection alone would
+leave the descent at a linear rate whenever a solution lies at a stop. (Joints whose limits span a
+full turn only ever need whole turns, which leave the pose alone; they are projected once, when
+a start ends.)
+
+Starts. The first is ``q0`` (projected onto the limits, with a note, if it lies outside). Without
+``q0`` it is the entry of a seed table (:mod:`kinematics.ik.seeds`: random configurations
+within the limits whose poses and manipulabilities are computed once per robot and frame, in the
+robot's cache) nearest
+the target, well-conditioned entries preferred; the table's next entry comes next, then fresh
+random configurations from ``rng`` (uniform within the limits; unbounded angles in [−π, π],
+unbounded lengths in [−1, 1] m).
+
+Several solutions. A start from ``q0`` that converges is returned as it is: the descent from
+``q0`` stays on ``q0``'s branch when it can. ``solutions=k`` keeps starting until k solutions are
+found and returns the one nearest ``q0`` (Euclidean in joint space; continuous angles are taken
+the short way round and returned within π of ``q0``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from math import ceil, inf, pi, sqrt
+from operator import gt, lt
+
+import eigenpy
+import numpy as np
+import pinocchio as pin
+
+from ..errors import KinematicsError
+from ..spatial.angles import wrap_array
+from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
+from .seeds import SeedTable
+
+METHODS = ("dls", "pinv", "transpose")
+MAX_ITER = {"dls": 100, "pinv": 100, "transpose": 5000}
+"""Default step limit per start."""
+RESTARTS = 100
+"""Default number of starts after the first."""
+PATIENCE = {"dls": 6, "pinv": 6, "transpose": 200}
+"""Default number of steps without a 10 % drop of ‖e‖ after which a start is abandoned."""
+PROGRESS = 0.81
+"""A start progresses while ‖e‖² falls below this fraction of its best value (‖e‖ by 10 %)."""
+DAMPING = 0.1
+"""Default w of the damped-least-squares damping λ = w·½‖e‖²."""
+MIN_DAMPING = 1e-12
+"""Floor on λ: keeps JJᵀ + λI positive definite at an exactly singular configuration."""
+GAUSS_NEWTON_BELOW = {"dls": 0.1, "pinv": inf, "transpose": -inf}
+"""Per method, the ‖e‖² below which a step is the undamped Gauss–Newton J⁺e: "dls" near the target
+(measured: as many iterations as damped steps, which cost more each; the damping matters far away),
+"pinv" always, "transpose" never."""
+PINV_RCOND = 1e-6
+"""Pivots below this fraction of the largest count as zero in J⁺e."""
+LU_STEP_LIMIT = 1e6
+"""[rad² or m²] A Gauss–Newton step J⁻¹e of a square J (by LU) longer than this, or not finite, is
+taken by J⁺e instead: J was (nearly) singular."""
+SEED_TABLE_SIZE = 16000
+"""Configurations in the seed table of each robot and frame (built on the first solve, ~45 ms)."""
+SEED_WINDOW = 1000
+"""Entries of the seed table scanned per search (see :class:`~kinematics.ik.seeds.SeedTable`)."""
+SEED_LENGTH = 0.3
+"""[m] Weight of orientation against position in the seed-table distance."""
+SEED_CONDITIONING = 0.004
+"""[m²] Weight w of an entry's −w·ln(manipulability) in the seed-table distance: prefers well-conditioned seeds."""
+SEED_TABLE_RNG = 20240615
+"""Seed of the generator that draws the seed table, so that solves are reproducible."""
+TABLE_STARTS = 2
+"""Starts taken from the seed table before random ones; ``q0`` counts as one."""
+_TWO_PI = 2.0 * pi
+_POSE_MASK = (True,) * 6
+_POSITION_MASK = (True, True, True, False, False, False)
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """The outcome of :func:`solve_ik`.
+
+    ``q`` (dof,) user coordinates — the best configuration found when ``success`` is False, within
+    the limits whenever they are respected; ``iterations`` steps over all starts;
+    ``position_error`` [m] and ``orientation_error`` [rad] at ``q``; ``message`` says how the solve
+    went and, on failure, why.
+    """
+
+    q: np.ndarray
+    success: bool
+    iterations: int
+    position_error: float
+    orientation_error: float
+    message: str
+
+
+@dataclass(frozen=True)
+class PoseGoal:
+    """A full pose: the error is e = log6(H⁻¹G) in the frame's own axes, with the LOCAL Jacobian."""
+
+    target: pin.SE3
+
+
+@dataclass(frozen=True)
+class MaskedGoal:
+    """A position, or a pose with some axes free: world-axes error [p_G − p, log3(R_G Rᵀ)] on ``rows``
+    (indices into [x y z rx ry rz]), with the world Jacobian; ``rows[:split]`` are position rows."""
+
+    position: np.ndarray
+    rotation: np.ndarray | None
+    rows: list[int]
+    split: int
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How each start descends (see :func:`solve_ik` for the meaning of each)."""
+
+    method: str
+    tol_position: float
+    tol_orientation: float
+    step: float
+    damping: float
+    patience: int
+    limits: bool
+    callback: Callable | None
+    check_below: float = field(init=False)
+    """‖e‖² below which the exact errors are worth comparing with the tolerances."""
+    gauss_newton_below: float = field(init=False)
+    """‖e‖² below which a step is J⁺e (:data:`GAUSS_NEWTON_BELOW` of the method)."""
+
+    def __post_init__(self):
+        object.__setattr__(self, "check_below", self.tol_position**2 + self.tol_orientation**2)
+        object.__setattr__(self, "gauss_newton_below", GAUSS_NEWTON_BELOW[self.method])
+
+
+class Chain:
+    """What all solves for one robot and frame share, read-only: limits in Pinocchio's q, sampling, seed table.
+
+    Built once per robot and frame and kept in the robot's cache (:meth:`~kinematics.robot.Robot.cache`).
+    """
+
+    def __init__(self, robot, fid: int):
+        self.robot, self.model, self.fid = robot, robot.model, fid
+        coordinates = robot.coordinates
+        self.same_q = all(joint.kind in ("revolute", "prismatic") for joint in coordinates.joints)
+        nq = self.model.nq
+        lower, upper, angular = np.full(nq, -inf), np.full(nq, inf), np.zeros(nq, dtype=bool)
+        self.continuous = np.zeros(robot.dof, dtype=bool)
+        """User coordinates that are unbounded angles (continuous joints, planar θ)."""
+        for joint in coordinates.joints:
+            u, i = joint.idx_user, joint.idx_q
+            bounded = {"revolute": 1, "prismatic": 1, "planar": 2, "free": 3}.get(joint.kind, 0)  # leading q entries
+            lower[i:i + bounded] = coordinates.lower[u:u + bounded]
+            upper[i:i + bounded] = coordinates.upper[u:u + bounded]
+            angular[i] = joint.kind == "revolute"
+            if joint.kind in ("continuous", "planar"):
+                self.continuous[u + joint.size - 1] = True
+        self.lower, self.upper, self.angular = lower.tolist(), upper.tolist(), angular.tolist()
+        # A revolute joint whose limits span a full turn never needs clamping: whole turns bring any
+        # angle inside, with the same pose, so checking it once at the end of a start suffices.
+        turnable = angular & (upper - lower >= _TWO_PI)
+        self.clamped = bool((np.isfinite(lower) | np.isfinite(upper))[~turnable].any())
+        self.stops = [(joint.idx_q, joint.idx_v) for joint in coordinates.joints
+                      if joint.kind in ("revolute", "prismatic") and not turnable[joint.idx_q]
+                      and (np.isfinite(lower[joint.idx_q]) or np.isfinite(upper[joint.idx_q]))]
+        """(q index, v index) of the joints that a step can push against a stop."""
+        self.has_continuous = bool(self.continuous.any())
+        self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
+        self._seed_table: SeedTable | None = None
+
+    def to_pin(self, q: np.ndarray) -> np.ndarray:
+        return q.copy() if self.same_q else self.robot.coordinates.to_pinocchio(q)
+
+    def to_user(self, q: np.ndarray) -> np.ndarray:
+        return q.copy() if self.same_q else self.robot.coordinates.from_pinocchio(q)
+
+    def outside(self, q: np.ndarray) -> bool:
+        """Whether Pinocchio configuration ``q`` violates a limit."""
+        values = q.tolist()
+        return any(map(gt, values, self.upper)) or any(map(lt, values, self.lower))
+
+    def project(self, q: np.ndarray) -> np.ndarray:
+        """Into the limits: whole turns for a revolute angle if they suffice, else clamping."""
+        values = q.tolist()
+        for k, (value, low, high, angular) in enumerate(zip(values, self.lower, self.upper, self.angular, strict=True)):
+            if low <= value <= high:
+                continue
+            if angular:
+                turns = -ceil((value - high) / _TWO_PI) if value > high else ceil((low - value) / _TWO_PI)
+                if low <= value + turns * _TWO_PI <= high:
+                    values[k] = value + turns * _TWO_PI
+                    continue
+            values[k] = high if value > high else low
+        return np.array(values)
+
+    @property
+    def seed_table(self) -> SeedTable:
+        """The table of seeds, drawn on first use (reproducibly, from SEED_TABLE_RNG)."""
+        if self._seed_table is None:  # two threads may both build it: the same table, one kept
+            Q = self.robot.coordinates.sample(np.random.default_rng(SEED_TABLE_RNG), SEED_TABLE_SIZE)
+            self._seed_table = SeedTable(self.robot, self.fid, Q, SEED_LENGTH, SEED_WINDOW, SEED_CONDITIONING)
+        return self._seed_table
+
+
+class Solvers:
+    """One thread's reusable linear solvers for a robot (no allocation per step); see :meth:`Robot.thread_cache`."""
+
+    def __init__(self, nv: int):
+        self.cod = eigenpy.CompleteOrthogonalDecomposition(6, nv)
+        self.cod.setThreshold(PINV_RCOND)
+        self.llt, self.lu = eigenpy.LLT(6), eigenpy.PartialPivLU(6)
+
+
+def chain(robot, fid: int) -> Chain:
+    """The robot's IK chain of frame ``fid``, from its cache."""
+    return robot.cache(("ik", fid), lambda: Chain(robot, fid))
+
+
+# -- argument checks: fast paths for the usual types, the package's validators for the rest ---------
+def _check_target(target) -> tuple[np.ndarray, bool]:
+    """(array, is_pose): a 4×4 homogeneous transform or a 3-vector position."""
+    try:
+        shape = None if isinstance(target, (str, bytes)) else np.shape(target)
+    except ValueError:  # a ragged nested list has no shape
+        shape = "ragged"
+    if shape == (4, 4):
+        return check_transform(target, "target"), True
+    if shape == (3,):
+        return check_array(target, "target", (3,), batch=False), False
+    raise KinematicsError(f"target must be a 4×4 homogeneous transform or a 3-vector position; got shape {shape}")
+
+
+def _positive(value, name: str) -> float:
+    if type(value) is float and 0.0 < value < inf:
+        return value
+    return check_scalar(value, name, positive=True)
+
+
+def _check_mask(mask, pose: bool) -> tuple[bool, ...]:
+    if mask is None:
+        return _POSE_MASK if pose else _POSITION_MASK
+    values = np.asarray(mask, dtype=object)
+    if values.shape != (6,) or not all(isinstance(v, (bool, np.bool_, int, np.integer)) and v in (0, 1) for v in values):
+        raise KinematicsError(f"mask must be 6 booleans [x, y, z, rx, ry, rz]; got {mask!r}")
+    mask = tuple(bool(v) for v in values)
+    if not any(mask):
+        raise KinematicsError("mask must constrain at least one axis; got all False")
+    if not pose and any(mask[3:]):
+        raise KinematicsError(f"mask constrains rotation axes {mask[3:]} but the target is a position (3-vector)")
+    return mask
+
+
+def solve_ik(robot, target, frame=None, q0=None, method="dls", tol=1e-6, max_iter=None, restarts=None,
+             respect_limits=True, rng=None, *, orientation_tol=None, mask=None, step=1.0, damping=None,
+             patience=None, solutions=1, callback=None) -> IKResult:
+    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at ``target``.
+
+    ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
+    error and, unless ``orientation_tol`` [rad] is given, the orientation error. ``mask``: 6
+    booleans [x y z rx ry rz] selecting the constrained world axes. ``step`` β ∈ (0, 1] scales each
+    increment; ``damping`` is w in λ = w·½‖e‖² (``"dls"``, default :data:`DAMPING`); ``patience``
+    steps without progress end a start; ``solutions`` = k > 1 collects k solutions and returns the
+    one nearest ``q0``; ``callback(q, position_error, orientation_error)`` sees every iterate (user
+    coordinates). ``max_iter`` counts steps per start, ``restarts`` extra starts; ``rng`` draws the
+    random starts. An unreachable target gives ``success=False`` and a message, never an exception;
+    bad arguments raise :class:`~kinematics.KinematicsError`. The algorithm is in the module docstring.
+    """
+    fid = robot.frame_id(frame)
+    target, pose = _check_target(target)
+    if type(method) is not str or method not in METHODS:
+        check_choice(method, "method", METHODS)
+    tol_p = _positive(tol, "tol")
+    tol_o = tol_p if orientation_tol is None else _positive(orientation_tol, "orientation_tol")
+    if type(step) not in (float, int) or step != 1.0:
+        step = _positive(step, "step")
+        if step > 1.0:
+            raise KinematicsError(f"step must be in (0, 1]; got {step}")
+    damping = DAMPING if damping is None else check_scalar(damping, "damping", nonnegative=True)
+    max_iter = MAX_ITER[method] if max_iter is None else check_count(max_iter, "max_iter", 1)
+    restarts = RESTARTS if restarts is None else check_count(restarts, "restarts", 0)
+    patience = PATIENCE[method] if patience is None else check_count(patience, "patience", 1)
+    if type(solutions) is not int or solutions != 1:
+        solutions = check_count(solutions, "solutions", 1)
+    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
+        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r}")
+    if callback is not None and not callable(callback):
+        raise KinematicsError(f"callback must be callable or None; got {callback!r}")
+    if q0 is not None:
+        q0 = robot.check_q(q0, "q0").copy()
+    elif solutions > 1:
+        raise KinematicsError("solutions > 1 asks for the solution nearest q0; give q0")
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        rng = check_rng(rng)
+    if mask is not None or not pose:
+        mask = _check_mask(mask, pose)
+        pose = mask == _POSE_MASK
+
+    ik_chain = chain(robot, fid)
+    if pose:
+        goal: PoseGoal | MaskedGoal = PoseGoal(pin.SE3(target))
+    else:
+        rows = [k for k in range(6) if mask[k]]
+        p = target[:3, 3].copy() if target.shape == (4, 4) else target.copy()
+        R = target[:3, :3].copy() if target.shape == (4, 4) else None
+        goal = MaskedGoal(p, R, rows, sum(mask[:3]))
+    settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits), callback)
+    return _solve(ik_chain, goal, settings, target, mask, q0, max_iter, restarts, solutions, rng)
+
+
+def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, restarts, solutions, rng) -> IKResult:
+    limits, note, seeds = settings.limits, "", None
+    robot = chain.robot
+    data, solvers = robot.data, robot.thread_cache(("ik_solvers", chain.model.nv), lambda: Solvers(chain.model.nv))
+    if q0 is not None:
+        first = chain.to_pin(q0)
+        if limits and chain.outside(first):
+            first = chain.project(first)
+            note = "; q0 was outside the joint limits and was projected onto them"
+    total, found, best = 0, [], None  # best: (‖e‖², q) of the closest failed start
+    for attempt in range(restarts + 1):
+        if attempt == 0 and q0 is not None:
+            q = first
+        elif attempt < TABLE_STARTS:
+            if seeds is None:
+                weights = (True, True) if mask is None else (any(mask[:3]), any(mask[3:]))
+                seeds = chain.seed_table.seeds(target, *weights)
+            q = next(seeds)  # a new array
+            if not chain.same_q:
+                q = robot.coordinates.to_pinocchio(q)
+            if limits and chain.clamped and chain.outside(q):  # its first and last joints were turned
+                q = chain.project(q)
+        else:
+            if rng is None:
+                rng = np.random.default_rng()
+            q = chain.to_pin(robot.coordinates.sample(rng, 1)[0])
+        q, errors, steps, error2 = _descend(chain, data, solvers, goal, settings, q, max_iter)
+        if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
+            q = chain.project(q)
+        total += steps
+        if errors is not None:
+            found.append((q, errors))
+            if len(found) >= solutions:
+                break
+        elif best is None or error2 < best[0]:
+            best = (error2, q)
+
+    starts = attempt + 1
+    if found:
+        if len(found) == 1:
+            q, (position_error, orientation_error) = found[0]
+            q = _unwrap(q if chain.same_q else chain.to_user(q), q0, chain)  # q is the solver's own array
+            message = f"converged in {total} iteration{'s' if total != 1 else ''} ({starts} start{'s' if starts > 1 else ''})"
+        else:
+            q, (position_error, orientation_error) = _nearest(found, q0, chain)
+            message = f"converged in {total} iterations ({starts} starts); the nearest to q0 of {len(found)} solutions"
+        return IKResult(q, True, total, position_error, orientation_error, message + note)
+    position_error, orientation_error = _errors(chain, data, goal, best[1])
+    message = (
+        f"no solution within tol after {starts} starts ({total} iterations); best position error "
+        f"{position_error:.3g} m, orientation error {orientation_error:.3g} rad: the target may be out of reach"
+        + (" or beyond the joint limits" if limits else "")
+    )
+    return IKResult(_unwrap(chain.to_user(best[1]), q0, chain), False, total, position_error, orientation_error, message + note)
+
+
+def _unwrap(q: np.ndarray, q0: np.ndarray | None, chain: Chain) -> np.ndarray:
+    """Continuous angles moved by whole turns to within π of ``q0``."""
+    if q0 is not None and chain.has_continuous:
+        c = chain.continuous
+        q[c] = q0[c] + wrap_array(q[c] - q0[c])
+    return q
+
+
+def _nearest(found: list, q0: np.ndarray, chain: Chain) -> tuple[np.ndarray, tuple[float, float]]:
+    """The solution (user q, errors) nearest ``q0`` among ``found`` (Pinocchio q, errors)."""
+    found = [(_unwrap(chain.to_user(q), q0, chain), errors) for q, errors in found]
+    return min(found, key=lambda item: float(np.sum(np.square(item[0] - q0))))
+
+
+def _errors(chain: Chain, data, goal, q: np.ndarray) -> tuple[float, float]:
+    """Exact position [m] and orientation [rad] errors at Pinocchio configuration ``q``."""
+    pin.forwardKinematics(chain.model, data, q)
+    H = pin.updateFramePlacement(chain.model, data, chain.fid)
+    if isinstance(goal, PoseGoal):
+        dM = H.actInv(goal.target)
+        dp, dr = dM.translation, pin.log3(dM.rotation)
+    else:
+        rotation = pin.log3(goal.rotation @ H.rotation.T) if goal.rotation is not None else np.zeros(3)
+        e = np.concatenate([goal.position - H.translation, rotation])[goal.rows]
+        dp, dr = e[:goal.split], e[goal.split:]
+    return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
+
+
+def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: np.ndarray, max_iter: int):
+    """One start from Pinocchio configuration ``q``: steps 5, 2, 1, 3, 4 of the chapter, repeated.
+
+    A full pose (:class:`PoseGoal`) and a masked target (:class:`MaskedGoal`) differ only in how the
+    error and the Jacobian are formed (see the module docstring). Returns (q, errors, steps taken, ‖e‖²
+    at q); errors = (position, orientation) if the start converged, else None.
+    """
+    model, fid, nv, same_q = chain.model, chain.fid, chain.model.nv, chain.same_q
+    tol_p, tol_o, check_below, beta = settings.tol_position, settings.tol_orientation, settings.check_below, settings.step
+    patience, callback, gauss_newton = settings.patience, settings.callback, settings.gauss_newton_below
+    clamp, square, lu, cod = settings.limits and chain.clamped, nv == 6, solvers.lu, solvers.cod
+    # Pinocchio's functions as locals: the loop below is the whole cost of a solve
+    fk, jacobian, placement, integrate, log3, log6 = (
+        pin.forwardKinematics, pin.computeFrameJacobian, pin.updateFramePlacement, pin.integrate, pin.log3, pin.log6)
+    pose = isinstance(goal, PoseGoal)
+    if pose:
+        target, LOCAL = goal.target, pin.LOCAL
+    else:
+        p_target, R_target, rows, split = goal.position, goal.rotation, goal.rows, goal.split
+        position_only, all_rows, WORLD = split == len(rows), len(rows) == 6, pin.LOCAL_WORLD_ALIGNED
+        world_error = np.empty(6)
+    best, stalled = inf, 0
+    for steps in range(max_iter + 1):
+        if pose:  # steps 5 and 2: forward kinematics and the error twist e = log6(H⁻¹G)
+            fk(model, data, q)
+            dM = placement(model, data, fid).actInv(target)
+            e = log6(dM).vector
+        else:  # steps 5, 2 and 1 at once: the world Jacobian's pass also updates data.oMi and data.oMf
+            J = jacobian(model, data, q, fid, WORLD)
+            if nv == 1:
+                J = J.reshape(6, 1)  # Pinocchio hands a one-column Jacobian back as a vector
+            H = placement(model, data, fid)
+            if position_only:
+                e = (p_target - H.translation)[rows]
+                J = J[:3] if split == 3 else J[rows]
+            else:
+                e = world_error
+                e[:3] = p_target - H.translation
+                e[3:] = log3(R_target @ H.rotation.T)
+                if not all_rows:
+                    e, J = e[rows], J[rows]
+        e2 = e.dot(e)
+        if callback is not None:
+            _show(callback, chain, data, goal, q, settings.limits)
+        if e2 <= check_below:  # exact errors: dM's translation and log6's rotation part (log3), or the world rows
+            dp, dr = (dM.translation, e[3:]) if pose else (e[:split], e[split:])
+            errors = (sqrt(dp.dot(dp)), sqrt(dr.dot(dr)))
+            if errors[0] <= tol_p and errors[1] <= tol_o:
+                return q, errors, steps, e2
+        if steps == max_iter:
+            break
+        if e2 < PROGRESS * best:
+            best, stalled = e2, 0
+        else:
+            stalled += 1
+            if stalled >= patience:
+                break
+        if pose:
+            J = jacobian(model, data, q, fid, LOCAL)  # step 1 (its own kinematic pass)
+            if nv == 1:
+                J = J.reshape(6, 1)
+        if pose and square and e2 < gauss_newton:  # step 3; an LU is half the price of J⁺ when J is square
+            lu.compute(J)
+            dq = lu.solve(e)
+            if not dq.dot(dq) < LU_STEP_LIMIT:  # J (nearly) singular
+                cod.compute(J)
+                dq = cod.solve(e)
+        else:
+            dq = _increment(solvers, settings, J, e, e2)
+        if beta != 1.0:
+            dq *= beta
+        step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
+        q = _onto_limits(chain, solvers, settings, q, step, dq, J, e, e2) if clamp and chain.outside(step) else step
+    return q, None, steps, e2
+
+
+def _onto_limits(chain: Chain, solvers: Solvers, settings: Settings, q: np.ndarray, step: np.ndarray, dq: np.ndarray,
+                 J: np.ndarray, e: np.ndarray, e2: float) -> np.ndarray:
+    """The iterate after ``q`` when ``step`` = q ⊕ dq leaves the limits: joints already at a stop that dq
+    pushes further out are held there and Δq is solved again without their columns (see the module
+    docstring); what still leaves the limits is projected back."""
+    values, rates = q.tolist(), dq.tolist()
+    lower, upper = chain.lower, chain.upper
+    held = [v for i, v in chain.stops
+            if (values[i] <= lower[i] and rates[v] < 0.0) or (values[i] >= upper[i] and rates[v] > 0.0)]
+    if held:
+        J = J.copy()
+        J[:, held] = 0.0
+        dq = _increment(solvers, settings, J, e, e2)
+        if settings.step != 1.0:
+            dq *= settings.step
+        step = q + dq if chain.same_q else pin.integrate(chain.model, q, dq)
+    return chain.project(step) if chain.outside(step) else step
+
+
+def _increment(solvers: Solvers, settings: Settings, J: np.ndarray, e: np.ndarray, e2: float) -> np.ndarray:
+    """Step 3 of the chapter: Δq from an approximate inverse of J, (nv,)."""
+    m, nv = J.shape
+    if e2 < settings.gauss_newton_below:
+        solvers.cod.compute(J)
+        dq = solvers.cod.solve(e)
+    elif settings.method == "dls":
+        lam = settings.damping * 0.5 * e2 + MIN_DAMPING
+        llt = solvers.llt
+        if m <= nv:
+            A = J @ J.T
+            A.ravel("K")[:: m + 1] += lam  # the diagonal, a view in either memory order
+            llt.compute(A)
+            dq = llt.solve(e) @ J
+        else:
+            A = J.T @ J
+            A.ravel("K")[:: nv + 1] += lam
+            llt.compute(A)
+            dq = llt.solve(e @ J)
+    else:
+        g = e @ J
+        Jg = J @ g
+        Jg2 = Jg.dot(Jg)
+        dq = g * (e.dot(Jg) / Jg2) if Jg2 > 0.0 else g
+    return np.reshape(dq, nv) if nv == 1 else dq  # eigenpy solves give (1, 1)
+
+
+def _show(callback, chain: Chain, data, goal, q: np.ndarray, limits: bool) -> None:
+    """Hand an iterate to the callback, projected as if every iterate were (whole turns only)."""
+    shown = chain.project(q) if limits and chain.outside(q) else q
+    callback(chain.to_user(shown), *_errors(chain, data, goal, shown))

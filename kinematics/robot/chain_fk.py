@@ -1,0 +1,154 @@
+"""Forward kinematics of many configurations at once, vectorised with numpy.
+
+A Python loop over Pinocchio pays the call overhead per configuration; here the chain
+from the root to one frame is composed joint by joint over all N configurations at once.
+Each joint axis ``k`` is written as ``A ẑ`` with a constant rotation ``A``, so every joint
+motion becomes a turn about (or a slide along) z: ``Rot(k, θ) = A R_z(θ) Aᵀ``. Storing
+``S = R A`` instead of ``R`` folds the constant factors of consecutive joints into one
+3×3 matrix ``C`` per joint: ``S_i = S_{i−1} C_i R_z(θ_i)``.
+
+The columns of ``S`` are kept as ``(3, N)`` arrays (``(3, 1)`` while still constant), so
+every step is a few elementwise operations that skip the zeros and ones of ``C``; no
+batched matrix product and no BLAS threads are involved.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .._layout import CHUNK
+from ..spatial.axis_angle import rotvec_to_matrix
+
+
+@dataclass(frozen=True)
+class _Step:
+    kind: str  # "revolute" | "prismatic" | "planar" | "free"
+    idx_user: int
+    C: np.ndarray  # (3, 3) constant factor
+    b: np.ndarray  # (3,) joint origin offset, in the previous step's S axes
+
+
+def _frame_to_z(k: np.ndarray) -> np.ndarray:
+    """A rotation ``A`` with ``A ẑ = k`` (unit k); the identity when k is already ẑ."""
+    if np.array_equal(k, [0.0, 0.0, 1.0]):
+        return np.eye(3)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(k[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, k)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(k, x), k])
+
+
+class ChainFK:
+    """Batched poses of one frame: ``ChainFK(robot, frame_id)(Q)`` → ``(N, 4, 4)`` for user ``Q (N, dof)``."""
+
+    def __init__(self, robot, frame_id: int):
+        model = robot.model
+        data = model.createData()
+        pin.computeJointJacobians(model, data, pin.neutral(model))
+        joints = {joint.name: joint for joint in robot.coordinates.joints}
+        frame = model.frames[frame_id]
+        steps, A_prev = [], np.eye(3)
+        for j in list(model.supports[frame.parentJoint])[1:]:
+            joint = joints[model.names[j]]
+            S = np.asarray(data.joints[j].S).reshape(6, -1)
+            if joint.kind in ("planar", "free"):
+                kind, A = joint.kind, np.eye(3)
+            else:
+                kind = "prismatic" if joint.kind == "prismatic" else "revolute"
+                A = _frame_to_z(S[:3, 0] if kind == "prismatic" else S[3:, 0])
+            placement = model.jointPlacements[j]
+            steps.append(_Step(kind, joint.idx_user, A_prev.T @ placement.rotation @ A, A_prev.T @ placement.translation))
+            A_prev = A
+        self._steps = tuple(steps)
+        self._R_end = A_prev.T @ frame.placement.rotation
+        self._p_end = A_prev.T @ frame.placement.translation
+
+    def __call__(self, Q: np.ndarray, chunk: int = CHUNK) -> np.ndarray:
+        H = np.empty((len(Q), 4, 4))
+        for start in range(0, len(Q), chunk):
+            self._fill(Q[start:start + chunk], H[start:start + chunk])
+        return H
+
+    @property
+    def has_jacobians(self) -> bool:
+        """Whether :meth:`jacobians` applies: no free-flying joint on the chain."""
+        return all(step.kind != "free" for step in self._steps)
+
+    def jacobians(self, Q: np.ndarray, chunk: int = CHUNK) -> tuple[np.ndarray, np.ndarray]:
+        """World-axes geometric Jacobians ``(N, 6, dof)`` of the frame (Pinocchio ``LOCAL_WORLD_ALIGNED``,
+        columns ∂/∂ user coordinates), and the frame's rotations ``(N, 3, 3)`` from the same pass: a
+        joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per
+        unit rate (Eq. 3.216); a slide along a moves it at a. Chains with a free-flying joint are not
+        covered (see :attr:`has_jacobians`)."""
+        J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
+        R = np.empty((len(Q), 3, 3))
+        for start in range(0, len(Q), chunk):
+            part = slice(start, start + chunk)
+            H, columns = np.empty((len(Q[part]), 4, 4)), []
+            self._fill(Q[part], H, columns)
+            R[part] = H[:, :3, :3]
+            p = H[:, :3, 3].T
+            for index, a, origin in columns:
+                if origin is None:
+                    J[:3, index, part] = a
+                    continue
+                r = p - origin
+                J[0, index, part] = a[1] * r[2] - a[2] * r[1]
+                J[1, index, part] = a[2] * r[0] - a[0] * r[2]
+                J[2, index, part] = a[0] * r[1] - a[1] * r[0]
+                J[3:, index, part] = a
+        return np.ascontiguousarray(J.transpose(2, 0, 1)), R
+
+    def _fill(self, Q: np.ndarray, H: np.ndarray, columns: list | None = None) -> None:
+        """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,
+        origin of the turn or None for a slide), for :meth:`jacobians`."""
+        # S and p are kept as columns of shape (3, n): S[:, j] over all n configurations
+        # (shape (3, 1) while still constant, so numpy broadcasting does the rest)
+        S = [np.eye(3)[:, j:j + 1] for j in range(3)]
+        p = np.zeros((3, 1))
+        for step in self._steps:
+            p = p + _combine(S, step.b)
+            S = [_combine(S, step.C[:, j]) for j in range(3)]
+            q = Q[:, step.idx_user]
+            if step.kind == "prismatic":
+                if columns is not None:
+                    columns.append((step.idx_user, S[2], None))
+                p = p + S[2] * q
+                continue
+            if step.kind == "free":  # a translation, then the rotation of the rotation vector
+                if columns is not None:
+                    raise ValueError("jacobians: a free-flying joint is not covered")
+                p = p + S[0] * q + S[1] * Q[:, step.idx_user + 1] + S[2] * Q[:, step.idx_user + 2]
+                R = rotvec_to_matrix(Q[:, step.idx_user + 3:step.idx_user + 6])
+                S = [S[0] * R[:, 0, j] + S[1] * R[:, 1, j] + S[2] * R[:, 2, j] for j in range(3)]
+                continue
+            index = step.idx_user
+            if step.kind == "planar":  # x, y along the parent's axes, then θ about its z
+                if columns is not None:
+                    columns += [(index, S[0], None), (index + 1, S[1], None)]
+                p = p + S[0] * q + S[1] * Q[:, index + 1]
+                index += 2
+                q = Q[:, index]
+            if columns is not None:
+                columns.append((index, S[2], p))
+            c, s = np.cos(q), np.sin(q)
+            S = [c * S[0] + s * S[1], c * S[1] - s * S[0], S[2]]
+        for j in range(3):
+            H[:, :3, j] = _combine(S, self._R_end[:, j]).T
+        H[:, :3, 3] = (p + _combine(S, self._p_end)).T
+        H[:, 3, :3] = 0.0
+        H[:, 3, 3] = 1.0
+
+
+def _combine(columns: list[np.ndarray], weights: np.ndarray) -> np.ndarray:
+    """``Σ_k weights[k] · columns[k]``, skipping zero weights and multiplying by ±1 for free."""
+    total = None
+    for column, w in zip(columns, weights.tolist()):
+        if w == 0.0:
+            continue
+        term = column if w == 1.0 else -column if w == -1.0 else w * column
+        total = term if total is None else total + term
+    return np.zeros((3, 1)) if total is None else total

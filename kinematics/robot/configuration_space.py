@@ -1,0 +1,116 @@
+"""A robot's configuration space as a product of ℝ and 𝕊 factors (chapter §3.6)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..spatial.angles import wrap_array
+from ..spatial.axis_angle import matrix_to_rotvec, rotvec_to_matrix
+from ..validation import check_array
+
+_SYMBOLS = {"R": "ℝ", "S": "𝕊", "SO3": "SO(3)"}
+_SUPERSCRIPTS = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+@dataclass(frozen=True)
+class ConfigurationSpace:
+    """A robot's configuration space as a product of ℝ and 𝕊 factors, one per coordinate (§3.6).
+
+    ``external`` coordinates place the robot as a whole (a planar base: ℝ² × 𝕊, Eq. 3.153;
+    a free-flying base: ℝ³ × SO(3), Eq. 3.154, which the chapter writes ℝ³ × 𝕊³);
+    ``internal`` ones are joint angles and displacements (Eq. 3.155). ``topology`` names the
+    surface of a two-joint robot (§3.6.5): plane (ℝ × ℝ), cylinder (ℝ × 𝕊), torus (𝕊 × 𝕊),
+    or sphere for two revolute joints whose axes meet in a point (a spherical pair); None otherwise.
+    """
+
+    names: tuple[str, ...]
+    factors: tuple[str, ...]
+    external: tuple[str, ...]
+    topology: str | None
+
+    @property
+    def dimension(self) -> int:
+        return len(self.factors)
+
+    @property
+    def internal(self) -> tuple[str, ...]:
+        return tuple(n for n in self.names if n not in self.external)
+
+    def difference(self, q1, q0) -> np.ndarray:
+        """``q1 − q0`` with every 𝕊 coordinate wrapped to (−π, π] (the short way round the circle) and,
+        for a free-flying base, the orientation part replaced by the rotation vector of ``R(q0)ᵀ R(q1)``."""
+        q1, q0 = check_array(q1, "q1", (self.dimension,)), check_array(q0, "q0", (self.dimension,))
+        d = q1 - q0
+        angular = np.array([f == "S" for f in self.factors], dtype=bool)
+        d[..., angular] = wrap_array(d[..., angular])
+        for start in [i for i, f in enumerate(self.factors) if f == "SO3"][::3]:
+            # an orientation: the rotation vector of R(r0)ᵀ R(r1), the turn from q0 to q1 in q0's axes
+            R0, R1 = rotvec_to_matrix(q0[..., start:start + 3]), rotvec_to_matrix(q1[..., start:start + 3])
+            d[..., start:start + 3] = matrix_to_rotvec(np.swapaxes(R0, -1, -2) @ R1)
+        return d
+
+    def __str__(self) -> str:
+        """The chapter's notation: ℝⁿ for n lines, 𝕊 × 𝕊 for two circles (a superscript on 𝕊 names a sphere,
+        §3.6.1), 𝕊² for a spherical pair (Fig. 3.20), SO(3) for an orientation (the chapter's 𝕊³)."""
+        if not self.factors:
+            return "{point}"
+        if self.topology == "sphere":
+            return "𝕊²"
+        groups: list[list] = []
+        for factor in self.factors:
+            if groups and groups[-1][0] == factor:
+                groups[-1][1] += 1
+            else:
+                groups.append([factor, 1])
+        text = []
+        for factor, n in groups:
+            if factor == "SO3":  # three coordinates of one orientation
+                text += [_SYMBOLS[factor]] * (n // 3)
+            elif factor == "S":  # n circles: 𝕊 × … × 𝕊, not 𝕊ⁿ
+                text += [_SYMBOLS[factor]] * n
+            else:
+                text.append(_SYMBOLS[factor] + (str(n).translate(_SUPERSCRIPTS) if n > 1 else ""))
+        return " × ".join(text)
+
+    @classmethod
+    def of(cls, robot) -> "ConfigurationSpace":
+        coordinates = robot.coordinates
+        factors = tuple(s for joint in coordinates.joints for s in joint.spaces)
+        external = tuple(
+            n for joint in coordinates.joints
+            if joint.kind in ("planar", "free") and robot.model.parents[_joint_id(robot.model, joint.name)] == 0
+            for n in joint.coordinate_names
+        )
+        return cls(tuple(coordinates.names), factors, external, _two_joint_topology(robot, factors))
+
+
+def _joint_id(model, name: str) -> int:
+    return list(model.names).index(name)
+
+
+def _two_joint_topology(robot, factors: tuple[str, ...]) -> str | None:
+    if len(robot.coordinates.joints) != 2 or len(factors) != 2:
+        return None
+    count = factors.count("S")
+    if count < 2:
+        return ("plane", "cylinder")[count]
+    (p1, d1), (p2, d2) = _joint_axes(robot)
+    normal = np.cross(d1, d2)
+    if np.linalg.norm(normal) > 1e-9 and abs(np.dot(p2 - p1, normal)) / np.linalg.norm(normal) < 1e-9:
+        return "sphere"
+    return "torus"
+
+
+def _joint_axes(robot) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Point and unit direction of each joint axis in the world at the neutral configuration."""
+    model, data = robot.model, robot.model.createData()
+    pin.computeJointJacobians(model, data, pin.neutral(model))
+    axes = []
+    for j in range(1, model.njoints):
+        J = pin.getJointJacobian(model, data, j, pin.LOCAL_WORLD_ALIGNED)
+        direction = np.asarray(J)[3:, model.joints[j].idx_v]
+        axes.append((data.oMi[j].translation.copy(), direction / np.linalg.norm(direction)))
+    return axes

@@ -1,0 +1,199 @@
+"""User joint coordinates ↔ Pinocchio configurations, and sampling within the joint limits.
+
+Users give one number per degree of freedom: radians for revolute and continuous joints,
+metres for prismatic ones, ``(x, y, θ)`` in the parent's axes for a planar joint, and
+``(x, y, z, rx, ry, rz)`` for a free-flying (URDF ``floating``) joint: the position in the
+parent's axes and the rotation vector ``θ k`` of the orientation (§3.3.3).
+Pinocchio stores continuous joints as ``(cos q, sin q)`` (nq = 2, nv = 1) and planar
+joints as ``(x, y, cos θ, sin θ)`` with a velocity ``(vx, vy, ω)`` in the joint's own axes,
+free flyers as ``(x, y, z, qx, qy, qz, qw)`` with a velocity ``(v, ω)`` in the joint's own axes.
+``Coordinates`` converts both ways, vectorised over a leading batch dimension, and turns
+Pinocchio Jacobian columns into derivatives with respect to the user's coordinates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import pinocchio as pin
+
+from ..errors import URDFError
+from ..spatial.quaternions import quat_to_axis_angle
+from ..validation import check_array
+
+NO_LIMIT_READ = 1e300
+"""Pinocchio limits at or beyond this magnitude mean "no limit" (URDF writers put the largest double,
+:data:`kinematics.urdf.write.NO_LIMIT`; Pinocchio's own default is as large)."""
+SAMPLE_SPAN = {"S": np.pi, "R": 1.0}
+"""Half-width of the range an unbounded coordinate is sampled from: angles in [−π, π], lengths in [−1, 1] m."""
+
+
+@dataclass(frozen=True)
+class JointCoordinates:
+    """How one Pinocchio joint appears to users."""
+
+    name: str
+    kind: str  # "revolute" | "prismatic" | "continuous" | "planar" | "free"
+    idx_q: int
+    idx_v: int
+    idx_user: int
+
+    @property
+    def size(self) -> int:
+        return {"planar": 3, "free": 6}.get(self.kind, 1)
+
+    @property
+    def coordinate_names(self) -> list[str]:
+        if self.kind == "planar":
+            return [f"{self.name}_x", f"{self.name}_y", f"{self.name}_theta"]
+        if self.kind == "free":
+            return [f"{self.name}_{c}" for c in ("x", "y", "z", "rx", "ry", "rz")]
+        return [self.name]
+
+    @property
+    def spaces(self) -> list[str]:
+        """The factor of the configuration space for each coordinate (§3.6.1): ℝ, 𝕊, or one third of SO(3)."""
+        return {"planar": ["R", "R", "S"], "prismatic": ["R"], "free": ["R"] * 3 + ["SO3"] * 3}.get(self.kind, ["S"])
+
+
+_KINDS = {
+    "JointModelRX": "revolute",
+    "JointModelRY": "revolute",
+    "JointModelRZ": "revolute",
+    "JointModelRevoluteUnaligned": "revolute",
+    "JointModelPX": "prismatic",
+    "JointModelPY": "prismatic",
+    "JointModelPZ": "prismatic",
+    "JointModelPrismaticUnaligned": "prismatic",
+    "JointModelRUBX": "continuous",
+    "JointModelRUBY": "continuous",
+    "JointModelRUBZ": "continuous",
+    "JointModelRevoluteUnboundedUnaligned": "continuous",
+    "JointModelPlanar": "planar",
+    "JointModelFreeFlyer": "free",
+}
+
+
+class Coordinates:
+    """The map between user coordinates ``q`` (``dof``) and Pinocchio's ``(nq,)`` / ``(nv,)`` vectors."""
+
+    def __init__(self, model):
+        joints, user = [], 0
+        for j in range(1, model.njoints):
+            shortname = model.joints[j].shortname()
+            kind = _KINDS.get(shortname)
+            if kind is None:
+                raise URDFError(
+                    f"joint {model.names[j]!r} is a Pinocchio {shortname}, which has no one-number-per-"
+                    f"degree-of-freedom coordinates here; supported: revolute, continuous, prismatic, planar, floating, fixed"
+                )
+            joint = JointCoordinates(model.names[j], kind, model.joints[j].idx_q, model.joints[j].idx_v, user)
+            joints.append(joint)
+            user += joint.size
+        self.joints = tuple(joints)
+        self.dof = user
+        self.nq, self.nv = model.nq, model.nv
+        self.names = [n for joint in joints for n in joint.coordinate_names]
+        self.lower, self.upper = self._limits(model)
+        spaces = np.array([s for joint in joints for s in joint.spaces])
+        span = np.array([SAMPLE_SPAN.get(s, 0.0) for s in spaces])
+        self._sample_lower = np.where(np.isfinite(self.lower), self.lower, -span)
+        self._sample_span = np.where(np.isfinite(self.upper), self.upper, span) - self._sample_lower
+        self._free = [joint.idx_user + 3 for joint in joints if joint.kind == "free"]
+
+    def _limits(self, model) -> tuple[np.ndarray, np.ndarray]:
+        lower, upper = np.full(self.dof, -np.inf), np.full(self.dof, np.inf)
+        for joint in self.joints:
+            if joint.kind in ("revolute", "prismatic"):
+                lo, hi = model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q]
+                lower[joint.idx_user] = lo if abs(lo) < NO_LIMIT_READ else -np.inf
+                upper[joint.idx_user] = hi if abs(hi) < NO_LIMIT_READ else np.inf
+            elif joint.kind in ("planar", "free"):
+                for k in range(2 if joint.kind == "planar" else 3):
+                    lo, hi = model.lowerPositionLimit[joint.idx_q + k], model.upperPositionLimit[joint.idx_q + k]
+                    lower[joint.idx_user + k] = lo if abs(lo) < NO_LIMIT_READ else -np.inf
+                    upper[joint.idx_user + k] = hi if abs(hi) < NO_LIMIT_READ else np.inf
+        return lower, upper
+
+    def check(self, q, name: str = "q") -> np.ndarray:
+        """Validate user coordinates: ``(dof,)`` or ``(N, dof)``, finite."""
+        return check_array(q, name, (self.dof,))
+
+    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` configurations ``(n, dof)`` uniform within the limits (unbounded coordinates within
+        :data:`SAMPLE_SPAN`), a free-flying base's orientation uniform over SO(3)."""
+        Q = self._sample_lower + self._sample_span * rng.random((n, self.dof))
+        for start in self._free:  # a normal 4-vector, normalised, is a uniform unit quaternion
+            v = rng.normal(size=(n, 4))
+            axis, angle = quat_to_axis_angle(v / np.linalg.norm(v, axis=1, keepdims=True))
+            Q[:, start:start + 3] = axis * angle[:, None]
+        return Q
+
+    def to_pinocchio(self, q: np.ndarray) -> np.ndarray:
+        """User coordinates ``(..., dof)`` → Pinocchio configuration ``(..., nq)``."""
+        out = np.empty(q.shape[:-1] + (self.nq,))
+        for joint in self.joints:
+            u, i = joint.idx_user, joint.idx_q
+            if joint.kind in ("revolute", "prismatic"):
+                out[..., i] = q[..., u]
+            elif joint.kind == "continuous":
+                out[..., i], out[..., i + 1] = np.cos(q[..., u]), np.sin(q[..., u])
+            elif joint.kind == "planar":  # x, y, cos θ, sin θ
+                out[..., i], out[..., i + 1] = q[..., u], q[..., u + 1]
+                out[..., i + 2], out[..., i + 3] = np.cos(q[..., u + 2]), np.sin(q[..., u + 2])
+            else:  # free: x, y, z, then the quaternion (qx, qy, qz, qw) of the rotation vector
+                out[..., i:i + 3] = q[..., u:u + 3]
+                r = q[..., u + 3:u + 6]
+                theta = np.sqrt(np.einsum("...i,...i->...", r, r))
+                out[..., i + 3:i + 6] = 0.5 * np.sinc(theta / (2.0 * np.pi))[..., None] * r  # sin(θ/2)/θ · r
+                out[..., i + 6] = np.cos(0.5 * theta)
+        return out
+
+    def from_pinocchio(self, q_pin: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration ``(..., nq)`` → user coordinates ``(..., dof)``; angles in (−π, π]."""
+        q_pin = np.asarray(q_pin, dtype=float)
+        out = np.empty(q_pin.shape[:-1] + (self.dof,))
+        for joint in self.joints:
+            u, i = joint.idx_user, joint.idx_q
+            if joint.kind in ("revolute", "prismatic"):
+                out[..., u] = q_pin[..., i]
+            elif joint.kind == "continuous":
+                out[..., u] = np.arctan2(q_pin[..., i + 1], q_pin[..., i])
+            elif joint.kind == "planar":
+                out[..., u], out[..., u + 1] = q_pin[..., i], q_pin[..., i + 1]
+                out[..., u + 2] = np.arctan2(q_pin[..., i + 3], q_pin[..., i + 2])
+            else:
+                out[..., u:u + 3] = q_pin[..., i:i + 3]
+                v, w = q_pin[..., i + 3:i + 6], q_pin[..., i + 6]
+                v = np.where((w < 0.0)[..., None], -v, v)  # q and −q: take the angle in [0, π]
+                s = np.sqrt(np.einsum("...i,...i->...", v, v))
+                angle = 2.0 * np.arctan2(s, np.abs(w))
+                out[..., u + 3:u + 6] = v * np.where(s > 0.0, angle / np.where(s > 0.0, s, 1.0), 2.0)[..., None]
+        return out
+
+    def jacobian_to_user(self, J: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Columns of a Pinocchio Jacobian ``(6, nv)`` → derivatives w.r.t. user coordinates ``(6, dof)``.
+
+        Planar and free joints differ: Pinocchio's velocity is in the joint's own axes, so
+        ∂/∂(x, y[, z]) in parent axes are ``Rᵀ``-combinations of its linear columns, and
+        ∂/∂(rx, ry, rz) of a free joint go through the right Jacobian of the exponential map
+        (``ω_local = J_r(r) ṙ``, ``pin.Jexp3``).
+        """
+        out = np.empty(J.shape[:-1] + (self.dof,))
+        for joint in self.joints:
+            u, v = joint.idx_user, joint.idx_v
+            if joint.kind == "planar":
+                theta = q[u + 2]
+                c, s = np.cos(theta), np.sin(theta)
+                out[..., u] = c * J[..., v] - s * J[..., v + 1]
+                out[..., u + 1] = s * J[..., v] + c * J[..., v + 1]
+                out[..., u + 2] = J[..., v + 2]
+            elif joint.kind == "free":
+                r = np.asarray(q[u + 3:u + 6], dtype=float)
+                out[..., u:u + 3] = J[..., v:v + 3] @ pin.exp3(r).T
+                out[..., u + 3:u + 6] = J[..., v + 3:v + 6] @ pin.Jexp3(r)
+            else:
+                out[..., u] = J[..., v]
+        return out

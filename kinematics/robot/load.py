@@ -1,0 +1,42 @@
+"""``load``: a Robot from whatever names or holds a robot description.
+
+Sources, tried in this order: an example-robot-data name (``"panda"``); a description file
+(``.toml``, :mod:`kinematics.descriptions`); URDF XML text; a URDF file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..descriptions import load_description
+from ..dh import DHTable
+from ..errors import URDFError
+from .example_robot_data import ROBOTS, share_dir, urdf_path
+from .robot import Robot
+
+DESCRIPTION_SUFFIXES = (".toml",)
+
+
+def load(source) -> Robot:
+    """A Robot from an example-robot-data name, a URDF path or text, or a ``robots/`` description file."""
+    if isinstance(source, str) and source in ROBOTS:
+        return Robot.from_urdf(urdf_path(source), package_dirs=[share_dir()])
+    if isinstance(source, (str, Path)) and str(source).endswith(DESCRIPTION_SUFFIXES):
+        description = load_description(source)
+        if isinstance(description, DHTable):
+            return Robot.from_dh(description)
+        return Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame)  # a mobile base or manipulator
+    if isinstance(source, str) and not source.lstrip("\ufeff \t\r\n").startswith("<") and not _exists(source):
+        raise URDFError(
+            f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), "
+            f"a URDF or description file, or URDF text; got {source!r:.80}"
+        )
+    return Robot.from_urdf(source)
+
+
+def _exists(path: str) -> bool:
+    """Whether ``path`` names an existing file or folder (False for names the system cannot look up)."""
+    try:
+        return Path(path).exists()
+    except (OSError, ValueError):  # a name too long, a NUL byte
+        return False

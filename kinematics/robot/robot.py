@@ -1,0 +1,300 @@
+"""``Robot``: a Pinocchio model queried in user joint coordinates.
+
+Inputs are one number per degree of freedom (see :mod:`kinematics.robot.coordinates`); outputs
+are fresh numpy float64 arrays, never views into Pinocchio's data. The algorithms above the robot
+(:mod:`kinematics.ik`, :mod:`kinematics.velocity`) are functions of a Robot's public interface and
+never import this module; the methods here bind them.
+
+Threads. ``robot.model`` is shared and never written after construction. Everything a computation
+writes lives per thread: each thread that uses the robot gets its own ``pinocchio.Data`` (``robot.data``
+is the calling thread's) and its own scratch objects (:meth:`Robot.thread_cache`), so one Robot may be
+used from several threads at once. What is read-only once built — batch-FK chains, IK seed tables —
+is built once per robot and shared (:meth:`Robot.cache`).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable
+from math import fsum, isfinite
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import KinematicsError, URDFError
+from ..ik import solve_ik
+from ..urdf import read_urdf, resolve_mesh
+from ..validation import check_array, check_choice, check_count, check_rng
+from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
+from .chain_fk import ChainFK
+from .configuration_space import ConfigurationSpace
+from .coordinates import Coordinates
+from .frames import default_ee_frame, frame_ids
+from .model import build_model
+
+REFERENCE_FRAMES = {"world": pin.LOCAL_WORLD_ALIGNED, "local": pin.LOCAL}
+
+
+class _PerThread(threading.local):
+    """What one thread writes while it uses a robot: its Pinocchio Data and the algorithms' scratch."""
+
+    def __init__(self, model):
+        self.data = model.createData()
+        self.scratch: dict = {}
+
+
+class Robot:
+    """A kinematic tree loaded into Pinocchio.
+
+    ``robot.model`` and ``robot.data`` are the Pinocchio objects for users who need more
+    (``data`` is the calling thread's); every method takes and returns user coordinates ``q`` of
+    length ``robot.dof``. ``ee_frame`` is the frame used when a method is given none; assigning it
+    takes effect at once.
+    """
+
+    def __init__(self, urdf: str, ee_frame: str | None = None, package_dirs=None, urdf_path: Path | None = None,
+                 dh=None):
+        self.model = build_model(urdf)
+        self.dh = dh
+        """The :class:`~kinematics.dh.DHTable` this robot was made from, or None."""
+        self.coordinates = Coordinates(self.model)
+        self._urdf = urdf
+        self._package_dirs = _folders(package_dirs)
+        self._urdf_path = urdf_path
+        self._frame_ids = frame_ids(self.model)
+        self._thread = _PerThread(self.model)
+        self._cache: dict = {}
+        self._cache_lock = threading.Lock()
+        self._same_q = {joint.kind for joint in self.coordinates.joints} <= {"revolute", "prismatic"}  # user q is Pinocchio's
+        self._q_shape = (self.coordinates.dof,)
+        self.ee_frame = default_ee_frame(self.model) if ee_frame is None else ee_frame
+
+    @classmethod
+    def from_urdf(cls, path_or_xml, package_dirs=None, ee_frame: str | None = None) -> Robot:
+        """Load a URDF file or URDF XML text; ``package_dirs`` are searched first for ``package://`` meshes."""
+        text, path = read_urdf(path_or_xml)
+        return cls(text, ee_frame=ee_frame, package_dirs=package_dirs, urdf_path=path)
+
+    @classmethod
+    def from_dh(cls, table) -> Robot:
+        """The robot of a :class:`~kinematics.dh.DHTable`, through its generated URDF."""
+        return cls(table.to_urdf(), ee_frame=table.ee_frame, dh=table)
+
+    # -- description -------------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return self.model.name
+
+    @property
+    def dof(self) -> int:
+        return self.coordinates.dof
+
+    @property
+    def joint_names(self) -> list[str]:
+        """One name per degree of freedom (planar joints give ``NAME_x``, ``NAME_y``, ``NAME_theta``)."""
+        return list(self.coordinates.names)
+
+    @property
+    def frame_names(self) -> list[str]:
+        return list(self._frame_ids)
+
+    @property
+    def ee_frame(self) -> str:
+        """The frame every method uses when given none; assignable (an unknown name is a KinematicsError)."""
+        return self._ee_frame
+
+    @ee_frame.setter
+    def ee_frame(self, frame: str) -> None:
+        fid = self.frame_id(frame, "ee_frame")
+        self._ee_frame, self._ee_id = frame, fid
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower joint limits ``(dof,)`` [rad or m]; ``-inf`` where unbounded."""
+        return self.coordinates.lower.copy()
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper joint limits ``(dof,)`` [rad or m]; ``+inf`` where unbounded."""
+        return self.coordinates.upper.copy()
+
+    @property
+    def data(self):
+        """The calling thread's ``pinocchio.Data`` of ``model`` (each thread has its own)."""
+        return self._thread.data
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, dof={self.dof}, ee_frame={self.ee_frame!r})"
+
+    def to_urdf(self) -> str:
+        """The URDF text this robot was built from."""
+        return self._urdf
+
+    def configuration_space(self) -> ConfigurationSpace:
+        """The configuration space as a product of ℝ and 𝕊 factors (chapter §3.6)."""
+        return ConfigurationSpace.of(self)
+
+    def mesh_path(self, filename: str) -> Path:
+        """Resolve a mesh filename of this robot's URDF (see :func:`kinematics.urdf.resolve_mesh`)."""
+        return resolve_mesh(filename, self._package_dirs, self._urdf_path)
+
+    def frame_id(self, frame: str | None = None, name: str = "frame") -> int:
+        """Pinocchio's id of ``frame`` (default ``ee_frame``); an unknown name lists the robot's frames.
+
+        ``name`` is the argument named in the error message.
+        """
+        if frame is None:
+            return self._ee_id
+        fid = self._frame_ids.get(frame) if isinstance(frame, str) else None
+        if fid is None:
+            raise KinematicsError(f"{name} must be one of the robot's frames {', '.join(self._frame_ids)}; got {frame!r:.80}")
+        return fid
+
+    def check_q(self, q, name: str = "q") -> np.ndarray:
+        """``q`` validated as one configuration: finite float64 ``(dof,)``."""
+        return check_array(q, name, self._q_shape, batch=False)
+
+    # -- caches ------------------------------------------------------------------------------
+    def cache(self, key, build: Callable[[], Any]):
+        """The robot's shared, read-only object under ``key``, built once by ``build()`` (any thread)."""
+        value = self._cache.get(key)
+        if value is None:
+            with self._cache_lock:
+                value = self._cache.get(key)
+                if value is None:
+                    value = self._cache[key] = build()
+        return value
+
+    def thread_cache(self, key, build: Callable[[], Any]):
+        """The calling thread's own object under ``key`` (scratch that a computation writes), built by ``build()``."""
+        scratch = self._thread.scratch
+        value = scratch.get(key)
+        if value is None:
+            value = scratch[key] = build()
+        return value
+
+    # -- configurations ----------------------------------------------------------------------
+    def neutral(self) -> np.ndarray:
+        """Pinocchio's neutral configuration in user coordinates (may lie outside the limits)."""
+        return self.coordinates.from_pinocchio(pin.neutral(self.model))
+
+    def random_q(self, rng=None) -> np.ndarray:
+        """A uniformly random configuration within the limits; unbounded angles in [−π, π], unbounded
+        lengths in [−1, 1] m, and a free-flying base's orientation uniform over SO(3)."""
+        return self.coordinates.sample(check_rng(rng), 1)[0]
+
+    def random_q_batch(self, n: int, rng=None) -> np.ndarray:
+        """``n`` configurations ``(n, dof)`` drawn as :meth:`random_q` draws one."""
+        return self.coordinates.sample(check_rng(rng), check_count(n, "n"))
+
+    def pinocchio_q(self, q) -> np.ndarray:
+        """Pinocchio's configuration vector ``(nq,)`` for user coordinates ``q`` (validated)."""
+        return self.coordinates.to_pinocchio(self.check_q(q))
+
+    # -- forward kinematics and Jacobians ----------------------------------------------------
+    # The hot paths of fk and jacobian try the common case first — a float array, joints
+    # whose coordinates Pinocchio shares, a known frame — and hand anything else to the
+    # checked path, which validates every argument and says what is wrong.
+
+    def fk(self, q, frame: str | None = None) -> np.ndarray:
+        """Pose ``H`` (4×4) of ``frame`` (default ``ee_frame``) in the world at configuration ``q``."""
+        if self._same_q:
+            try:  # q.tolist() fails for lists, nests for 2-D arrays; fsum is NaN or inf if any entry is
+                if q.dtype.kind == "f" and isfinite(fsum(q.tolist())):
+                    fid = self._ee_id if frame is None else self._frame_ids[frame]
+                    data = self._thread.data
+                    pin.forwardKinematics(self.model, data, q)
+                    return pin.updateFramePlacement(self.model, data, fid).homogeneous
+            except (AttributeError, KeyError, TypeError, ValueError, OverflowError):
+                pass
+        q_pin, fid = self.pinocchio_q(q), self.frame_id(frame)
+        data = self._thread.data
+        pin.forwardKinematics(self.model, data, q_pin)
+        return pin.updateFramePlacement(self.model, data, fid).homogeneous
+
+    def fk_frames(self, q) -> dict[str, np.ndarray]:
+        """Poses (4×4) of every frame in ``frame_names`` at configuration ``q``."""
+        data = self._thread.data
+        pin.framesForwardKinematics(self.model, data, self.pinocchio_q(q))
+        return {name: data.oMf[fid].homogeneous for name, fid in self._frame_ids.items()}
+
+    def fk_batch(self, Q, frame: str | None = None) -> np.ndarray:
+        """Poses ``(N, 4, 4)`` of ``frame`` for configurations ``Q`` of shape ``(N, dof)``, vectorised over N."""
+        Q = check_array(Q, "Q", (None, self.dof), batch=False)
+        return self.chain_fk(frame)(Q)
+
+    def chain_fk(self, frame: str | None = None) -> ChainFK:
+        """The vectorised forward kinematics of ``frame`` (default ``ee_frame``), built once per frame."""
+        fid = self.frame_id(frame)
+        return self.cache(("chain_fk", fid), lambda: ChainFK(self, fid))
+
+    def jacobian(self, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+        """Geometric Jacobian ``(6, dof)`` of ``frame``, rows ``[vx, vy, vz, ωx, ωy, ωz]``.
+
+        ``reference="world"``: velocity of the frame origin and angular velocity in world axes
+        (Pinocchio ``LOCAL_WORLD_ALIGNED``; the chapter's J, Eq. 3.212). ``reference="local"``:
+        both in the frame's own axes (Pinocchio ``LOCAL``). Columns are ∂/∂q_i of the user's
+        coordinates.
+        """
+        if self._same_q:
+            try:
+                if q.dtype.kind == "f" and isfinite(fsum(q.tolist())):
+                    fid = self._ee_id if frame is None else self._frame_ids[frame]
+                    J = pin.computeFrameJacobian(self.model, self._thread.data, q, fid, REFERENCE_FRAMES[reference])
+                    return J if J.ndim == 2 else J.reshape(6, -1)  # Pinocchio gives a 6 × 1 Jacobian as (6,)
+            except (AttributeError, KeyError, TypeError, ValueError, OverflowError):
+                pass
+        q, fid = self.check_q(q), self.frame_id(frame)
+        rf = REFERENCE_FRAMES[check_choice(reference, "reference", tuple(REFERENCE_FRAMES))]
+        J = pin.computeFrameJacobian(self.model, self._thread.data, self.coordinates.to_pinocchio(q), fid, rf)
+        return self.coordinates.jacobian_to_user(J.reshape(6, -1), q)
+
+    def jacobian_batch(self, Q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+        """Jacobians ``(N, 6, dof)`` of ``frame`` at configurations ``Q`` ``(N, dof)``, as :meth:`jacobian`
+        gives them one by one; vectorised over N (a chain with a free-flying joint loops)."""
+        Q = check_array(Q, "Q", (None, self.dof), batch=False)
+        check_choice(reference, "reference", tuple(REFERENCE_FRAMES))
+        chain = self.chain_fk(frame)
+        if not chain.has_jacobians:
+            return np.array([self.jacobian(q, frame, reference) for q in Q]).reshape(len(Q), 6, self.dof)
+        J, R = chain.jacobians(Q)
+        if reference == "local":  # both rows in the frame's own axes: Rᵀ J_v, Rᵀ J_ω
+            J = np.concatenate([np.einsum("nji,njk->nik", R, J[:, :3]), np.einsum("nji,njk->nik", R, J[:, 3:])], axis=1)
+        return J
+
+    # -- velocity kinematics (§3.9) ----------------------------------------------------------
+    def manipulability(self, q, frame: str | None = None, rows=None) -> float:
+        """Yoshikawa's manipulability ``sqrt(det(J Jᵀ))`` of the world Jacobian of ``frame`` at ``q``.
+
+        ``rows`` picks task rows of ``[vx, vy, vz, ωx, ωy, ωz]`` (e.g. ``(0, 1)`` for the planar
+        ``J_V``); see :func:`kinematics.velocity.manipulability`.
+        """
+        return float(manipulability(task_rows(self.jacobian(q, frame), rows)))
+
+    def is_singular(self, q, frame: str | None = None, tol: float | None = None, rows=None) -> bool:
+        """True if the smallest singular value of the (row-selected) world Jacobian is below ``tol``.
+
+        ``tol`` defaults to :data:`kinematics.velocity.SINGULARITY_TOL`; ``rows`` as in :meth:`manipulability`.
+        """
+        return bool(is_singular(task_rows(self.jacobian(q, frame), rows), SINGULARITY_TOL if tol is None else tol))
+
+    # -- inverse kinematics (§3.8–3.9) -------------------------------------------------------
+    ik = solve_ik
+    """``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``: joint coordinates that put
+    ``frame`` at ``target`` (a 4×4 pose or a 3-vector position), an ``IKResult`` — :func:`kinematics.ik.solve_ik`
+    with the robot first (the method itself, so a solve pays for no extra call)."""
+
+
+def _folders(package_dirs) -> tuple[Path, ...]:
+    """``package_dirs`` as a tuple of paths: None, one folder, or an iterable of folders."""
+    if package_dirs is None:
+        return ()
+    if isinstance(package_dirs, (str, os.PathLike)):
+        package_dirs = [package_dirs]
+    try:
+        return tuple(Path(folder) for folder in package_dirs)
+    except TypeError:
+        raise URDFError(f"package_dirs must be a folder or a list of folders; got {package_dirs!r:.80}") from None

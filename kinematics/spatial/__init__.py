@@ -1,0 +1,55 @@
+"""Spatial maths (chapter §3.1, §3.3–3.5): rotations, Euler angles, axis-angle, quaternions,
+homogeneous transforms and angle wrapping. Pure numpy: nothing here imports Pinocchio.
+
+Every function takes one item or a batch with a leading dimension and validates its input
+(:mod:`kinematics.validation`); the conventions are those of the package docstring.
+"""
+
+from .angles import wrap_angle
+from .axis_angle import axis_angle_to_matrix, matrix_to_axis_angle, matrix_to_rotvec, rotvec_to_matrix
+from .euler import euler_to_matrix, matrix_to_euler
+from .quaternions import (
+    axis_angle_to_quat,
+    matrix_to_quat,
+    quat_canonical,
+    quat_conjugate,
+    quat_inverse,
+    quat_multiply,
+    quat_rotate,
+    quat_slerp,
+    quat_to_axis_angle,
+    quat_to_matrix,
+)
+from .rotations import is_rotation_matrix, rot_2d, rot_x, rot_y, rot_z, skew
+from .transforms import compose, invert_transform, make_transform, transform_directions, transform_points
+
+__all__ = [
+    "axis_angle_to_matrix",
+    "axis_angle_to_quat",
+    "compose",
+    "euler_to_matrix",
+    "invert_transform",
+    "is_rotation_matrix",
+    "make_transform",
+    "matrix_to_axis_angle",
+    "matrix_to_euler",
+    "matrix_to_quat",
+    "matrix_to_rotvec",
+    "quat_canonical",
+    "quat_conjugate",
+    "quat_inverse",
+    "quat_multiply",
+    "quat_rotate",
+    "quat_slerp",
+    "quat_to_axis_angle",
+    "quat_to_matrix",
+    "rot_2d",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "rotvec_to_matrix",
+    "skew",
+    "transform_directions",
+    "transform_points",
+    "wrap_angle",
+]

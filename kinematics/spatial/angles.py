@@ -1,0 +1,52 @@
+"""Angles wrapped into (−π, π]: the package's one rule for "the same angle, the short way round".
+
+``x`` is replaced by ``x − n·2π`` (2π the double nearest it) in ``(−π, π]``, exactly: the C library's
+``fmod`` is exact, and the one correction by ±2π that may follow is exact too (Sterbenz's lemma:
+its operands lie within a factor of two of each other). So ``π`` stays ``π``, ``−π`` becomes ``π``,
+and ``nextafter(π, 4)`` becomes ``−π + 4.4e-16``, the exact remainder. :func:`wrap` is the same rule
+on one Python float, for scalar code paths where numpy's call overhead would dominate.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..validation import check_array
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap_angle(theta):
+    """Angle(s) ``theta`` [rad], a number or an array of any shape, wrapped into (−π, π].
+
+    >>> wrap_angle(3 * np.pi / 2) == -np.pi / 2, wrap_angle(-np.pi) == np.pi
+    (True, True)
+    """
+    if type(theta) is float and math.isfinite(theta):
+        return wrap(theta)
+    try:
+        shape = np.shape(theta)
+    except ValueError:  # a ragged list
+        shape = (None,)
+    angles = check_array(theta, "theta", (None,) * len(shape), batch=False)
+    return float(wrap_array(angles)) if angles.ndim == 0 else wrap_array(angles)
+
+
+def wrap(theta: float) -> float:
+    """One finite angle [rad] into (−π, π] (see the module docstring)."""
+    r = math.fmod(theta, TWO_PI)
+    if r > math.pi:
+        return r - TWO_PI
+    if r <= -math.pi:
+        return r + TWO_PI
+    return r + 0.0  # −0.0 becomes 0.0
+
+
+def wrap_array(theta: np.ndarray) -> np.ndarray:
+    """Finite angles [rad] into (−π, π], element by element: a new array."""
+    r = np.fmod(theta, TWO_PI)
+    r -= np.where(r > math.pi, TWO_PI, 0.0)
+    r += np.where(r <= -math.pi, TWO_PI, 0.0)
+    return r + 0.0

@@ -1,0 +1,71 @@
+"""Axis-angle pairs and rotation vectors (chapter §3.3.3, Eqs. 3.86–3.89).
+
+A rotation by ``θ`` about the unit axis ``k``; the rotation vector is ``v = θ k``,
+whose length is the angle and whose direction is the axis. Batch inputs:
+``axis (N, 3)``, ``angle (N,)``, ``R (N, 3, 3)``, ``rotvec (N, 3)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._layout import chunks, vector_norm
+from .quaternions import unit_quat_to_axis_angle, rotation_to_quat
+from ..validation import check_array, check_axis_angle, check_rotation
+
+
+def axis_angle_to_matrix(axis, angle) -> np.ndarray:
+    """Rotation by ``angle`` [rad] about ``axis`` (normalised; zero is an error), by Rodrigues' formula (Eq. 3.86)."""
+    k, theta = check_axis_angle(axis, angle)
+    return _rodrigues(k, theta)
+
+
+def _rodrigues(k: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """Eq. 3.86 for unit axes ``(3,)`` or ``(N, 3)`` and angles ``()`` or ``(N,)``."""
+    if k.ndim == 1:
+        return _rodrigues_entries(*k, np.cos(theta), np.sin(theta))
+    R = np.empty((len(k), 3, 3))
+    for part in chunks(len(k)):
+        c, s = np.cos(theta[part]), np.sin(theta[part])
+        R[part] = _rodrigues_entries(*k[part].T, c, s).transpose(2, 0, 1)
+    return R
+
+
+def _rodrigues_entries(kx, ky, kz, c, s) -> np.ndarray:
+    """``cos θ I + sin θ [k]× + (1 − cos θ) k kᵀ`` on numbers or arrays of length M: ``(3, 3)`` or ``(3, 3, M)``."""
+    v = 1.0 - c
+    # adding c · 0 (the off-diagonal of cos θ I) gives zero entries the sign of the three-term sum
+    zero = c * 0.0
+    sx, sy, sz = s * kx, s * ky, s * kz
+    xy, xz, yz = v * (kx * ky) + zero, v * (kx * kz) + zero, v * (ky * kz) + zero
+    return np.array(
+        [
+            [c + v * (kx * kx), xy - sz, xz + sy],
+            [xy + sz, c + v * (ky * ky), yz - sx],
+            [xz - sy, yz + sx, c + v * (kz * kz)],
+        ]
+    )
+
+
+def matrix_to_axis_angle(R) -> tuple[np.ndarray, np.ndarray]:
+    """Axis ``(3,)`` and angle in ``[0, π]`` of rotation ``R``; angle 0 gives axis ``[0, 0, 1]``.
+
+    Eqs. 3.88–3.89 lose accuracy near 0 and divide by zero at 0 and π; going through the
+    quaternion (Shepperd's method) is exact there. At ``θ = π`` the axes ``±k`` describe
+    the same rotation; the one returned has its first non-zero component positive.
+    """
+    return unit_quat_to_axis_angle(rotation_to_quat(check_rotation(R)))
+
+
+def rotvec_to_matrix(rotvec) -> np.ndarray:
+    """Rotation of the rotation vector ``v = θ k`` [rad]; ``v = 0`` is the identity."""
+    v = check_array(rotvec, "rotvec", (3,))
+    theta = vector_norm(v)
+    k = np.where((theta == 0.0)[..., None], [0.0, 0.0, 1.0], v / np.where(theta == 0.0, 1.0, theta)[..., None])
+    return _rodrigues(k, theta)
+
+
+def matrix_to_rotvec(R) -> np.ndarray:
+    """Rotation vector ``θ k`` of ``R``, with ``θ`` in ``[0, π]``."""
+    axis, angle = matrix_to_axis_angle(R)
+    return axis * angle[..., None]

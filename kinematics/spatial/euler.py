@@ -1,0 +1,133 @@
+"""Euler angles in all 12 orders, in the current or the fixed frame (chapter §3.3.2).
+
+``order`` names the axes of the three rotations by angles ``(α, β, γ)``:
+
+* ``frame="current"`` (intrinsic, postmultiply, Eq. 3.72): ``R = R_a(α) R_b(β) R_c(γ)``;
+* ``frame="fixed"`` (extrinsic, premultiply, Eq. 3.73): ``R = R_c(γ) R_b(β) R_a(α)``.
+
+Six orders use three different axes (Tait–Bryan, e.g. ``ZYX``; gimbal lock at
+``β = ±π/2``), six repeat the first axis (proper Euler, e.g. ``ZYZ``; lock at ``β = 0, π``).
+Returned angles lie in ``(−π, π]``, with ``β`` in ``[−π/2, π/2]`` for Tait–Bryan orders
+and in ``[0, π]`` for proper Euler orders.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ..errors import GimbalLockWarning
+from .angles import wrap_array
+from .quaternions import hamilton, unit_quat_to_matrix
+from ..validation import check_array, check_choice, check_rotation, check_scalar
+
+ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
+FRAMES = ("current", "fixed")
+LOCK_TOL = 1e-10
+"""Gimbal lock is declared where |cos β| (Tait–Bryan) or |sin β| (proper Euler) is at most this."""
+
+
+def _axes(order: str) -> tuple[int, int, int]:
+    check_choice(order, "order", ORDERS)
+    return tuple("XYZ".index(c) for c in order)
+
+
+def _elementary_quat(axis: int, angle: np.ndarray) -> np.ndarray:
+    q = np.zeros(angle.shape + (4,))
+    q[..., 0] = np.cos(0.5 * angle)
+    q[..., 1 + axis] = np.sin(0.5 * angle)
+    return q
+
+
+def euler_to_matrix(angles, order: str = "ZYX", frame: str = "current") -> np.ndarray:
+    """Rotation matrix of Euler angles ``(α, β, γ)`` [rad]: ``(3,)`` → ``(3, 3)``, ``(N, 3)`` → ``(N, 3, 3)``."""
+    angles = check_array(angles, "angles", (3,))
+    a, b, c = _axes(order)
+    check_choice(frame, "frame", FRAMES)
+    qa = _elementary_quat(a, angles[..., 0])
+    qb = _elementary_quat(b, angles[..., 1])
+    qc = _elementary_quat(c, angles[..., 2])
+    q = hamilton(hamilton(qa, qb), qc) if frame == "current" else hamilton(hamilton(qc, qb), qa)
+    return unit_quat_to_matrix(q)
+
+
+def matrix_to_euler(R, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL) -> np.ndarray:
+    """Euler angles ``(α, β, γ)`` [rad] of rotation(s) ``R``: ``(3, 3)`` → ``(3,)``, ``(N, 3, 3)`` → ``(N, 3)``.
+
+    At gimbal lock (within ``lock_tol``) only a combination of α and γ is defined: this
+    warns :class:`GimbalLockWarning`, sets the third angle γ to 0 and returns the α that
+    reproduces ``R``. Everywhere else ``euler_to_matrix`` of the result reproduces ``R``
+    to rounding, also arbitrarily close to lock.
+    """
+    R = check_rotation(R)
+    axes = _axes(order)
+    check_choice(frame, "frame", FRAMES)
+    lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
+    if frame == "current":
+        angles, locked = _intrinsic(R, axes, lock_tol)
+    else:
+        # R = R_c(γ) R_b(β) R_a(α)  ⇔  Rᵀ = R_a(−α) R_b(−β) R_c(−γ): current frame, same order
+        angles, locked = _intrinsic(np.swapaxes(R, -1, -2), axes, lock_tol)
+        angles = -angles
+        if axes[0] == axes[2]:  # bring β from [−π, 0] back to [0, π]: (α+π, −β, γ+π) is the same R
+            flip = ~locked
+            angles[..., 0] += np.where(flip, np.pi, 0.0)
+            angles[..., 2] += np.where(flip, np.pi, 0.0)
+            angles[..., 1] = np.abs(angles[..., 1])
+    if locked.any():
+        where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
+        count = f" for {int(locked.sum())} of {locked.size} matrices" if locked.ndim else ""
+        warnings.warn(
+            f"gimbal lock in {order} Euler angles ({frame} frame) at {where}{count}: "
+            "only α and γ combined are defined; γ is set to 0",
+            GimbalLockWarning,
+            stacklevel=2,
+        )
+    return wrap_array(angles)
+
+
+def _intrinsic(R: np.ndarray, axes: tuple[int, int, int], lock_tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Angles with ``R = R_i(α) R_j(β) R_k(γ)`` and the gimbal-lock mask."""
+    i, j, k = axes
+    s = 1.0 if (j - i) % 3 == 1 else -1.0  # +1 when (i, j, third axis) is a cyclic permutation
+    if i != k:  # Tait–Bryan
+        cos_beta = np.hypot(R[..., i, i], R[..., i, j])
+        beta = np.arctan2(s * R[..., i, k], cos_beta)
+        locked = cos_beta <= lock_tol
+        alpha = np.arctan2(-s * R[..., j, k], R[..., k, k])
+        third = k
+    else:  # proper Euler
+        l = 3 - i - j
+        sin_beta = np.hypot(R[..., i, j], R[..., i, l])
+        beta = np.arctan2(sin_beta, R[..., i, i])
+        locked = sin_beta <= lock_tol
+        alpha = np.arctan2(R[..., j, i], -s * R[..., l, i])
+        third = l
+    # at lock, R = R_i(α) R_j(β) with γ = 0, so column j of R is R_i(α) e_j
+    alpha_locked = np.arctan2(s * R[..., third, j], R[..., j, j])
+    alpha = np.where(locked, alpha_locked, alpha)
+    gamma = np.where(locked, 0.0, _residual_angle(R, i, alpha, j, beta, k))
+    return np.stack([alpha, beta, gamma], axis=-1), locked
+
+
+def _residual_angle(R: np.ndarray, i: int, alpha: np.ndarray, j: int, beta: np.ndarray, k: int) -> np.ndarray:
+    """γ of the rotation ``R_j(β)ᵀ R_i(α)ᵀ R``, taken to be ``R_k(γ)``.
+
+    Solving γ from what α and β leave over keeps the three angles consistent, so the
+    result reproduces ``R`` even where α alone is poorly determined (near gimbal lock).
+    """
+    a, b = (k + 1) % 3, (k + 2) % 3
+    v = R[..., :, a]
+    v = _rotate_about(v, i, -alpha)
+    v = _rotate_about(v, j, -beta)
+    return np.arctan2(v[..., b], v[..., a])
+
+
+def _rotate_about(v: np.ndarray, axis: int, angle: np.ndarray) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    m, n = (axis + 1) % 3, (axis + 2) % 3
+    out = v.copy()
+    out[..., m] = c * v[..., m] - s * v[..., n]
+    out[..., n] = s * v[..., m] + c * v[..., n]
+    return out

@@ -1,0 +1,74 @@
+"""Elementary rotations and the rotation-matrix test (chapter §3.3.1, Eqs. 3.55–3.57).
+
+A rotation matrix ``R_B^G`` holds the axes of frame {B} written in frame {G} as its
+columns (Eq. 3.48). Every function accepts one angle or a 1-D array of N angles and
+returns ``(3, 3)`` or ``(N, 3, 3)`` accordingly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..validation import check_array, check_scalar, rotation_errors
+
+AXES = "XYZ"
+
+
+def _angles(theta, name: str = "theta") -> np.ndarray:
+    return check_array(theta, name, (), batch=True)
+
+
+def axis_rotation(axis: int, theta: np.ndarray) -> np.ndarray:
+    """Rotation by ``theta`` [rad] about coordinate axis 0 (x), 1 (y) or 2 (z); no validation."""
+    c, s = np.cos(theta), np.sin(theta)
+    R = np.zeros(np.shape(theta) + (3, 3))
+    i, j = (axis + 1) % 3, (axis + 2) % 3
+    R[..., axis, axis] = 1.0
+    R[..., i, i] = c
+    R[..., j, j] = c
+    R[..., i, j] = -s
+    R[..., j, i] = s
+    return R
+
+
+def rot_x(theta) -> np.ndarray:
+    """Rotation about x by ``theta`` [rad] (Eq. 3.57)."""
+    return axis_rotation(0, _angles(theta))
+
+
+def rot_y(theta) -> np.ndarray:
+    """Rotation about y by ``theta`` [rad] (Eq. 3.56)."""
+    return axis_rotation(1, _angles(theta))
+
+
+def rot_z(theta) -> np.ndarray:
+    """Rotation about z by ``theta`` [rad] (Eq. 3.55)."""
+    return axis_rotation(2, _angles(theta))
+
+
+def rot_2d(theta) -> np.ndarray:
+    """Planar rotation by ``theta`` [rad]: ``(2, 2)`` or ``(N, 2, 2)`` (Eq. 3.103)."""
+    return axis_rotation(2, _angles(theta))[..., :2, :2]
+
+
+def is_rotation_matrix(R, tol: float = 1e-9):
+    """True where ``R`` is orthonormal (``|RᵀR − I| <= tol``) with ``det R = +1`` within ``tol``.
+
+    ``R`` is ``(3, 3)`` (returns a bool) or ``(N, 3, 3)`` (returns an ``(N,)`` bool array).
+    Reflections (det −1) and non-orthonormal matrices give False.
+    """
+    R = check_array(R, "R", (3, 3))
+    tol = check_scalar(tol, "tol", positive=True)
+    ortho, det = rotation_errors(R)
+    result = (ortho <= tol) & (det <= tol)
+    return bool(result) if result.ndim == 0 else result
+
+
+def skew(v) -> np.ndarray:
+    """The cross-product matrix ``[v]×`` with ``[v]× w = v × w``: ``(3, 3)`` or ``(N, 3, 3)``."""
+    v = check_array(v, "v", (3,))
+    S = np.zeros(v.shape[:-1] + (3, 3))
+    S[..., 0, 1], S[..., 0, 2] = -v[..., 2], v[..., 1]
+    S[..., 1, 0], S[..., 1, 2] = v[..., 2], -v[..., 0]
+    S[..., 2, 0], S[..., 2, 1] = -v[..., 1], v[..., 0]
+    return S

@@ -1,0 +1,75 @@
+"""Homogeneous transforms ``H = [[R, p], [0, 1]]`` (chapter §3.5, Eqs. 3.133–3.138).
+
+``H_B^A`` maps coordinates in frame {B} to frame {A}: ``[P^A; 1] = H_B^A [P^B; 1]``
+(Eq. 3.135). Every function accepts a leading batch dimension (``(N, 4, 4)``,
+``(N, 3)``); single and batched arguments broadcast against each other.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import KinematicsError
+from ..validation import check_array, check_batch, check_choice, check_rotation, check_transform
+
+FRAMES = ("current", "fixed")
+
+
+def make_transform(R=None, p=None) -> np.ndarray:
+    """``[[R, p], [0, 1]]`` from rotation ``R`` (default identity) and translation ``p`` [m] (default 0)."""
+    R = np.eye(3) if R is None else check_rotation(R)
+    p = np.zeros(3) if p is None else check_array(p, "p", (3,))
+    batch = check_batch(("R", R.shape[:-2]), ("p", p.shape[:-1]))
+    H = np.zeros(batch + (4, 4))
+    H[..., :3, :3] = R
+    H[..., :3, 3] = p
+    H[..., 3, 3] = 1.0
+    return H
+
+
+def invert_transform(H) -> np.ndarray:
+    """``H⁻¹ = [[Rᵀ, −Rᵀ p], [0, 1]]`` (Eq. 3.136), exact rather than a general matrix inverse."""
+    H = check_transform(H)
+    Rt = np.swapaxes(H[..., :3, :3], -1, -2)
+    out = np.zeros_like(H)
+    out[..., :3, :3] = Rt
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, H[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def compose(H, motion, frame: str = "current") -> np.ndarray:
+    """Apply ``motion`` to pose ``H`` in the current frame (``H · motion``, Eqs. 3.72, 3.137)
+    or in the fixed frame (``motion · H``, Eqs. 3.73, 3.138).
+
+    Both arguments are 4×4 transforms or both 3×3 rotations (or batches of them).
+    """
+    check_choice(frame, "frame", FRAMES)
+    H, motion = _same_kind(H, motion)
+    check_batch(("H", H.shape[:-2]), ("motion", motion.shape[:-2]))
+    return H @ motion if frame == "current" else motion @ H
+
+
+def _same_kind(H, motion) -> tuple[np.ndarray, np.ndarray]:
+    shape = check_array(H, "H", (None, None)).shape[-2:]
+    if shape == (3, 3):
+        return check_rotation(H, "H"), check_rotation(motion, "motion")
+    if shape == (4, 4):
+        return check_transform(H, "H"), check_transform(motion, "motion")
+    raise KinematicsError(f"H must be a (3, 3) rotation or a (4, 4) transform; got shape {np.shape(H)}")
+
+
+def transform_points(H, points) -> np.ndarray:
+    """``R p + t`` for point(s) [m], i.e. homogeneous coordinates with ``w = 1`` (Eq. 3.135)."""
+    H = check_transform(H)
+    points = check_array(points, "points", (3,))
+    check_batch(("H", H.shape[:-2]), ("points", points.shape[:-1]))
+    return np.einsum("...ij,...j->...i", H[..., :3, :3], points) + H[..., :3, 3]
+
+
+def transform_directions(H, directions) -> np.ndarray:
+    """``R d`` for direction(s): homogeneous coordinates with ``w = 0``, untouched by translation."""
+    H = check_transform(H)
+    directions = check_array(directions, "directions", (3,))
+    check_batch(("H", H.shape[:-2]), ("directions", directions.shape[:-1]))
+    return np.einsum("...ij,...j->...i", H[..., :3, :3], directions)

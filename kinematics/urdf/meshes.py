@@ -1,0 +1,81 @@
+"""Where a URDF's mesh files are: ``package://`` and relative paths, never outside their package.
+
+Search order for ``package://PKG/rel``: the explicit ``package_dirs`` first, then the
+folders around the URDF file, then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``. A
+directory ``D`` serves package ``PKG`` if it is named ``PKG`` or holds ``D/PKG`` (or
+``D/share/PKG`` for an ament prefix). Around the URDF file, where the folders are chosen
+by the file and not by the user, such a folder must also hold a ``package.xml`` (so that
+``package://etc/passwd`` never turns the root folder into a package). ``PKG`` is one
+folder name (not empty, ``.`` or ``..``). A relative path resolves against the URDF's folder
+within the package that contains it (the nearest folder above with a ``package.xml``,
+else the URDF folder's parent). Other URL schemes (``file://``, ``http://``) and absolute
+paths are rejected.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from ..errors import URDFError
+
+_SCHEME = re.compile(r"[A-Za-z][A-Za-z0-9+.\-]*:")
+
+
+def resolve_mesh(filename: str, package_dirs=(), urdf_path: Path | None = None) -> Path:
+    """Absolute path of mesh ``filename``; URDFError if it escapes its package or is not found (listing the paths tried)."""
+    if not isinstance(filename, str):
+        raise URDFError(f"mesh filename must be a string; got {type(filename).__name__} {filename!r:.60}")
+    if "\x00" in filename:
+        raise URDFError(f"mesh filename must not contain NUL characters; got {filename!r:.80}")
+    if filename.startswith("package://"):
+        package, _, relative = filename[len("package://"):].partition("/")
+        if package in ("", ".", "..") or "\\" in package:
+            raise URDFError(f"mesh {filename!r:.80}: package:// must be followed by a package name; got {package!r:.40}")
+        roots = [root for base, trusted in _package_bases(package_dirs, urdf_path) for root in _roots(base, package, trusted)]
+    elif _SCHEME.match(filename) or os.path.isabs(filename):
+        raise URDFError(f"mesh {filename!r:.80}: absolute paths and URLs are not allowed; use package:// or a path relative to the URDF")
+    else:
+        if urdf_path is None:
+            raise URDFError(f"mesh {filename!r:.80} is relative, but the URDF was given as text: pass package_dirs or a file")
+        relative = os.path.relpath(urdf_path.parent / filename, _package_root(urdf_path))
+        roots = [_package_root(urdf_path)]
+    if not relative or os.path.isabs(relative):
+        raise URDFError(f"mesh {filename!r:.80} has no path inside its package")
+    tried = []
+    for root in roots:
+        try:
+            root = root.resolve()
+            candidate = (root / relative).resolve()
+            if not candidate.is_relative_to(root):
+                raise URDFError(f"mesh {filename!r:.80} escapes its package folder {str(root)!r}")
+            tried.append(str(candidate))
+            if candidate.is_file():
+                return candidate
+        except OSError as error:  # a name too long, a symlink loop
+            raise URDFError(f"mesh {filename!r:.80}: cannot look it up in {str(root)!r}: {error.strerror or error}") from None
+    raise URDFError(f"mesh {filename!r:.80} not found; tried: {', '.join(tried) or 'no package folders'}")
+
+
+def _package_bases(package_dirs, urdf_path: Path | None) -> list[tuple[Path, bool]]:
+    """Folders to search, each with whether the user chose it (True) or it merely lies above the URDF (False)."""
+    bases = [(Path(d), True) for d in package_dirs or ()]
+    if urdf_path is not None:
+        bases += [(parent, False) for parent in Path(urdf_path).resolve().parents]
+    for variable in ("ROS_PACKAGE_PATH", "AMENT_PREFIX_PATH"):
+        bases += [(Path(p), True) for p in os.environ.get(variable, "").split(os.pathsep) if p]
+    return bases
+
+
+def _roots(base: Path, package: str, trusted: bool) -> list[Path]:
+    candidates = [base] if base.name == package else [base / package, base / "share" / package]
+    return [p for p in candidates if p.is_dir() and (trusted or (p / "package.xml").is_file())]
+
+
+def _package_root(urdf_path: Path) -> Path:
+    folder = Path(urdf_path).resolve().parent
+    for candidate in (folder, *folder.parents):
+        if (candidate / "package.xml").is_file():
+            return candidate
+    return folder.parent

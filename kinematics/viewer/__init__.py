@@ -1,0 +1,7 @@
+"""The browser 3D preview (meshcat): :class:`Viewer` draws a Robot, its frames, animations, point
+clouds and planar paths (:mod:`.viewer`); :mod:`.scene` records the scene so it exports to static HTML;
+:mod:`.server` runs meshcat's server bound to 127.0.0.1, in a process that never outlives its owner."""
+
+from .viewer import Viewer
+
+__all__ = ["Viewer"]

@@ -1,0 +1,136 @@
+"""The meshcat server as a subprocess that binds to 127.0.0.1 only and never outlives its owner.
+
+meshcat-python's own launcher serves HTTP on every interface, has no port option and leaves
+its server running when the owner forgets ``close()``. :class:`Server` starts this module
+instead (``python -m kinematics.viewer.server``): it serves on ``127.0.0.1`` from port
+``DEFAULT_PORT`` upward, or on exactly the port asked for; it is in a process group of its own,
+which :meth:`Server.close` and an ``atexit`` hook end; and it exits by itself once its parent
+process is gone (even after ``kill -9``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import functools
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import time
+
+from ..errors import KinematicsError
+
+HOST = "127.0.0.1"
+DEFAULT_PORT = 7000
+"""First HTTP port tried when no port is given (meshcat's default); the next free one is used."""
+START_TIMEOUT = 30.0
+"""[s] Time the server may take to report its URLs."""
+STOP_TIMEOUT = 5.0
+"""[s] Time the server may take to exit after SIGTERM before it is killed."""
+PARENT_POLL = 0.5
+"""[s] How often the server checks that its parent process still exists."""
+
+
+class Server:
+    """A running meshcat server: ``url`` (the page) and ``zmq_url`` (the command socket)."""
+
+    def __init__(self, port: int | None = None):
+        command = [sys.executable, "-u", "-m", "kinematics.viewer.server", "--parent", str(os.getpid())]
+        if port is not None:
+            command += ["--port", str(port)]
+        self.process = subprocess.Popen(
+            command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True
+        )
+        atexit.register(self.close)
+        try:
+            fields = self._read_urls()
+        except BaseException:
+            self.close()
+            raise
+        self.url, self.zmq_url = fields["web_url"], fields["zmq_url"]
+
+    @property
+    def pid(self) -> int:
+        return self.process.pid
+
+    def _read_urls(self) -> dict[str, str]:
+        fields: dict[str, str] = {}
+        deadline = time.monotonic() + START_TIMEOUT
+        with selectors.DefaultSelector() as selector:
+            selector.register(self.process.stdout, selectors.EVENT_READ)
+            while not {"web_url", "zmq_url"} <= fields.keys():
+                if not selector.select(max(0.0, deadline - time.monotonic())):
+                    raise KinematicsError(f"the meshcat server did not start within {START_TIMEOUT:g} s")
+                line = self.process.stdout.readline().decode("utf-8", "replace").strip()
+                if not line:
+                    raise KinematicsError("the meshcat server exited before it reported its URL")
+                key, _, value = line.partition("=")
+                if key == "error":
+                    raise KinematicsError(value)
+                fields[key] = value
+        self.process.stdout.close()
+        return fields
+
+    def close(self) -> None:
+        """End the server and everything in its process group; safe to call twice."""
+        atexit.unregister(self.close)
+        if self.process.poll() is None:
+            _signal_group(self.process.pid, signal.SIGTERM)
+            try:
+                self.process.wait(STOP_TIMEOUT)
+            except subprocess.TimeoutExpired:
+                pass
+        _signal_group(self.process.pid, signal.SIGKILL)  # children that ignored SIGTERM
+        if self.process.poll() is None:
+            self.process.wait()
+        if self.process.stdout and not self.process.stdout.closed:
+            self.process.stdout.close()
+
+
+def _signal_group(pgid: int, sig: int) -> None:
+    try:
+        os.killpg(pgid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the server: print ``zmq_url=…`` and ``web_url=…`` (or ``error=…``), then serve."""
+    import tornado.ioloop  # meshcat's server, only in the server's own process
+    from meshcat.servers.zmqserver import ZMQWebSocketBridge
+
+    class LocalBridge(ZMQWebSocketBridge):
+        def make_app(self):
+            app = super().make_app()
+            app.listen = functools.partial(app.listen, address=HOST)  # meshcat listens on every interface
+            return app
+
+    parser = argparse.ArgumentParser(prog="python -m kinematics.viewer.server")
+    parser.add_argument("--port", type=int, help=f"HTTP port (default: the first free one from {DEFAULT_PORT})")
+    parser.add_argument("--parent", type=int, required=True, help="exit when this process is gone")
+    args = parser.parse_args(argv)
+    if os.getppid() != args.parent:
+        return 1
+    try:
+        bridge = LocalBridge(host=HOST, port=args.port)
+    except OSError as error:
+        print(f"error=port {args.port} on {HOST} is not available ({error.strerror or error})", flush=True)
+        return 1
+    print(f"zmq_url={bridge.zmq_url}\nweb_url={bridge.web_url}", flush=True)
+    devnull = os.open(os.devnull, os.O_WRONLY)  # nobody reads our output any more
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
+
+    def check_parent():
+        if os.getppid() != args.parent:
+            bridge.ioloop.stop()
+
+    tornado.ioloop.PeriodicCallback(check_parent, PARENT_POLL * 1000).start()
+    bridge.run()  # SIGTERM's default action ends the process
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

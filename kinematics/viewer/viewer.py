@@ -1,0 +1,310 @@
+"""Browser 3D preview on meshcat: a Robot at q, its frames, animations, point clouds and planar paths.
+
+``Viewer(robot, q)`` starts a meshcat server bound to 127.0.0.1 (the first free port from 7000,
+or ``port``), prints its URL and draws the robot's URDF visuals — STL, DAE and OBJ meshes, and
+the boxes, cylinders and spheres that DH robots get — with every link at its pose at ``q``.
+``Viewer(..., serve=False)`` draws without a server, for :meth:`Viewer.static_html` (a
+self-contained page) and inline notebook output. Close the viewer (``close()`` or ``with``) to
+end the server; it also ends when the program exits.
+
+Scene paths (under meshcat's ``/meshcat``)::
+
+    robot/<link>/visual_<i>        the link's URDF visuals; <link> carries the link pose
+    frames/world                   RGB triads (x red, y green, z blue): the world frame,
+    frames/joints/<joint>          every joint frame,
+    frames/ee                      and the end effector
+    path/ee                        the end-effector path of the last animation
+    points/<name>                  point clouds (e.g. workspace samples)
+    mobile/<name>/...              a planar path (x, y, θ), headings, and the instantaneous centre
+"""
+
+from __future__ import annotations
+
+import html
+import io
+import webbrowser
+
+import meshcat
+import meshcat.geometry as g
+import numpy as np
+import pinocchio as pin
+import yourdfpy
+from meshcat.animation import Animation
+
+from ..errors import KinematicsError, URDFError
+from ..validation import check_array, check_count, check_scalar
+from .scene import Window
+from .server import Server
+
+FRAME_SCALE = 0.1
+"""[m] Length of the axes of a frame triad in a scene without a robot."""
+FRAME_SCALE_FRACTION = 0.1
+FRAME_SCALE_RANGE = (0.02, 0.1)
+"""With a robot, triads are this fraction of its reach at the first configuration, clipped to this range [m]."""
+DEFAULT_COLOR = (0.7, 0.7, 0.72, 1.0)
+"""RGBA of visuals whose URDF gives no colour."""
+PATH_COLOR = 0xE69F00
+POINT_COLOR = (0.0, 0.45, 0.7)
+CENTER_COLOR = 0xD55E00
+CAMERA_DIRECTION = np.array([1.6, 1.2, 1.0])
+"""Camera position, in units of the robot's size, for a first view from the front right and above."""
+CAMERA_MIN_SIZE = 0.3
+"""[m] Smallest robot size the first camera position assumes."""
+HEADINGS = 10
+"""Largest number of heading triads drawn along a planar path."""
+MESH_FORMATS = {".stl": g.StlMeshGeometry, ".dae": g.DaeMeshGeometry, ".obj": g.ObjMeshGeometry}
+# meshcat's cylinders stand on their y axis, URDF's on z: turn y onto z
+_Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
+
+
+class Viewer:
+    """A meshcat scene of one robot (or none), shown in the browser at ``url`` while it is open.
+
+    ``robot``: a :class:`~kinematics.robot.Robot` or None; ``q``: its first configuration
+    (default ``robot.neutral()``); ``serve``: start a server (False: record the scene only, for
+    :meth:`static_html`); ``port``: the HTTP port (default: the first free one from 7000; a port
+    given but taken is an error); ``open_browser``: open the page in the default browser;
+    ``frame_scale`` [m]: the length of the triad axes (default: a tenth of the robot's reach, 2 to 10 cm).
+    """
+
+    def __init__(self, robot=None, q=None, *, serve: bool = True, port: int | None = None,
+                 open_browser: bool = False, frame_scale: float | None = None):
+        self.robot = robot
+        self.frame_scale = None if frame_scale is None else check_scalar(frame_scale, "frame_scale", positive=True)
+        self.server = None
+        if serve:
+            if port is not None and (not isinstance(port, int) or not 0 < port < 65536):
+                raise KinematicsError(f"port must be an integer in 1..65535; got {port!r}")
+            self.server = Server(port)
+        self.window = Window(self.server.zmq_url if self.server else None)
+        self.vis = meshcat.Visualizer(window=self.window)
+        try:
+            self._build(q)
+        except BaseException:
+            self.close()
+            raise
+        if self.server:
+            print(f"kinematics viewer: {self.url}", flush=True)
+            if open_browser:
+                webbrowser.open(self.url, new=2)
+
+    def __repr__(self) -> str:
+        return f"Viewer(robot={self.robot.name if self.robot else None!r}, url={self.url!r})"
+
+    @property
+    def url(self) -> str | None:
+        """The page's address, ``http://127.0.0.1:PORT/static/``, or None without a server."""
+        return self.server.url if self.server else None
+
+    # -- the scene ---------------------------------------------------------------------------
+    def _build(self, q) -> None:
+        self.vis["/Axes"].set_property("visible", False)  # frames/world replaces meshcat's own axes
+        if self.robot is None:
+            self.frame_scale = FRAME_SCALE if self.frame_scale is None else self.frame_scale
+            self.vis["frames/world"].set_object(g.triad(self.frame_scale))
+            return
+        model = self.robot.model
+        visuals = _visuals(self.robot)
+        self._links = {}
+        for link in visuals:
+            fid = model.getFrameId(link, pin.FrameType.BODY)
+            self._links[link] = fid if fid < len(model.frames) else None  # None: a link Pinocchio merged into the world
+        poses = self._poses(self.robot.neutral() if q is None else q)
+        size = max(np.linalg.norm(H[:3, 3]) for H in poses.values())  # [m] how far the robot reaches from the origin
+        if self.frame_scale is None:
+            self.frame_scale = float(np.clip(FRAME_SCALE_FRACTION * size, *FRAME_SCALE_RANGE))
+        self.vis["frames/world"].set_object(g.triad(self.frame_scale))
+        for link, shapes in visuals.items():
+            for i, (geometry, material, H) in enumerate(shapes):
+                node = self.vis["robot"][link][f"visual_{i}"]
+                node.set_object(geometry, material)
+                node.set_transform(H)
+        for j in range(1, model.njoints):
+            self.vis["frames/joints"][model.names[j]].set_object(g.triad(self.frame_scale))
+        self.vis["frames/ee"].set_object(g.triad(1.5 * self.frame_scale))
+        for path, H in poses.items():
+            self.vis[path].set_transform(H)
+        self.set_camera(max(CAMERA_MIN_SIZE, size) * CAMERA_DIRECTION)
+
+    def _poses(self, q) -> dict[str, np.ndarray]:
+        """Scene path → world pose (4×4) of every link, joint frame and the end effector at ``q``."""
+        robot = self.robot
+        model, data = robot.model, robot.data
+        pin.framesForwardKinematics(model, data, robot.pinocchio_q(q))
+        poses = {f"robot/{link}": np.eye(4) if fid is None else data.oMf[fid].homogeneous for link, fid in self._links.items()}
+        poses.update({f"frames/joints/{model.names[j]}": data.oMi[j].homogeneous for j in range(1, model.njoints)})
+        poses["frames/ee"] = robot.fk(q)
+        return poses
+
+    def _need_robot(self, what: str) -> None:
+        if self.robot is None:
+            raise KinematicsError(f"{what} needs a robot: Viewer(robot)")
+
+    def display(self, q) -> None:
+        """Show the robot at configuration ``q`` (``robot.dof`` numbers, user coordinates)."""
+        self._need_robot("display")
+        for path, H in self._poses(q).items():
+            self.vis[path].set_transform(H)
+
+    def set_camera(self, position) -> None:
+        """Put the camera at ``position`` (3,) [m] in world coordinates, looking at the world origin."""
+        x, y, z = check_array(position, "position", (3,), batch=False)
+        # meshcat's camera hangs below a node turned by Rx(π/2): its own axes are (x, z, -y) of the world
+        self.vis["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])
+
+    def show_frames(self, world: bool | None = None, joints: bool | None = None, ee: bool | None = None) -> None:
+        """Show (True) or hide (False) the triads of the world, the joint frames, the end effector; None keeps."""
+        for group, visible in (("world", world), ("joints", joints), ("ee", ee)):
+            if visible is not None:
+                self.vis["frames"][group].set_property("visible", bool(visible))
+
+    def animate(self, trajectory, dt: float = 0.05, repetitions: int = 1, play: bool = True) -> np.ndarray:
+        """Play configurations ``trajectory`` (N, dof), one every ``dt`` [s], and draw the end-effector path.
+
+        Returns the end-effector positions (N, 3) [m] that make up the drawn path; the robot is
+        left at the last configuration.
+        """
+        self._need_robot("animate")
+        Q = check_array(trajectory, "trajectory", (None, self.robot.dof), batch=False)
+        if len(Q) == 0:
+            raise KinematicsError("trajectory must hold at least one configuration; got none")
+        dt = check_scalar(dt, "dt", positive=True)
+        animation = Animation(default_framerate=1.0 / dt)
+        path = np.empty((len(Q), 3))
+        for k, q in enumerate(Q):
+            poses = self._poses(q)
+            with animation.at_frame(self.vis, k) as frame:
+                for node, H in poses.items():
+                    frame[node].set_transform(H)
+            path[k] = poses["frames/ee"][:3, 3]
+        self.display(Q[-1])
+        self.show_line("path/ee", path)
+        self.vis.set_animation(animation, play=play, repetitions=check_count(repetitions, "repetitions"))
+        return path
+
+    def show_line(self, name: str, points, color: int = PATH_COLOR) -> None:
+        """A polyline through ``points`` (N, 3) [m] at scene path ``name``."""
+        points = check_array(points, "points", (None, 3), batch=False)
+        self.vis[name].set_object(g.Line(g.PointsGeometry(points.T.astype(np.float32)), g.LineBasicMaterial(color=color)))
+
+    def show_points(self, points, name: str = "workspace", color=POINT_COLOR, size: float = 0.01) -> None:
+        """A point cloud of positions ``points`` (N, 3) [m]; ``color`` RGB in [0, 1], one (3,) or one per point (N, 3)."""
+        points = check_array(points, "points", (None, 3), batch=False)
+        colors = check_array(color, "color", (3,), batch=True)
+        if colors.shape not in ((3,), points.shape) or np.any((colors < 0) | (colors > 1)):
+            raise KinematicsError(f"color must be RGB in [0, 1], shape (3,) or {points.shape}; got shape {colors.shape}")
+        colors = np.broadcast_to(colors, points.shape)
+        size = check_scalar(size, "size", positive=True)
+        cloud = g.PointCloud(points.T.astype(np.float32), colors.T.astype(np.float32), size=size)
+        self.vis["points"][name].set_object(cloud)
+
+    def show_mobile(self, path, center=None, name: str = "base") -> None:
+        """A planar path ``path`` (N, 3) of poses (x [m], y [m], θ [rad]) on the ground, headings as triads,
+        and, if given, the instantaneous centre of rotation ``center`` (x, y) [m] with a line to the last pose."""
+        X = check_array(path, "path", (None, 3), batch=False)
+        if len(X) == 0:
+            raise KinematicsError("path must hold at least one pose; got none")
+        node = self.vis["mobile"][name]
+        ground = np.column_stack([X[:, :2], np.zeros(len(X))])
+        self.show_line(f"mobile/{name}/path", ground)
+        node["headings"].delete()
+        for k, i in enumerate(np.unique(np.linspace(0, len(X) - 1, min(len(X), HEADINGS)).round().astype(int))):
+            heading = node["headings"][str(k)]
+            heading.set_object(g.triad(self.frame_scale))
+            heading.set_transform(_planar_pose(*X[i]))
+        node["center"].delete()
+        node["radius"].delete()
+        if center is not None:
+            c = check_array(center, "center", (2,), batch=False)
+            node["center"].set_object(g.Sphere(0.4 * self.frame_scale), g.MeshLambertMaterial(color=CENTER_COLOR))
+            node["center"].set_transform(_planar_pose(c[0], c[1], 0.0))
+            self.show_line(f"mobile/{name}/radius", [[*c, 0.0], ground[-1]], color=CENTER_COLOR)
+
+    # -- export and lifetime -----------------------------------------------------------------
+    def static_html(self) -> str:
+        """The scene as one self-contained HTML page (meshcat's JavaScript and every mesh inlined)."""
+        return self.window.static_html(f"kinematics viewer: {self.robot.name}" if self.robot else "kinematics viewer")
+
+    def save_html(self, path) -> None:
+        """Write :meth:`static_html` to the file ``path``."""
+        try:
+            with open(path, "w", encoding="utf-8") as file:
+                file.write(self.static_html())
+        except OSError as error:
+            raise KinematicsError(f"path: cannot write {str(path)!r}: {error.strerror or error}") from None
+
+    def inline_html(self, height: int = 400) -> str:
+        """The static page in an ``<iframe srcdoc>``: shows in a notebook cell, and in a saved notebook, without a server."""
+        return (f'<iframe srcdoc="{html.escape(self.static_html(), quote=True)}" '
+                f'style="width: 100%; height: {int(height)}px; border: none"></iframe>')
+
+    def _repr_html_(self) -> str:
+        return self.inline_html()
+
+    def close(self) -> None:
+        """End the server (and everything it started); the recorded scene stays exportable."""
+        self.window.close()
+        if self.server is not None:
+            self.server.close()
+
+    def __enter__(self) -> "Viewer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _planar_pose(x: float, y: float, theta: float) -> np.ndarray:
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+
+
+def _visuals(robot) -> dict[str, list]:
+    """Link name → [(meshcat geometry, material, 4×4 pose in the link frame)] from the robot's URDF."""
+    try:
+        urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False,
+                                  build_scene_graph=False, build_collision_scene_graph=False)
+    except Exception as error:  # yourdfpy raises assorted errors on what it cannot read
+        raise URDFError(f"the visuals of robot {robot.name!r} cannot be read: {error}") from None
+    colors = {m.name: m.color.rgba for m in urdf.robot.materials if m.color is not None}
+    meshes: dict[str, str | bytes] = {}
+    out = {}
+    for link in urdf.robot.links:
+        out[link.name] = []
+        for visual in link.visuals:
+            geometry, H_shape = _geometry(visual.geometry, robot, meshes)
+            origin = np.eye(4) if visual.origin is None else np.asarray(visual.origin, dtype=float)
+            out[link.name].append((geometry, _material(visual.material, colors), origin @ H_shape))
+    return out
+
+
+def _geometry(geometry, robot, meshes: dict):
+    """A meshcat geometry for a URDF geometry, and the shape's pose (and scale) in the visual frame."""
+    if geometry.box is not None:
+        return g.Box(list(map(float, geometry.box.size))), np.eye(4)
+    if geometry.cylinder is not None:
+        return g.Cylinder(float(geometry.cylinder.length), float(geometry.cylinder.radius)), _Y_TO_Z
+    if geometry.sphere is not None:
+        return g.Sphere(float(geometry.sphere.radius)), np.eye(4)
+    if geometry.mesh is not None:
+        path = robot.mesh_path(geometry.mesh.filename)
+        kind = MESH_FORMATS.get(path.suffix.lower())
+        if kind is None:
+            raise URDFError(f"mesh {geometry.mesh.filename!r}: the viewer reads {', '.join(MESH_FORMATS)} files")
+        if str(path) not in meshes:
+            meshes[str(path)] = kind.from_file(str(path)).contents
+        scale = np.ones(3) if geometry.mesh.scale is None else np.broadcast_to(np.asarray(geometry.mesh.scale, float), (3,))
+        return g.MeshGeometry(meshes[str(path)], path.suffix.lower()[1:]), np.diag([*scale, 1.0])
+    raise URDFError("a visual has no box, cylinder, sphere or mesh geometry")
+
+
+def _material(material, colors: dict):
+    rgba = DEFAULT_COLOR
+    if material is not None:
+        if material.color is not None:
+            rgba = material.color.rgba
+        elif material.name in colors:
+            rgba = colors[material.name]
+    r, gr, b, a = (float(v) for v in rgba)
+    color = (round(255 * r) << 16) + (round(255 * gr) << 8) + round(255 * b)
+    return g.MeshPhongMaterial(color=color, opacity=a, transparent=a < 1.0)

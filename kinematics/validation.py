@@ -204,8 +204,11 @@ def _is_transform(rows: list, tol: float) -> bool:
     (a, b, c, x), (d, e, f, y), (g, h, i, z), bottom = rows
     if bottom != [0.0, 0.0, 0.0, 1.0] or not math.isfinite(a + b + c + x + d + e + f + y + g + h + i + z):
         return False
-    *gram, det = _deviations((a, d, g), (b, e, h), (c, f, i))
-    return max(map(abs, gram)) <= tol and abs(det) <= tol
+    # _deviations written out: this runs on every transform a public function takes
+    gram = max(abs(a * a + d * d + g * g - 1.0), abs(b * b + e * e + h * h - 1.0), abs(c * c + f * f + i * i - 1.0),
+               abs(a * b + d * e + g * h), abs(a * c + d * f + g * i), abs(b * c + e * f + h * i))
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    return gram <= tol and abs(det - 1.0) <= tol
 
 
 def check_axis_angle(axis, angle) -> tuple[np.ndarray, np.ndarray]:

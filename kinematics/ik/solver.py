@@ -51,13 +51,15 @@ the short way round and returned within π of ``q0``).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import NamedTuple
 from math import ceil, inf, pi, sqrt
 from operator import gt, lt
 
 import eigenpy
 import numpy as np
 import pinocchio as pin
+from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, log6, updateFramePlacement
 
 from ..errors import KinematicsError
 from ..spatial.angles import wrap_array
@@ -121,15 +123,13 @@ class IKResult:
     message: str
 
 
-@dataclass(frozen=True)
-class PoseGoal:
+class PoseGoal(NamedTuple):
     """A full pose: the error is e = log6(H⁻¹G) in the frame's own axes, with the LOCAL Jacobian."""
 
     target: pin.SE3
 
 
-@dataclass(frozen=True)
-class MaskedGoal:
+class MaskedGoal(NamedTuple):
     """A position, or a pose with some axes free: world-axes error [p_G − p, log3(R_G Rᵀ)] on ``rows``
     (indices into [x y z rx ry rz]), with the world Jacobian; ``rows[:split]`` are position rows."""
 
@@ -139,9 +139,9 @@ class MaskedGoal:
     split: int
 
 
-@dataclass(frozen=True)
-class Settings:
-    """How each start descends (see :func:`solve_ik` for the meaning of each)."""
+class Settings(NamedTuple):
+    """How each start descends (see :func:`solve_ik` for the meaning of each). Named tuples: a solve
+    makes one, and builds in a fraction of a dataclass's time."""
 
     method: str
     tol_position: float
@@ -151,14 +151,10 @@ class Settings:
     patience: int
     limits: bool
     callback: Callable | None
-    check_below: float = field(init=False)
-    """‖e‖² below which the exact errors are worth comparing with the tolerances."""
-    gauss_newton_below: float = field(init=False)
+    check_below: float
+    """‖e‖² below which the exact errors are worth comparing with the tolerances: tol_position² + tol_orientation²."""
+    gauss_newton_below: float
     """‖e‖² below which a step is J⁺e (:data:`GAUSS_NEWTON_BELOW` of the method)."""
-
-    def __post_init__(self):
-        object.__setattr__(self, "check_below", self.tol_position**2 + self.tol_orientation**2)
-        object.__setattr__(self, "gauss_newton_below", GAUSS_NEWTON_BELOW[self.method])
 
 
 class Chain:
@@ -230,10 +226,13 @@ class Chain:
         return self._seed_table
 
 
-class Solvers:
-    """One thread's reusable linear solvers for a robot (no allocation per step); see :meth:`Robot.thread_cache`."""
+class Workspace:
+    """What one thread writes while it solves for a robot: that thread's Pinocchio ``data`` and reusable
+    linear solvers (no allocation per step). One per thread and robot (:meth:`Robot.thread_cache`)."""
 
-    def __init__(self, nv: int):
+    def __init__(self, robot):
+        self.data = robot.data
+        nv = robot.model.nv
         self.cod = eigenpy.CompleteOrthogonalDecomposition(6, nv)
         self.cod.setThreshold(PINV_RCOND)
         self.llt, self.lu = eigenpy.LLT(6), eigenpy.PartialPivLU(6)
@@ -241,12 +240,14 @@ class Solvers:
 
 def chain(robot, fid: int) -> Chain:
     """The robot's IK chain of frame ``fid``, from its cache."""
-    return robot.cache(("ik", fid), lambda: Chain(robot, fid))
+    return robot.cache(("ik", fid), Chain, robot, fid)
 
 
 # -- argument checks: fast paths for the usual types, the package's validators for the rest ---------
 def _check_target(target) -> tuple[np.ndarray, bool]:
     """(array, is_pose): a 4×4 homogeneous transform or a 3-vector position."""
+    if type(target) is np.ndarray and target.shape == (4, 4):
+        return check_transform(target, "target"), True
     try:
         shape = None if isinstance(target, (str, bytes)) else np.shape(target)
     except ValueError:  # a ragged nested list has no shape
@@ -331,14 +332,15 @@ def solve_ik(robot, target, frame=None, q0=None, method="dls", tol=1e-6, max_ite
         p = target[:3, 3].copy() if target.shape == (4, 4) else target.copy()
         R = target[:3, :3].copy() if target.shape == (4, 4) else None
         goal = MaskedGoal(p, R, rows, sum(mask[:3]))
-    settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits), callback)
+    settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits), callback,
+                        tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
     return _solve(ik_chain, goal, settings, target, mask, q0, max_iter, restarts, solutions, rng)
 
 
 def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, restarts, solutions, rng) -> IKResult:
     limits, note, seeds = settings.limits, "", None
     robot = chain.robot
-    data, solvers = robot.data, robot.thread_cache(("ik_solvers", chain.model.nv), lambda: Solvers(chain.model.nv))
+    work = robot.thread_cache("ik", Workspace, robot)
     if q0 is not None:
         first = chain.to_pin(q0)
         if limits and chain.outside(first):
@@ -361,7 +363,7 @@ def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, r
             if rng is None:
                 rng = np.random.default_rng()
             q = chain.to_pin(robot.coordinates.sample(rng, 1)[0])
-        q, errors, steps, error2 = _descend(chain, data, solvers, goal, settings, q, max_iter)
+        q, errors, steps, error2 = _descend(chain, work, goal, settings, q, max_iter)
         if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
             q = chain.project(q)
         total += steps
@@ -382,7 +384,7 @@ def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, r
             q, (position_error, orientation_error) = _nearest(found, q0, chain)
             message = f"converged in {total} iterations ({starts} starts); the nearest to q0 of {len(found)} solutions"
         return IKResult(q, True, total, position_error, orientation_error, message + note)
-    position_error, orientation_error = _errors(chain, data, goal, best[1])
+    position_error, orientation_error = _errors(chain, work.data, goal, best[1])
     message = (
         f"no solution within tol after {starts} starts ({total} iterations); best position error "
         f"{position_error:.3g} m, orientation error {orientation_error:.3g} rad: the target may be out of reach"
@@ -419,7 +421,7 @@ def _errors(chain: Chain, data, goal, q: np.ndarray) -> tuple[float, float]:
     return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
 
 
-def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: np.ndarray, max_iter: int):
+def _descend(chain: Chain, work: Workspace, goal, settings: Settings, q: np.ndarray, max_iter: int):
     """One start from Pinocchio configuration ``q``: steps 5, 2, 1, 3, 4 of the chapter, repeated.
 
     A full pose (:class:`PoseGoal`) and a masked target (:class:`MaskedGoal`) differ only in how the
@@ -429,10 +431,8 @@ def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: 
     model, fid, nv, same_q = chain.model, chain.fid, chain.model.nv, chain.same_q
     tol_p, tol_o, check_below, beta = settings.tol_position, settings.tol_orientation, settings.check_below, settings.step
     patience, callback, gauss_newton = settings.patience, settings.callback, settings.gauss_newton_below
-    clamp, square, lu, cod = settings.limits and chain.clamped, nv == 6, solvers.lu, solvers.cod
-    # Pinocchio's functions as locals: the loop below is the whole cost of a solve
-    fk, jacobian, placement, integrate, log3, log6 = (
-        pin.forwardKinematics, pin.computeFrameJacobian, pin.updateFramePlacement, pin.integrate, pin.log3, pin.log6)
+    method, damping = settings.method, settings.damping
+    clamp, square, data, lu, cod = settings.limits and chain.clamped, nv == 6, work.data, work.lu, work.cod
     pose = isinstance(goal, PoseGoal)
     if pose:
         target, LOCAL = goal.target, pin.LOCAL
@@ -443,14 +443,14 @@ def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: 
     best, stalled = inf, 0
     for steps in range(max_iter + 1):
         if pose:  # steps 5 and 2: forward kinematics and the error twist e = log6(H⁻¹G)
-            fk(model, data, q)
-            dM = placement(model, data, fid).actInv(target)
+            forwardKinematics(model, data, q)
+            dM = updateFramePlacement(model, data, fid).actInv(target)
             e = log6(dM).vector
         else:  # steps 5, 2 and 1 at once: the world Jacobian's pass also updates data.oMi and data.oMf
-            J = jacobian(model, data, q, fid, WORLD)
+            J = computeFrameJacobian(model, data, q, fid, WORLD)
             if nv == 1:
                 J = J.reshape(6, 1)  # Pinocchio hands a one-column Jacobian back as a vector
-            H = placement(model, data, fid)
+            H = updateFramePlacement(model, data, fid)
             if position_only:
                 e = (p_target - H.translation)[rows]
                 J = J[:3] if split == 3 else J[rows]
@@ -477,7 +477,7 @@ def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: 
             if stalled >= patience:
                 break
         if pose:
-            J = jacobian(model, data, q, fid, LOCAL)  # step 1 (its own kinematic pass)
+            J = computeFrameJacobian(model, data, q, fid, LOCAL)  # step 1 (its own kinematic pass)
             if nv == 1:
                 J = J.reshape(6, 1)
         if pose and square and e2 < gauss_newton:  # step 3; an LU is half the price of J⁺ when J is square
@@ -487,15 +487,15 @@ def _descend(chain: Chain, data, solvers: Solvers, goal, settings: Settings, q: 
                 cod.compute(J)
                 dq = cod.solve(e)
         else:
-            dq = _increment(solvers, settings, J, e, e2)
+            dq = _increment(work, method, damping, J, e, e2, e2 < gauss_newton)
         if beta != 1.0:
             dq *= beta
         step = q + dq if same_q else integrate(model, q, dq)  # step 4, onto the limits
-        q = _onto_limits(chain, solvers, settings, q, step, dq, J, e, e2) if clamp and chain.outside(step) else step
+        q = _onto_limits(chain, work, settings, q, step, dq, J, e, e2) if clamp and chain.outside(step) else step
     return q, None, steps, e2
 
 
-def _onto_limits(chain: Chain, solvers: Solvers, settings: Settings, q: np.ndarray, step: np.ndarray, dq: np.ndarray,
+def _onto_limits(chain: Chain, work: Workspace, settings: Settings, q: np.ndarray, step: np.ndarray, dq: np.ndarray,
                  J: np.ndarray, e: np.ndarray, e2: float) -> np.ndarray:
     """The iterate after ``q`` when ``step`` = q ⊕ dq leaves the limits: joints already at a stop that dq
     pushes further out are held there and Δq is solved again without their columns (see the module
@@ -507,22 +507,24 @@ def _onto_limits(chain: Chain, solvers: Solvers, settings: Settings, q: np.ndarr
     if held:
         J = J.copy()
         J[:, held] = 0.0
-        dq = _increment(solvers, settings, J, e, e2)
+        dq = _increment(work, settings.method, settings.damping, J, e, e2, e2 < settings.gauss_newton_below)
         if settings.step != 1.0:
             dq *= settings.step
-        step = q + dq if chain.same_q else pin.integrate(chain.model, q, dq)
+        step = q + dq if chain.same_q else integrate(chain.model, q, dq)
     return chain.project(step) if chain.outside(step) else step
 
 
-def _increment(solvers: Solvers, settings: Settings, J: np.ndarray, e: np.ndarray, e2: float) -> np.ndarray:
-    """Step 3 of the chapter: Δq from an approximate inverse of J, (nv,)."""
+def _increment(work: Workspace, method: str, damping: float, J: np.ndarray, e: np.ndarray, e2: float,
+               gauss_newton: bool) -> np.ndarray:
+    """Step 3 of the chapter: Δq from an approximate inverse of J, (nv,): J⁺e when ``gauss_newton``, else
+    by ``method`` (damping λ = ``damping``·½‖e‖² for "dls")."""
     m, nv = J.shape
-    if e2 < settings.gauss_newton_below:
-        solvers.cod.compute(J)
-        dq = solvers.cod.solve(e)
-    elif settings.method == "dls":
-        lam = settings.damping * 0.5 * e2 + MIN_DAMPING
-        llt = solvers.llt
+    if gauss_newton:
+        work.cod.compute(J)
+        dq = work.cod.solve(e)
+    elif method == "dls":
+        lam = damping * 0.5 * e2 + MIN_DAMPING
+        llt = work.llt
         if m <= nv:
             A = J @ J.T
             A.ravel("K")[:: m + 1] += lam  # the diagonal, a view in either memory order

@@ -6,9 +6,9 @@ are fresh numpy float64 arrays, never views into Pinocchio's data. The algorithm
 never import this module; the methods here bind them.
 
 Threads. ``robot.model`` is shared and never written after construction. Everything a computation
-writes lives per thread: each thread that uses the robot gets its own ``pinocchio.Data`` (``robot.data``
-is the calling thread's) and its own scratch objects (:meth:`Robot.thread_cache`), so one Robot may be
-used from several threads at once. What is read-only once built — batch-FK chains, IK seed tables —
+writes lives per thread (a ``threading.local``): each thread that uses the robot gets its own
+``pinocchio.Data`` on its first call (``robot.data`` is the calling thread's) and its own scratch objects
+(:meth:`Robot.thread_cache`), so one Robot may be used from several threads at once. What is read-only once built — batch-FK chains, IK seed tables —
 is built once per robot and shared (:meth:`Robot.cache`).
 """
 
@@ -17,12 +17,13 @@ from __future__ import annotations
 import os
 import threading
 from collections.abc import Callable
-from math import fsum, isfinite
+from math import isfinite
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacement
 
 from ..errors import KinematicsError, URDFError
 from ..ik import solve_ik
@@ -36,14 +37,7 @@ from .frames import default_ee_frame, frame_ids
 from .model import build_model
 
 REFERENCE_FRAMES = {"world": pin.LOCAL_WORLD_ALIGNED, "local": pin.LOCAL}
-
-
-class _PerThread(threading.local):
-    """What one thread writes while it uses a robot: its Pinocchio Data and the algorithms' scratch."""
-
-    def __init__(self, model):
-        self.data = model.createData()
-        self.scratch: dict = {}
+_FLOAT64 = np.dtype(np.float64)
 
 
 class Robot:
@@ -65,7 +59,7 @@ class Robot:
         self._package_dirs = _folders(package_dirs)
         self._urdf_path = urdf_path
         self._frame_ids = frame_ids(self.model)
-        self._thread = _PerThread(self.model)
+        self._thread = threading.local()  # .data and .scratch: what the calling thread writes (see _thread_data)
         self._cache: dict = {}
         self._cache_lock = threading.Lock()
         self._same_q = {joint.kind for joint in self.coordinates.joints} <= {"revolute", "prismatic"}  # user q is Pinocchio's
@@ -124,6 +118,15 @@ class Robot:
     @property
     def data(self):
         """The calling thread's ``pinocchio.Data`` of ``model`` (each thread has its own)."""
+        try:
+            return self._thread.data
+        except AttributeError:
+            return self._thread_data()
+
+    def _thread_data(self):
+        """The calling thread's first use: its own Data and scratch."""
+        self._thread.scratch = {}
+        self._thread.data = self.model.createData()
         return self._thread.data
 
     def __repr__(self) -> str:
@@ -154,26 +157,32 @@ class Robot:
         return fid
 
     def check_q(self, q, name: str = "q") -> np.ndarray:
-        """``q`` validated as one configuration: finite float64 ``(dof,)``."""
+        """``q`` validated as one configuration: finite float64 ``(dof,)`` (``q`` itself when it already is one)."""
+        if type(q) is np.ndarray and q.dtype is _FLOAT64 and q.shape == self._q_shape and isfinite(sum(q.tolist())):
+            return q
         return check_array(q, name, self._q_shape, batch=False)
 
     # -- caches ------------------------------------------------------------------------------
-    def cache(self, key, build: Callable[[], Any]):
-        """The robot's shared, read-only object under ``key``, built once by ``build()`` (any thread)."""
+    def cache(self, key, build: Callable[..., Any], *args):
+        """The robot's shared, read-only object under ``key``, built once by ``build(*args)`` (from any thread)."""
         value = self._cache.get(key)
         if value is None:
             with self._cache_lock:
                 value = self._cache.get(key)
                 if value is None:
-                    value = self._cache[key] = build()
+                    value = self._cache[key] = build(*args)
         return value
 
-    def thread_cache(self, key, build: Callable[[], Any]):
-        """The calling thread's own object under ``key`` (scratch that a computation writes), built by ``build()``."""
-        scratch = self._thread.scratch
+    def thread_cache(self, key, build: Callable[..., Any], *args):
+        """The calling thread's own object under ``key`` (scratch that a computation writes), built by ``build(*args)``."""
+        try:
+            scratch = self._thread.scratch
+        except AttributeError:
+            self._thread_data()
+            scratch = self._thread.scratch
         value = scratch.get(key)
         if value is None:
-            value = scratch[key] = build()
+            value = scratch[key] = build(*args)
         return value
 
     # -- configurations ----------------------------------------------------------------------
@@ -202,22 +211,21 @@ class Robot:
     def fk(self, q, frame: str | None = None) -> np.ndarray:
         """Pose ``H`` (4×4) of ``frame`` (default ``ee_frame``) in the world at configuration ``q``."""
         if self._same_q:
-            try:  # q.tolist() fails for lists, nests for 2-D arrays; fsum is NaN or inf if any entry is
-                if q.dtype.kind == "f" and isfinite(fsum(q.tolist())):
+            try:  # q.tolist() fails for lists, nests for 2-D arrays; the sum is NaN or inf if an entry is
+                if type(total := sum(q.tolist())) is float and isfinite(total):  # not for bools or integers
                     fid = self._ee_id if frame is None else self._frame_ids[frame]
-                    data = self._thread.data
-                    pin.forwardKinematics(self.model, data, q)
-                    return pin.updateFramePlacement(self.model, data, fid).homogeneous
-            except (AttributeError, KeyError, TypeError, ValueError, OverflowError):
+                    data = self._thread.data  # AttributeError on a thread's first call: the checked path
+                    forwardKinematics(self.model, data, q)
+                    return updateFramePlacement(self.model, data, fid).homogeneous
+            except (AttributeError, KeyError, TypeError, ValueError):
                 pass
-        q_pin, fid = self.pinocchio_q(q), self.frame_id(frame)
-        data = self._thread.data
-        pin.forwardKinematics(self.model, data, q_pin)
-        return pin.updateFramePlacement(self.model, data, fid).homogeneous
+        q_pin, fid, data = self.pinocchio_q(q), self.frame_id(frame), self.data
+        forwardKinematics(self.model, data, q_pin)
+        return updateFramePlacement(self.model, data, fid).homogeneous
 
     def fk_frames(self, q) -> dict[str, np.ndarray]:
         """Poses (4×4) of every frame in ``frame_names`` at configuration ``q``."""
-        data = self._thread.data
+        data = self.data
         pin.framesForwardKinematics(self.model, data, self.pinocchio_q(q))
         return {name: data.oMf[fid].homogeneous for name, fid in self._frame_ids.items()}
 
@@ -229,7 +237,7 @@ class Robot:
     def chain_fk(self, frame: str | None = None) -> ChainFK:
         """The vectorised forward kinematics of ``frame`` (default ``ee_frame``), built once per frame."""
         fid = self.frame_id(frame)
-        return self.cache(("chain_fk", fid), lambda: ChainFK(self, fid))
+        return self.cache(("chain_fk", fid), ChainFK, self, fid)
 
     def jacobian(self, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
         """Geometric Jacobian ``(6, dof)`` of ``frame``, rows ``[vx, vy, vz, ωx, ωy, ωz]``.
@@ -241,15 +249,15 @@ class Robot:
         """
         if self._same_q:
             try:
-                if q.dtype.kind == "f" and isfinite(fsum(q.tolist())):
+                if type(total := sum(q.tolist())) is float and isfinite(total):  # not for bools or integers
                     fid = self._ee_id if frame is None else self._frame_ids[frame]
-                    J = pin.computeFrameJacobian(self.model, self._thread.data, q, fid, REFERENCE_FRAMES[reference])
+                    J = computeFrameJacobian(self.model, self._thread.data, q, fid, REFERENCE_FRAMES[reference])
                     return J if J.ndim == 2 else J.reshape(6, -1)  # Pinocchio gives a 6 × 1 Jacobian as (6,)
-            except (AttributeError, KeyError, TypeError, ValueError, OverflowError):
+            except (AttributeError, KeyError, TypeError, ValueError):
                 pass
         q, fid = self.check_q(q), self.frame_id(frame)
         rf = REFERENCE_FRAMES[check_choice(reference, "reference", tuple(REFERENCE_FRAMES))]
-        J = pin.computeFrameJacobian(self.model, self._thread.data, self.coordinates.to_pinocchio(q), fid, rf)
+        J = computeFrameJacobian(self.model, self.data, self.coordinates.to_pinocchio(q), fid, rf)
         return self.coordinates.jacobian_to_user(J.reshape(6, -1), q)
 
     def jacobian_batch(self, Q, frame: str | None = None, reference: str = "world") -> np.ndarray:

@@ -13,8 +13,9 @@ the names that need them (``Robot``, ``load``, ``viewer`` …) load on first use
 """
 
 import importlib
+from typing import Any
 
-from . import closed_form
+from . import closed_form as closed_form  # kin.closed_form, loaded eagerly (pure numpy)
 from .descriptions import load_description
 from .dh import DHLink, DHTable, dh_transform
 from .errors import GimbalLockWarning, KinematicsError, UnreachableError, URDFError
@@ -64,7 +65,7 @@ _LAZY = {
 """Names whose modules import Pinocchio: imported on first use, so that ``import kinematics`` stays light."""
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> Any:
     if name in _SUBMODULES:
         return importlib.import_module(f".{name}", __name__)
     if name in _LAZY:

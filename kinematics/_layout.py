@@ -8,10 +8,17 @@ on plain numbers). Every step is element by element, so the result does not depe
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import numpy as np
+from numpy.typing import NDArray
 
 CHUNK = 8192
 """Items per slice: the temporaries of one slice (a few dozen arrays of 64 kB) stay in cache."""
+
+Entry: TypeAlias = float | NDArray[np.float64]
+"""One matrix entry or quaternion component as the formulas take it: a number (a single item) or an
+array of length M (that entry of every item of a slice)."""
 
 
 def chunks(n: int, size: int = CHUNK) -> list[slice]:
@@ -19,12 +26,12 @@ def chunks(n: int, size: int = CHUNK) -> list[slice]:
     return [slice(start, start + size) for start in range(0, n, size)]
 
 
-def entries(R: np.ndarray) -> np.ndarray:
+def entries(R: NDArray[np.float64]) -> NDArray[np.float64]:
     """``(3, 3, M)`` contiguous copy of ``M`` matrices ``R`` ``(M, 3, 3)``: ``e[i, j]`` holds every ``R_ij``."""
     return np.ascontiguousarray(R.transpose(1, 2, 0))
 
 
-def vector_norm(v: np.ndarray) -> np.ndarray:
+def vector_norm(v: NDArray[np.float64]) -> NDArray[np.float64]:
     """Euclidean norm over the last axis, rounded as ``np.linalg.norm`` but faster on short axes."""
     squares = v[..., 0] * v[..., 0]
     for i in range(1, v.shape[-1]):
@@ -32,7 +39,7 @@ def vector_norm(v: np.ndarray) -> np.ndarray:
     return np.sqrt(squares)
 
 
-def normalised(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def normalised(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """``v / |v|`` and ``|v|`` over the last axis (a zero ``v`` gives non-finite entries, without warning)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         if v.ndim == 1:

@@ -12,14 +12,20 @@ At many random configurations within the limits, compare
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 import yourdfpy
+from numpy.typing import ArrayLike, NDArray
 
 from .closed_form import dh_geometric_jacobian, geometric_jacobian
 from .validation import check_count, check_rng
+
+if TYPE_CHECKING:
+    from .robot import Robot
 
 FD_STEP = 1e-6
 """Finite-difference step [rad or m]."""
@@ -39,7 +45,8 @@ class CheckRow:
         return self.deviation <= self.tolerance
 
 
-def check_robot(robot, samples: int = 100, rng=0, frame: str | None = None, exact_tol: float = 1e-9, fd_tol: float = 1e-6) -> list[CheckRow]:
+def check_robot(robot: Robot, samples: int = 100, rng: int | np.random.Generator | None = 0, frame: str | None = None,
+                exact_tol: float = 1e-9, fd_tol: float = 1e-6) -> list[CheckRow]:
     """Run every applicable comparison on ``robot`` at ``frame`` (default ``ee_frame``)."""
     samples = check_count(samples, "samples")
     rng = check_rng(rng)
@@ -47,27 +54,33 @@ def check_robot(robot, samples: int = 100, rng=0, frame: str | None = None, exac
     robot.frame_id(frame)  # a known frame
     Q = robot.random_q_batch(samples, rng)
     rows = []
-    if robot.dh is not None and frame == robot.ee_frame:
-        rows.append(CheckRow("FK vs DH product (Eq. 3.159, 3.162)", samples, _max(lambda q: robot.fk(q) - robot.dh.fk(q), Q), exact_tol))
+    if (dh := robot.dh) is not None and frame == robot.ee_frame:
+        rows.append(CheckRow(
+            "FK vs DH product (Eq. 3.159, 3.162)", samples, _max(lambda q: robot.fk(q) - dh.fk(q), Q), exact_tol))
         rows.append(CheckRow(
             "Jacobian vs DH construction (Eqs. 3.213-3.217)", samples,
-            _max(lambda q: robot.jacobian(q) - dh_geometric_jacobian(robot.dh, q), Q), exact_tol))
+            _max(lambda q: robot.jacobian(q) - dh_geometric_jacobian(dh, q), Q), exact_tol))
     urdf_fk = _yourdfpy_fk(robot)
     if urdf_fk is not None:
-        rows.append(CheckRow("FK vs yourdfpy", samples, _max(lambda q: robot.fk(q, frame) - urdf_fk(q, frame), Q), exact_tol))
+        rows.append(CheckRow(
+            "FK vs yourdfpy", samples, _max(lambda q: robot.fk(q, frame) - urdf_fk(q, frame), Q), exact_tol))
     rows.append(CheckRow(
         "Jacobian vs joint-axis construction (Eq. 3.217)", samples,
         _max(lambda q: robot.jacobian(q, frame) - axis_jacobian(robot, q, frame), Q), exact_tol))
-    rows.append(CheckRow("Jacobian vs manifold finite differences", samples, _max(lambda q: _manifold_fd_error(robot, q, frame), Q), fd_tol))
-    rows.append(CheckRow("Jacobian vs user-coordinate differences", samples, _max(lambda q: robot.jacobian(q, frame) - user_fd_jacobian(robot, q, frame), Q), fd_tol))
+    rows.append(CheckRow(
+        "Jacobian vs manifold finite differences", samples,
+        _max(lambda q: _manifold_fd_error(robot, q, frame), Q), fd_tol))
+    rows.append(CheckRow(
+        "Jacobian vs user-coordinate differences", samples,
+        _max(lambda q: robot.jacobian(q, frame) - user_fd_jacobian(robot, q, frame), Q), fd_tol))
     return rows
 
 
-def _max(deviation, Q) -> float:
+def _max(deviation: Callable[[NDArray[np.float64]], NDArray[np.float64]], Q: NDArray[np.float64]) -> float:
     return float(max((np.abs(deviation(q)).max() for q in Q), default=0.0))
 
 
-def axis_jacobian(robot, q, frame: str) -> np.ndarray:
+def axis_jacobian(robot: Robot, q: NDArray[np.float64], frame: str) -> NDArray[np.float64]:
     """Eqs. 3.214 and 3.217 from each supporting joint's world axis and origin at ``q``."""
     model, data = robot.model, robot.data
     fid = robot.frame_id(frame)
@@ -91,7 +104,8 @@ def axis_jacobian(robot, q, frame: str) -> np.ndarray:
             axes = [R_parent[:, 0], R_parent[:, 1], R_parent[:, 2], turns[:, 0], turns[:, 1], turns[:, 2]]
             kinds = ["prismatic"] * 3 + ["revolute"] * 3
         else:
-            S = np.asarray(data.joints[j].S).reshape(6, -1)[:, 0]  # motion subspace in the joint frame: [linear; angular]
+            # motion subspace in the joint frame: [linear; angular]
+            S = np.asarray(data.joints[j].S).reshape(6, -1)[:, 0]
             kind = "prismatic" if joint.kind == "prismatic" else "revolute"
             axes = [M.rotation @ (S[:3] if kind == "prismatic" else S[3:])]
             kinds = [kind]
@@ -100,7 +114,7 @@ def axis_jacobian(robot, q, frame: str) -> np.ndarray:
     return J
 
 
-def _manifold_fd_error(robot, q, frame: str) -> np.ndarray:
+def _manifold_fd_error(robot: Robot, q: NDArray[np.float64], frame: str) -> NDArray[np.float64]:
     """Pinocchio's LOCAL Jacobian minus ``log6(M(q)⁻¹ M(q ⊕ h e_k)) / h`` (central, via ``pin.integrate``)."""
     model, data = robot.model, robot.data
     fid = robot.frame_id(frame)
@@ -120,7 +134,7 @@ def _manifold_fd_error(robot, q, frame: str) -> np.ndarray:
     return J - J_fd
 
 
-def user_fd_jacobian(robot, q, frame: str) -> np.ndarray:
+def user_fd_jacobian(robot: Robot, q: NDArray[np.float64], frame: str) -> NDArray[np.float64]:
     """Central differences of the pose in user coordinates: world linear velocity over ``log3(R₊ R₋ᵀ)``."""
     J = np.empty((6, robot.dof))
     for k in range(robot.dof):
@@ -132,10 +146,12 @@ def user_fd_jacobian(robot, q, frame: str) -> np.ndarray:
     return J
 
 
-def _yourdfpy_fk(robot):
+def _yourdfpy_fk(robot: Robot) -> Callable[[ArrayLike, str], NDArray[np.float64]] | None:
     """FK by yourdfpy on the same URDF text, or None where yourdfpy cannot model the robot."""
     try:
-        urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False, build_collision_scene_graph=False)
+        urdf = yourdfpy.URDF.load(
+            io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False, build_collision_scene_graph=False
+        )
     except Exception:  # yourdfpy raises assorted errors on URDF features it lacks
         return None
     if any(j.type in ("planar", "floating") for j in urdf.robot.joints):
@@ -145,7 +161,7 @@ def _yourdfpy_fk(robot):
     mimic = {j.name: j.mimic for j in urdf.robot.joints if j.mimic is not None and j.name in index}
     root = urdf.base_link
 
-    def fk(q, frame):
+    def fk(q: ArrayLike, frame: str) -> NDArray[np.float64]:
         q = np.array(q, dtype=float)
         for name, m in mimic.items():  # Pinocchio treats mimic joints as free: drive them as yourdfpy does
             q[index[name]] = m.multiplier * q[index[m.joint]] + m.offset
@@ -160,5 +176,8 @@ def format_rows(rows: list[CheckRow]) -> str:
     width = max(len(r.name) for r in rows)
     lines = [f"{'comparison':<{width}}  samples  max deviation  tolerance  result"]
     for r in rows:
-        lines.append(f"{r.name:<{width}}  {r.samples:7d}  {r.deviation:13.3e}  {r.tolerance:9.1e}  {'ok' if r.ok else 'MISMATCH'}")
+        lines.append(
+            f"{r.name:<{width}}  {r.samples:7d}  {r.deviation:13.3e}  {r.tolerance:9.1e}  "
+            f"{'ok' if r.ok else 'MISMATCH'}"
+        )
     return "\n".join(lines)

@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Collection, Sequence
+from typing import TypeAlias, overload
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from ._layout import chunks, entries, normalised
+from ._layout import Entry, chunks, entries, normalised
 from .errors import KinematicsError
 
 ROTATION_TOL = 1e-6
@@ -21,18 +24,18 @@ QUATERNION_TOL = 1e-6
 """Default tolerance on the norm of input unit quaternions."""
 
 
-def _describe(value) -> str:
+def _describe(value: object) -> str:
     if isinstance(value, np.ndarray):
         return f"an array of shape {value.shape}"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _shape_text(shape: tuple) -> str:
+def _shape_text(shape: tuple[int | None, ...]) -> str:
     return "(" + ", ".join("N" if s is None else str(s) for s in shape) + (",)" if len(shape) == 1 else ")")
 
 
-def check_array(value, name: str, shape: tuple, batch: bool = True) -> np.ndarray:
+def check_array(value: ArrayLike, name: str, shape: tuple[int | None, ...], batch: bool = True) -> NDArray[np.float64]:
     """Return ``value`` as a finite float64 array of ``shape``, or ``(N, *shape)`` if ``batch``.
 
     ``shape`` entries may be ``None`` for "any length".
@@ -56,16 +59,16 @@ def check_array(value, name: str, shape: tuple, batch: bool = True) -> np.ndarra
     return array
 
 
-def _matches(actual: tuple, expected: tuple) -> bool:
-    return len(actual) == len(expected) and all(e is None or a == e for a, e in zip(actual, expected))
+def _matches(actual: tuple[int, ...], expected: tuple[int | None, ...]) -> bool:
+    return len(actual) == len(expected) and all(e is None or a == e for a, e in zip(actual, expected, strict=True))
 
 
-def check_scalar(value, name: str, positive: bool = False, nonnegative: bool = False) -> float:
+def check_scalar(value: object, name: str, positive: bool = False, nonnegative: bool = False) -> float:
     """Return ``value`` as a finite Python float, optionally required to be > 0 or >= 0."""
     try:
         if isinstance(value, (str, bytes, bool, complex, np.complexfloating, np.bool_)):
             raise TypeError
-        number = float(value)
+        number = float(value)  # type: ignore[arg-type]  # any object: float() rejects the bad ones
     except (TypeError, ValueError, OverflowError):  # OverflowError: an int beyond the float range
         raise KinematicsError(f"{name} must be a real number, got {_describe(value)}") from None
     if not np.isfinite(number):
@@ -77,7 +80,7 @@ def check_scalar(value, name: str, positive: bool = False, nonnegative: bool = F
     return number
 
 
-def check_count(value, name: str, minimum: int = 1) -> int:
+def check_count(value: object, name: str, minimum: int = 1) -> int:
     """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum``."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise KinematicsError(f"{name} must be an integer >= {minimum}; got {_describe(value)}")
@@ -88,7 +91,7 @@ NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
 """Names the package writes into URDF (robots, joints, links): a letter or ``_``, then letters, digits, ``_ . -``."""
 
 
-def check_name(value, name: str) -> str:
+def check_name(value: object, name: str) -> str:
     """Return ``value`` if it matches :data:`NAME_PATTERN`, else raise naming the argument ``name``."""
     if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
         raise KinematicsError(
@@ -97,32 +100,34 @@ def check_name(value, name: str) -> str:
     return value
 
 
-def check_rng(rng, name: str = "rng") -> np.random.Generator:
+def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
     """A numpy Generator from ``rng``: None (fresh entropy), a non-negative integer seed or a Generator."""
     if isinstance(rng, np.random.Generator):
         return rng
     try:
         if isinstance(rng, (bool, float, str, bytes)):
             raise TypeError
-        return np.random.default_rng(rng)
+        return np.random.default_rng(rng)  # type: ignore[arg-type]  # any object: default_rng rejects the bad ones
     except (TypeError, ValueError):
         raise KinematicsError(
             f"{name} must be None, a non-negative integer seed or a numpy Generator; got {_describe(rng)}"
         ) from None
 
 
-def check_choice(value, name: str, choices) -> str:
+def check_choice(value: object, name: str, choices: Collection[str]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise listing the valid ones."""
     if not isinstance(value, str) or value not in choices:
         raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r}")
     return value
 
 
-def rotation_errors(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def rotation_errors(
+    R: NDArray[np.float64],
+) -> tuple[np.float64 | NDArray[np.float64], np.float64 | NDArray[np.float64]]:
     """Per matrix: the largest entry of ``|RᵀR − I|`` and ``|det R − 1|``, shapes ``R.shape[:-2]``."""
     if R.ndim == 2:  # on Python floats: a dozen numbers are cheaper there than in numpy
-        *gram, det = _deviations(*zip(*R.tolist()))
-        return np.float64(max(map(abs, gram))), np.float64(abs(det))
+        *single_gram, single_det = _deviations(*zip(*R.tolist(), strict=True))
+        return np.float64(max(map(abs, single_gram))), np.float64(abs(single_det))
     flat = R.reshape(-1, 3, 3)
     ortho, det = np.empty(len(flat)), np.empty(len(flat))
     for part in chunks(len(flat)):
@@ -135,7 +140,17 @@ def rotation_errors(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ortho.reshape(R.shape[:-2]), det.reshape(R.shape[:-2])
 
 
-def _deviations(c0, c1, c2) -> tuple:
+_Column: TypeAlias = Sequence[float] | NDArray[np.float64]
+"""Three entries of a matrix column: numbers, or arrays of length M (one entry of M matrices each)."""
+
+
+@overload
+def _deviations(c0: Sequence[float], c1: Sequence[float], c2: Sequence[float]) -> tuple[float, ...]: ...
+@overload
+def _deviations(
+    c0: NDArray[np.float64], c1: NDArray[np.float64], c2: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], ...]: ...
+def _deviations(c0: _Column, c1: _Column, c2: _Column) -> tuple[Entry, ...]:
     """The entries of RᵀR − I (diagonal, then above it) and det R − 1, for the columns ``c0, c1, c2`` of R
     (each three numbers, or three arrays of length M)."""
     cross = (c0[1] * c1[2] - c0[2] * c1[1], c0[2] * c1[0] - c0[0] * c1[2], c0[0] * c1[1] - c0[1] * c1[0])
@@ -143,15 +158,15 @@ def _deviations(c0, c1, c2) -> tuple:
             _dot(cross, c2) - 1.0)
 
 
-def _dot(a, b):
+def _dot(a: _Column, b: _Column) -> Entry:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def check_rotation(value, name: str = "R", tol: float = ROTATION_TOL, dim: int = 3) -> np.ndarray:
+def check_rotation(value: ArrayLike, name: str = "R", tol: float = ROTATION_TOL, dim: int = 3) -> NDArray[np.float64]:
     """Return a ``(dim, dim)`` or ``(N, dim, dim)`` rotation matrix: orthonormal, det +1 within ``tol``."""
     R = check_array(value, name, (dim, dim))
     if dim == 2:
-        R3 = np.zeros(R.shape[:-2] + (3, 3))
+        R3 = np.zeros((*R.shape[:-2], 3, 3))
         R3[..., :2, :2] = R
         R3[..., 2, 2] = 1.0
     else:
@@ -163,12 +178,12 @@ def check_rotation(value, name: str = "R", tol: float = ROTATION_TOL, dim: int =
         where = f" (matrix {tuple(int(i) for i in index)})" if bad.ndim else ""
         raise KinematicsError(
             f"{name} must be a rotation matrix (orthonormal with det +1 within {tol:g}){where}; "
-            f"got max|RᵀR − I| = {ortho[index]:.3g} and det = {np.linalg.det(R3[index]):.6g}"
+            f"got max|RᵀR − I| = {np.asarray(ortho)[index]:.3g} and det = {np.linalg.det(R3[index]):.6g}"
         )
     return R
 
 
-def check_unit_quaternion(value, name: str = "q", tol: float = QUATERNION_TOL) -> np.ndarray:
+def check_unit_quaternion(value: ArrayLike, name: str = "q", tol: float = QUATERNION_TOL) -> NDArray[np.float64]:
     """Return ``[w, x, y, z]`` quaternion(s) normalised to unit length.
 
     Quaternions whose norm differs from 1 by more than ``tol`` are rejected.
@@ -177,29 +192,37 @@ def check_unit_quaternion(value, name: str = "q", tol: float = QUATERNION_TOL) -
     off = np.abs(norm - 1.0)
     if (off > tol).any():
         worst = norm.flat[int(np.argmax(off))]
-        raise KinematicsError(f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {worst:.6g}")
+        raise KinematicsError(
+            f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {worst:.6g}"
+        )
     return q
 
 
-def check_transform(value, name: str = "H", tol: float = ROTATION_TOL) -> np.ndarray:
+def check_transform(value: ArrayLike, name: str = "H", tol: float = ROTATION_TOL) -> NDArray[np.float64]:
     """Return a ``(4, 4)`` or ``(N, 4, 4)`` homogeneous transform ``[[R, p], [0, 1]]`` (Eq. 3.133).
 
     One float64 4×4 array is tested on Python floats first (a dozen numbers are cheaper there than in
     numpy) and returned as it is when it passes; anything else goes through the full checks.
     """
-    if type(value) is np.ndarray and value.shape == (4, 4) and value.dtype == np.float64 and _is_transform(value.tolist(), tol):
+    if (
+        type(value) is np.ndarray
+        and value.shape == (4, 4)
+        and value.dtype == np.float64
+        and _is_transform(value.tolist(), tol)
+    ):
         return value
     H = check_array(value, name, (4, 4))
     bottom = H[..., 3, :]
     if (np.abs(bottom - (0.0, 0.0, 0.0, 1.0)) > tol).any():  # np.allclose's test, at a third of its cost
         raise KinematicsError(
-            f"{name} must be a homogeneous transform with last row [0, 0, 0, 1]; got {bottom.reshape(-1, 4)[0].tolist()}"
+            f"{name} must be a homogeneous transform with last row [0, 0, 0, 1]; "
+            f"got {bottom.reshape(-1, 4)[0].tolist()}"
         )
     check_rotation(H[..., :3, :3], f"rotation part of {name}", tol)
     return H
 
 
-def _is_transform(rows: list, tol: float) -> bool:
+def _is_transform(rows: list[list[float]], tol: float) -> bool:
     """Whether the nested list ``rows`` of a 4×4 is a finite homogeneous transform within ``tol``."""
     (a, b, c, x), (d, e, f, y), (g, h, i, z), bottom = rows
     if bottom != [0.0, 0.0, 0.0, 1.0] or not math.isfinite(a + b + c + x + d + e + f + y + g + h + i + z):
@@ -211,7 +234,7 @@ def _is_transform(rows: list, tol: float) -> bool:
     return gram <= tol and abs(det - 1.0) <= tol
 
 
-def check_axis_angle(axis, angle) -> tuple[np.ndarray, np.ndarray]:
+def check_axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Return the normalised axis ``(..., 3)`` and angle ``(...)`` broadcast together; a zero axis is an error."""
     k = check_array(axis, "axis", (3,))
     theta = check_array(angle, "angle", (), batch=True)
@@ -219,10 +242,10 @@ def check_axis_angle(axis, angle) -> tuple[np.ndarray, np.ndarray]:
     if (norm < 1e-12).any():
         raise KinematicsError(f"axis must be a non-zero 3-vector; got norm {norm.min():.3g}")
     shape = check_batch(("axis", k.shape[:-1]), ("angle", theta.shape))
-    return np.broadcast_to(k, shape + (3,)), np.broadcast_to(theta, shape)
+    return np.broadcast_to(k, (*shape, 3)), np.broadcast_to(theta, shape)
 
 
-def check_batch(*named_shapes: tuple[str, tuple]) -> tuple:
+def check_batch(*named_shapes: tuple[str, tuple[int, ...]]) -> tuple[int, ...]:
     """The broadcast of the batch shapes of several arguments, given as ``(name, shape)`` pairs."""
     try:
         return np.broadcast_shapes(*(shape for _, shape in named_shapes))

@@ -8,7 +8,11 @@ planar ``J_V`` of Eq. 3.208). Functions on matrices accept a leading batch dimen
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any, Protocol, cast
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .errors import KinematicsError
 from .spatial.axis_angle import matrix_to_rotvec
@@ -23,7 +27,24 @@ POSE_TOL = 1e-13
 """Pose error [m, rad] to which :func:`null_space_motion` restores the frame after each step."""
 
 
-def point_velocity(v_B, R_B, omega_B, p_A_B, v_A_B=(0.0, 0.0, 0.0)) -> np.ndarray:
+class RobotLike(Protocol):
+    """What :func:`null_space_motion` uses of a :class:`~kinematics.robot.Robot` (a protocol: the
+    algorithms never import the robot package)."""
+
+    @property
+    def dof(self) -> int: ...
+
+    @property
+    def ee_frame(self) -> str: ...
+
+    def fk(self, q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
+
+    def jacobian(self, q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
+
+
+def point_velocity(
+    v_B: ArrayLike, R_B: ArrayLike, omega_B: ArrayLike, p_A_B: ArrayLike, v_A_B: ArrayLike = (0.0, 0.0, 0.0)
+) -> NDArray[np.float64]:
     """Velocity ``V_A^G`` [m/s] of a point A seen from the fixed frame {G} (Eq. 3.195).
 
     ``V_A^G = V_B^G + R_B^G V_A^B + Ω_B^G × R_B^G P_A^B``: frame {B} has origin velocity
@@ -38,14 +59,14 @@ def point_velocity(v_B, R_B, omega_B, p_A_B, v_A_B=(0.0, 0.0, 0.0)) -> np.ndarra
     return v_B + np.einsum("...ij,...j->...i", R, v_A) + np.cross(omega_B, r)
 
 
-def _matrix(J) -> np.ndarray:
+def _matrix(J: ArrayLike) -> NDArray[np.float64]:
     J = check_array(J, "J", (None, None))
     if 0 in J.shape[-2:]:
         raise KinematicsError(f"J must have at least one row and one column; got shape {J.shape}")
     return J
 
 
-def inverse_velocity(J, xdot, method: str = "pinv", damping: float = 0.0) -> np.ndarray:
+def inverse_velocity(J: ArrayLike, xdot: ArrayLike, method: str = "pinv", damping: float = 0.0) -> NDArray[np.float64]:
     """Joint velocities ``q̇`` (n,) for a task velocity ``ẋ`` (m,) through ``J`` (m, n) (Eq. 3.223).
 
     ``method``:
@@ -74,9 +95,10 @@ def inverse_velocity(J, xdot, method: str = "pinv", damping: float = 0.0) -> np.
         rank = np.min(np.linalg.matrix_rank(J))
         if rank < n:
             raise KinematicsError(
-                f"method 'inverse' needs J of full rank {n}; got rank {rank} (a singular configuration: use 'pinv' or 'dls')"
+                f"method 'inverse' needs J of full rank {n}; got rank {rank} "
+                "(a singular configuration: use 'pinv' or 'dls')"
             )
-        return np.linalg.solve(J, xdot[..., None])[..., 0]
+        return cast("NDArray[np.float64]", np.linalg.solve(J, xdot[..., None])[..., 0])  # numpy's stubs: `floating`
     Jt = np.swapaxes(J, -1, -2)
     if method == "transpose":
         return _apply(Jt, xdot)
@@ -86,11 +108,11 @@ def inverse_velocity(J, xdot, method: str = "pinv", damping: float = 0.0) -> np.
     return _apply(Jt, np.linalg.solve(A, xdot[..., None])[..., 0])
 
 
-def _apply(A: np.ndarray, x: np.ndarray) -> np.ndarray:
+def _apply(A: NDArray[np.floating[Any]], x: NDArray[np.floating[Any]]) -> NDArray[np.float64]:
     return np.einsum("...ij,...j->...i", A, x)
 
 
-def null_space(J, tol: float = NULL_SPACE_TOL) -> np.ndarray:
+def null_space(J: ArrayLike, tol: float = NULL_SPACE_TOL) -> NDArray[np.float64]:
     """Orthonormal basis ``N`` (n, k) of the null space of ``J`` (m, n): ``J N = 0``, ``Nᵀ N = I``.
 
     ``k = n − rank J``, the rank counting singular values above ``tol`` times the largest one.
@@ -105,7 +127,7 @@ def null_space(J, tol: float = NULL_SPACE_TOL) -> np.ndarray:
     return Vt[rank:].T.copy()
 
 
-def manipulability(J) -> np.ndarray:
+def manipulability(J: ArrayLike) -> np.float64 | NDArray[np.float64]:
     """Yoshikawa's manipulability ``w = sqrt(det(J Jᵀ))``, the product of the singular values of J.
 
     ``w`` is proportional to the volume of the velocity ellipsoid ``{J q̇ : |q̇| <= 1}`` and is zero
@@ -118,7 +140,7 @@ def manipulability(J) -> np.ndarray:
     return np.prod(s, axis=-1)
 
 
-def is_singular(J, tol: float = SINGULARITY_TOL) -> bool | np.ndarray:
+def is_singular(J: ArrayLike, tol: float = SINGULARITY_TOL) -> bool | NDArray[np.bool_]:
     """True where the smallest singular value of ``J`` (of its min(m, n)) is below ``tol``, i.e. J loses rank."""
     tol = check_scalar(tol, "tol", nonnegative=True)
     s = np.linalg.svd(_matrix(J), compute_uv=False)
@@ -126,13 +148,19 @@ def is_singular(J, tol: float = SINGULARITY_TOL) -> bool | np.ndarray:
     return bool(singular) if singular.ndim == 0 else singular
 
 
-def task_rows(J, rows=None) -> np.ndarray:
+def task_rows(J: NDArray[np.float64], rows: Sequence[int] | None = None) -> NDArray[np.float64]:
     """The rows ``rows`` (distinct indices into the 6 rows ``[vx, vy, vz, ωx, ωy, ωz]``) of ``J``; None keeps all."""
     if rows is None:
         return J
     try:
         index = [int(r) for r in rows]
-        valid = len(index) > 0 and not any(isinstance(r, (bool, np.bool_)) for r in rows) and len(set(index)) == len(index) and all(r == i and 0 <= i < 6 for r, i in zip(rows, index))
+        valid = (
+            len(index) > 0
+            and not any(isinstance(r, (bool, np.bool_)) for r in rows)
+            and len(set(index)) == len(index)
+            # not strict: a one-shot iterator of rows is spent by now, and zip pairs nothing (as it always did)
+            and all(r == i and 0 <= i < 6 for r, i in zip(rows, index, strict=False))
+        )
     except (TypeError, ValueError):
         valid = False
     if not valid:
@@ -140,13 +168,15 @@ def task_rows(J, rows=None) -> np.ndarray:
     return J[..., index, :]
 
 
-def pose_error(H_target: np.ndarray, H: np.ndarray) -> np.ndarray:
+def pose_error(H_target: NDArray[np.float64], H: NDArray[np.float64]) -> NDArray[np.float64]:
     """``[p* − p; log(R* Rᵀ)]`` (6,): position [m] and rotation-vector [rad] error in world axes."""
     return np.concatenate([H_target[:3, 3] - H[:3, 3], matrix_to_rotvec(H_target[:3, :3] @ H[:3, :3].T)])
 
 
-def null_space_motion(robot, q, steps: int, step: float = 0.01, frame=None, joints=None, rows=None,
-                      direction=None, tol: float = POSE_TOL, max_corrections: int = 10) -> np.ndarray:
+def null_space_motion(robot: RobotLike, q: ArrayLike, steps: int, step: float = 0.01, frame: str | None = None,
+                      joints: ArrayLike | None = None, rows: Sequence[int] | None = None,
+                      direction: ArrayLike | None = None, tol: float = POSE_TOL,
+                      max_corrections: int = 10) -> NDArray[np.float64]:
     """Self-motion of a redundant arm: a joint path ``(steps + 1, dof)`` along which ``frame`` stays put.
 
     A predictor–corrector continuation on the set ``{q : fk(q) = fk(q0)}``. Predictor: a step of
@@ -159,7 +189,8 @@ def null_space_motion(robot, q, steps: int, step: float = 0.01, frame=None, join
     ``rows`` (see :func:`task_rows`) restricts the task, e.g. ``(0, 1)`` holds only the x, y
     position of a planar arm's tip. Joint limits are not enforced.
     """
-    q = check_array(q, "q", (robot.dof,), batch=False).copy()
+    # ndarray.copy() is Any to mypy on Python 3.10 (numpy's stubs use typing.Self)
+    q = cast("NDArray[np.float64]", check_array(q, "q", (robot.dof,), batch=False).copy())
     joints = np.arange(robot.dof) if joints is None else np.asarray(joints, dtype=int)
     step = check_scalar(step, "step", positive=True)
     H_goal = robot.fk(q, frame)
@@ -168,7 +199,9 @@ def null_space_motion(robot, q, steps: int, step: float = 0.01, frame=None, join
     for k in range(check_count(steps, "steps", 0)):
         N = null_space(task_rows(robot.jacobian(q, frame), rows)[:, joints])
         if N.shape[1] == 0:
-            raise KinematicsError(f"the Jacobian of {frame or robot.ee_frame} has no null space at step {k}: no self-motion")
+            raise KinematicsError(
+                f"the Jacobian of {frame or robot.ee_frame} has no null space at step {k}: no self-motion"
+            )
         d = N[:, 0] if d is None else N @ (N.T @ d)
         if np.linalg.norm(d) < 1e-12:
             raise KinematicsError(f"direction has no component in the null space at step {k}")

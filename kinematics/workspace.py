@@ -16,11 +16,18 @@ sphere of approach directions replaced by the robot's reachable orientations.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .spatial.quaternions import matrix_to_quat
 from .validation import check_array, check_rng, check_scalar
+
+if TYPE_CHECKING:  # Pinocchio and matplotlib load on use only
+    from matplotlib.axes import Axes
+
+    from .robot import Robot
 
 DEXTERITY_ANGLE = 0.2
 """[rad] An orientation counts as reached in a voxel if one sample there lies within this angle."""
@@ -28,24 +35,30 @@ REFERENCE_ORIENTATIONS = 200
 """Size of the reference set of orientations that a voxel's dexterity is measured against."""
 
 
-def sample_workspace(robot, n: int, frame: str | None = None, rng=None) -> np.ndarray:
-    """Positions (n, 3) [m] of ``frame`` (default ``robot.ee_frame``) at n random configurations within the limits."""
+def sample_workspace(
+    robot: Robot, n: int, frame: str | None = None, rng: int | np.random.Generator | None = None
+) -> NDArray[np.float64]:
+    """Positions (n, 3) [m] of ``frame`` (default ``robot.ee_frame``) at n random configurations within the
+    limits."""
     return robot.fk_batch(robot.random_q_batch(n, rng), frame)[:, :3, 3]
 
 
 @dataclass(frozen=True)
 class DexterityMap:
-    """Voxels reached by a frame: ``centres`` (k, 3) [m], ``dexterity`` (k,) in [0, 1], ``samples`` (k,) per voxel."""
+    """Voxels reached by a frame: ``centres`` (k, 3) [m], ``dexterity`` (k,) in [0, 1], ``samples`` (k,) per
+    voxel."""
 
-    centres: np.ndarray
-    dexterity: np.ndarray
-    samples: np.ndarray
+    centres: NDArray[np.float64]
+    dexterity: NDArray[np.float64]
+    samples: NDArray[np.intp]
     voxel: float
 
 
-def dexterity_map(robot, n: int, voxel: float, frame: str | None = None, angle: float = DEXTERITY_ANGLE,
-                  references: int = REFERENCE_ORIENTATIONS, rng=None) -> DexterityMap:
-    """Dexterity of every voxel (edge ``voxel`` [m], centred on a grid through the world origin) reached in n samples.
+def dexterity_map(robot: Robot, n: int, voxel: float, frame: str | None = None, angle: float = DEXTERITY_ANGLE,
+                  references: int = REFERENCE_ORIENTATIONS,
+                  rng: int | np.random.Generator | None = None) -> DexterityMap:
+    """Dexterity of every voxel (edge ``voxel`` [m], centred on a grid through the world origin) reached in
+    n samples.
 
     See the module docstring for the measure; ``angle`` [rad] is the orientation resolution.
     Voxels with few samples cannot reach a dexterity of 1: use ``n`` large enough that the
@@ -64,11 +77,13 @@ def dexterity_map(robot, n: int, voxel: float, frame: str | None = None, angle: 
     order = np.argsort(inverse.ravel(), kind="stable")
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     covered = np.logical_or.reduceat(near[order], starts, axis=0)
-    return DexterityMap(cells * voxel, covered.mean(axis=1), counts, voxel)
+    centres = cast("NDArray[np.float64]", cells * voxel)  # int64 × float is float64; numpy's stubs say `floating`
+    return DexterityMap(centres, covered.mean(axis=1), counts, voxel)
 
 
-def dexterous_workspace(robot, n: int, voxel: float, threshold: float = 1.0, frame: str | None = None,
-                        angle: float = DEXTERITY_ANGLE, references: int = REFERENCE_ORIENTATIONS, rng=None) -> np.ndarray:
+def dexterous_workspace(robot: Robot, n: int, voxel: float, threshold: float = 1.0, frame: str | None = None,
+                        angle: float = DEXTERITY_ANGLE, references: int = REFERENCE_ORIENTATIONS,
+                        rng: int | np.random.Generator | None = None) -> NDArray[np.float64]:
     """Centres (k, 3) [m] of the voxels whose dexterity is at least ``threshold`` (1: every orientation).
 
     See :func:`dexterity_map`. For a planar 2R arm with ``l1 = l2`` this is the voxel at the base;
@@ -79,7 +94,7 @@ def dexterous_workspace(robot, n: int, voxel: float, threshold: float = 1.0, fra
     return found.centres[found.dexterity >= threshold]
 
 
-def plot_workspace(points, ax=None, **scatter):
+def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) -> Axes:
     """Scatter plot of positions (n, 3) [m]: in the x–y plane if they all share one z, else in 3D.
 
     ``ax`` is an existing matplotlib axes (2D or 3D) to draw into; ``scatter`` keywords go to

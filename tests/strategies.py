@@ -119,7 +119,7 @@ def wrong_shapes(shape: tuple, accepts=None) -> st.SearchStrategy[np.ndarray]:
     """Arrays of a shape that ``accepts(shape)`` refuses (default: neither ``shape`` nor ``(N, *shape)``)."""
     shape = tuple(shape)
     accepts = accepts or (lambda s: s == shape or s[1:] == shape)
-    candidates = [(), (0,), (1,), (2,), (5,), (2, 2), (3, 4), (4, 3), (2, 2, 2, 2), (1, 1) + shape]
+    candidates = [(), (0,), (1,), (2,), (5,), (2, 2), (3, 4), (4, 3), (2, 2, 2, 2), (1, 1, *shape)]
     wrong = [s for s in candidates if not accepts(s)]
     return st.sampled_from(wrong).map(lambda s: np.full(s, 0.5)) if wrong else st.nothing()
 
@@ -155,7 +155,9 @@ def non_rotations() -> st.SearchStrategy[np.ndarray]:
     return st.one_of(
         rotations().map(lambda R: R @ np.diag([1.0, 1.0, -1.0])),
         st.tuples(rotations(), st.floats(1e-5, 10.0)).map(lambda t: t[0] * (1.0 + t[1])),
-        st.tuples(rotations(), st.floats(1e-5, 1.0), st.integers(0, 8)).map(lambda t: _replaced(t[0], t[2], t[0].flat[t[2]] + t[1])),
+        st.tuples(rotations(), st.floats(1e-5, 1.0), st.integers(0, 8)).map(
+            lambda t: _replaced(t[0], t[2], t[0].flat[t[2]] + t[1])
+        ),
         st.just(np.zeros((3, 3))),
     )
 
@@ -168,7 +170,9 @@ def non_transforms() -> st.SearchStrategy[np.ndarray]:
         H[:3, :3], H[3] = R, row
         return H
 
-    bad_row = st.lists(finite(2.0), min_size=4, max_size=4).filter(lambda r: max(abs(a - b) for a, b in zip(r, (0, 0, 0, 1))) > 1e-5)
+    bad_row = st.lists(finite(2.0), min_size=4, max_size=4).filter(
+        lambda r: max(abs(a - b) for a, b in zip(r, (0, 0, 0, 1), strict=True)) > 1e-5
+    )
     return st.one_of(st.tuples(rotations(), bad_row).map(lambda t: transform(*t)), non_rotations().map(transform))
 
 
@@ -179,7 +183,8 @@ def non_transforms() -> st.SearchStrategy[np.ndarray]:
 def dh_links(draw, joint=None):
     """Keyword arguments of a valid ``DHLink``: lengths in ±2 m, angles near singular values included."""
     kind = draw(st.sampled_from(["revolute", "prismatic", "fixed"])) if joint is None else joint
-    link = {"a": draw(finite(2.0)), "alpha": draw(angles()), "d": draw(finite(2.0)), "theta": draw(angles()), "joint": kind}
+    link = {"a": draw(finite(2.0)), "alpha": draw(angles()), "d": draw(finite(2.0)), "theta": draw(angles()),
+            "joint": kind}
     if kind != "fixed":
         link["offset"] = draw(finite(1.0))
         if draw(st.booleans()):
@@ -210,7 +215,8 @@ NUMERIC = {"xyz", "rpy", "lower", "upper", "effort", "velocity", "value", "radiu
            "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "multiplier", "offset", "damping", "friction"}
 REPLACEMENTS = ("nan", "NaN", "inf", "-inf", "1e999", "1e300", "-1e300", "1e-320", "-1", "-1e9", "0", "abc", "",
                 "1 2", "0 0 0", "0 0 0 0", "0x10", "1,2,3", " 1  2  3 ")
-JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical", "helical", "", "REVOLUTE")
+JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical", "helical",
+               "", "REVOLUTE")
 
 
 def _mutate(root: ET.Element, draw) -> str:
@@ -232,7 +238,8 @@ def _mutate(root: ET.Element, draw) -> str:
     if kind == "rename":
         named = [e for e in elements if "name" in e.attrib] or [root]
         element = draw(st.sampled_from(named))
-        element.set("name", draw(st.sampled_from(["", "world", "universe", "x" * 300, "a b", "<>&", "é", "base_link", "dup"])))
+        names = ["", "world", "universe", "x" * 300, "a b", "<>&", "é", "base_link", "dup"]
+        element.set("name", draw(st.sampled_from(names)))
         return f"rename <{element.tag}>"
     if kind == "number":
         numeric = [(e, a) for e in elements for a in e.attrib if a in NUMERIC] or [(root, "name")]
@@ -259,7 +266,8 @@ def _mutate(root: ET.Element, draw) -> str:
             end.set("link", draw(st.sampled_from(links)))
     elif kind == "axis":
         axis = joint.find("axis") if joint.find("axis") is not None else ET.SubElement(joint, "axis")
-        axis.set("xyz", draw(st.sampled_from(["0 0 0", "1e-13 0 0", "1e-300 0 0", "1 1 1", "0 0 -1", "1e8 0 0", "nan 0 1"])))
+        axes = ["0 0 0", "1e-13 0 0", "1e-300 0 0", "1 1 1", "0 0 -1", "1e8 0 0", "nan 0 1"]
+        axis.set("xyz", draw(st.sampled_from(axes)))
     elif kind == "limit":
         limit = joint.find("limit")
         if limit is not None:
@@ -305,12 +313,14 @@ def cli_arguments(draw):
     if command in ("info", "fk", "jacobian", "ik", "check"):
         argv.append(draw(cli_robots()))
     if command == "urdf":
-        argv.append(draw(st.sampled_from([str(ROOT / "robots" / "planar_2r.toml"), str(ROOT / "urdf" / "ur5.urdf"), "missing.toml", ""])))
+        sources = [str(ROOT / "robots" / "planar_2r.toml"), str(ROOT / "urdf" / "ur5.urdf"), "missing.toml", ""]
+        argv.append(draw(st.sampled_from(sources)))
     options = {
         "fk": ["--q", "--frame", "--json"], "jacobian": ["--q", "--frame", "--reference", "--json"],
-        "ik": ["--position", "--rpy", "--quat", "--frame", "--q0", "--json"], "check": ["--samples", "--seed", "--frame"],
+        "ik": ["--position", "--rpy", "--quat", "--frame", "--q0", "--json"],
+        "check": ["--samples", "--seed", "--frame"],
     }.get(command, [])
-    for option in draw(st.lists(st.sampled_from(options + ["--bogus"]), max_size=3, unique=True)) if options else []:
+    for option in draw(st.lists(st.sampled_from([*options, "--bogus"]), max_size=3, unique=True)) if options else []:
         argv.append(option)
         if option in ("--q", "--position", "--rpy", "--quat", "--q0"):
             argv += draw(st.lists(cli_numbers(), min_size=0, max_size=8))

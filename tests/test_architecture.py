@@ -52,7 +52,8 @@ def imports(path: Path) -> set[str]:
             base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
             module = ".".join(base + ([node.module] if node.module else []))
             # ``from P import x``: the submodule P.x where there is one, else a name of P (P must have run)
-            targets = [f"{module}.{alias.name}" if f"{module}.{alias.name}" in MODULES else module for alias in node.names]
+            targets = [f"{module}.{alias.name}" if f"{module}.{alias.name}" in MODULES else module
+                       for alias in node.names]
         else:
             continue
         for target in targets:
@@ -80,10 +81,10 @@ def test_there_are_no_import_cycles_at_any_depth():
         state[node] = 1
         for nxt in sorted(GRAPH[node]):
             if state.get(nxt) == 1:
-                cycle = path[path.index(nxt):] + [nxt] if nxt in path else [node, nxt]
+                cycle = [*path[path.index(nxt):], nxt] if nxt in path else [node, nxt]
                 raise AssertionError("import cycle: " + " → ".join(cycle))
             if nxt not in state:
-                visit(nxt, path + [nxt])
+                visit(nxt, [*path, nxt])
         state[node] = 2
 
     for name in sorted(GRAPH):
@@ -99,7 +100,9 @@ def test_every_subpackage_imports_only_layers_below_it():
         top = layer_of(name)
         for target in targets:
             other = layer_of(target)
-            if other != top and LAYER[other] >= LAYER[top] and not (LAYER[other] == LAYER[top] == LAYER["ik"] and other == "velocity"):
+            if other != top and LAYER[other] >= LAYER[top] and not (
+                LAYER[other] == LAYER[top] == LAYER["ik"] and other == "velocity"
+            ):
                 wrong.append(f"{name} (layer {LAYER[top]}) imports {target} (layer {LAYER[other]})")
     assert not wrong, "\n".join(wrong)
 

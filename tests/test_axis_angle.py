@@ -48,7 +48,7 @@ def first_nonzero_positive(k):
 
 def test_matches_eq_3_86():
     rng = np.random.default_rng(1)
-    for k, t in zip(unit_vectors(300, rng), rng.uniform(-2 * np.pi, 2 * np.pi, 300)):
+    for k, t in zip(unit_vectors(300, rng), rng.uniform(-2 * np.pi, 2 * np.pi, 300), strict=True):
         R = kin.axis_angle_to_matrix(k, t)
         assert R.shape == (3, 3)
         np.testing.assert_allclose(R, eq_3_86(k, t), atol=1e-15)
@@ -56,7 +56,8 @@ def test_matches_eq_3_86():
 
 def test_axis_is_normalised():
     rng = np.random.default_rng(2)
-    for k, t, scale in zip(unit_vectors(50, rng), rng.uniform(-np.pi, np.pi, 50), rng.uniform(1e-3, 1e3, 50)):
+    axes, angles, scales = unit_vectors(50, rng), rng.uniform(-np.pi, np.pi, 50), rng.uniform(1e-3, 1e3, 50)
+    for k, t, scale in zip(axes, angles, scales, strict=True):
         np.testing.assert_allclose(kin.axis_angle_to_matrix(scale * k, t), eq_3_86(k, t), atol=1e-14)
 
 
@@ -74,13 +75,13 @@ def test_principal_axes_give_the_basic_rotations_eqs_3_83_to_3_85():
 
 def test_negated_axis_and_angle_give_the_same_matrix():
     rng = np.random.default_rng(3)
-    for k, t in zip(unit_vectors(100, rng), rng.uniform(-np.pi, np.pi, 100)):
+    for k, t in zip(unit_vectors(100, rng), rng.uniform(-np.pi, np.pi, 100), strict=True):
         np.testing.assert_allclose(kin.axis_angle_to_matrix(-k, -t), kin.axis_angle_to_matrix(k, t), atol=1e-15)
 
 
 def test_matrix_to_axis_angle_matches_eqs_3_88_3_89_away_from_0_and_pi():
     rng = np.random.default_rng(4)
-    for k, t in zip(unit_vectors(500, rng), rng.uniform(0.05, np.pi - 0.05, 500)):
+    for k, t in zip(unit_vectors(500, rng), rng.uniform(0.05, np.pi - 0.05, 500), strict=True):
         R = eq_3_86(k, t)
         k_eq, t_eq = eqs_3_88_3_89(R)
         axis, angle = kin.matrix_to_axis_angle(R)
@@ -92,7 +93,7 @@ def test_matrix_to_axis_angle_matches_eqs_3_88_3_89_away_from_0_and_pi():
 
 def test_negative_angles_come_back_positive_about_the_opposite_axis():
     rng = np.random.default_rng(5)
-    for k, t in zip(unit_vectors(100, rng), rng.uniform(0.01, np.pi - 0.01, 100)):
+    for k, t in zip(unit_vectors(100, rng), rng.uniform(0.01, np.pi - 0.01, 100), strict=True):
         axis, angle = kin.matrix_to_axis_angle(eq_3_86(k, -t))
         assert angle == pytest.approx(t, abs=1e-13)
         np.testing.assert_allclose(axis, -k, atol=1e-12)
@@ -215,7 +216,7 @@ def test_against_pinocchio_exp3_log3():
     R = kin.rotvec_to_matrix(v)
     mine = kin.matrix_to_rotvec(R)
     np.testing.assert_allclose(mine, v, atol=1e-14)
-    for vi, Ri, mi in zip(v, R, mine):
+    for vi, Ri, mi in zip(v, R, mine, strict=True):
         np.testing.assert_allclose(Ri, pin.exp3(vi), atol=1e-14)
         # pin.log3 switches to a series a few mrad below π, good there to ~3e-11 only
         np.testing.assert_allclose(mi, pin.log3(Ri), atol=1e-10)
@@ -237,14 +238,14 @@ def test_batches():
     k, t = unit_vectors(7, rng), rng.uniform(-np.pi, np.pi, 7)
     R = kin.axis_angle_to_matrix(k, t)
     assert R.shape == (7, 3, 3)
-    for Ri, ki, ti in zip(R, k, t):
+    for Ri, ki, ti in zip(R, k, t, strict=True):
         np.testing.assert_allclose(Ri, eq_3_86(ki, ti), atol=1e-15)
     # one axis, many angles
     R_z = kin.axis_angle_to_matrix([0, 0, 2], t)
     np.testing.assert_allclose(R_z, kin.rot_z(t), atol=1e-15)
     axis, angle = kin.matrix_to_axis_angle(R)
     assert axis.shape == (7, 3) and angle.shape == (7,)
-    for Ri, ai, gi in zip(R, axis, angle):
+    for Ri, ai, gi in zip(R, axis, angle, strict=True):
         a1, g1 = kin.matrix_to_axis_angle(Ri)
         np.testing.assert_allclose(ai, a1, atol=0)
         assert gi == g1

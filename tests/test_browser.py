@@ -25,16 +25,17 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMEDRIVER = shutil.which("chromedriver")
 pytestmark = pytest.mark.skipif(
     CHROMIUM is None or CHROMEDRIVER is None,
-    reason="needs Debian's chromium and chromium-driver (apt-get install chromium chromium-driver; .ci/run installs them)",
+    reason="needs Debian's chromium and chromium-driver "
+    "(apt-get install chromium chromium-driver; .ci/run installs them)",
 )
 
 ROOT = Path(__file__).resolve().parent.parent
 ARTIFACTS = ROOT / "tests" / "artifacts"
 WIDTH, HEIGHT = 800, 600
 LOAD_TIMEOUT = 120.0  # [s] SwiftShader parses the Panda's 11 MB of meshes in software
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-         f"--window-size={WIDTH},{HEIGHT}"]
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--use-angle=swiftshader", "--enable-unsafe-swiftshader", f"--window-size={WIDTH},{HEIGHT}"]
 SCENE_STATE = """
 let meshes = 0;
 viewer.scene_tree.find(["meshcat", "robot"]).object.traverse(o => { if (o.isMesh) meshes++; });
@@ -47,8 +48,8 @@ def processes_mentioning(text: str) -> list[int]:
     for entry in os.listdir("/proc"):
         if entry.isdigit():
             try:
-                cmdline = open(f"/proc/{entry}/cmdline", "rb").read().decode(errors="replace")
-                state = open(f"/proc/{entry}/stat").read().rsplit(")", 1)[1].split()[0]
+                cmdline = Path(f"/proc/{entry}/cmdline").read_bytes().decode(errors="replace")
+                state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
             except OSError:
                 continue
             if text in cmdline and state != "Z":
@@ -67,7 +68,8 @@ def browser(tmp_path):
     for flag in [*FLAGS, f"--user-data-dir={profile}"]:
         options.add_argument(flag)
     driver = webdriver.Chrome(options=options, service=Service(CHROMEDRIVER))
-    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT, "deviceScaleFactor": 1, "mobile": False})
+    metrics = {"width": WIDTH, "height": HEIGHT, "deviceScaleFactor": 1, "mobile": False}
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", metrics)
     try:
         yield driver
     finally:
@@ -91,7 +93,8 @@ def camera_of(viewer) -> list[float]:
 
 
 def screenshot(driver, url: str, meshes: int, camera, name: str) -> np.ndarray:
-    """Load ``url``, wait until ``meshes`` robot meshes and the camera are in place and the picture is still; save and return it."""
+    """Load ``url``, wait until ``meshes`` robot meshes and the camera are in place and the picture is still;
+    save and return it."""
     from io import BytesIO
 
     from PIL import Image
@@ -102,7 +105,9 @@ def screenshot(driver, url: str, meshes: int, camera, name: str) -> np.ndarray:
         count, position = driver.execute_script(SCENE_STATE)
         if count == meshes and np.allclose(position, camera, atol=1e-6):
             break
-        assert time.monotonic() < deadline, f"{name}: {count} of {meshes} meshes, camera at {position} after {LOAD_TIMEOUT} s"
+        assert time.monotonic() < deadline, (
+            f"{name}: {count} of {meshes} meshes, camera at {position} after {LOAD_TIMEOUT} s"
+        )
         time.sleep(0.25)
     previous = None
     while True:  # let the renderer catch up: two identical frames in a row
@@ -160,9 +165,12 @@ def test_kinematics_view_panda_draws_the_robot(browser):
 
 def test_static_html_export_draws_the_robot(browser, tmp_path):
     robot_viewer = Viewer(kin.load("panda"), serve=False)
-    meshes = sum(name.startswith("visual") for link in robot_viewer.window.node("/meshcat/robot").values() for name in link)
+    links = robot_viewer.window.node("/meshcat/robot").values()
+    meshes = sum(name.startswith("visual") for link in links for name in link)
     robot_viewer.save_html(tmp_path / "panda.html")
     empty_viewer_like(robot_viewer, serve=False).save_html(tmp_path / "empty.html")
-    robot_image = screenshot(browser, (tmp_path / "panda.html").as_uri(), meshes, camera_of(robot_viewer), "static_panda")
+    robot_image = screenshot(
+        browser, (tmp_path / "panda.html").as_uri(), meshes, camera_of(robot_viewer), "static_panda"
+    )
     empty_image = screenshot(browser, (tmp_path / "empty.html").as_uri(), 0, camera_of(robot_viewer), "static_empty")
     assert_robot_drawn(robot_image, empty_image)

@@ -94,11 +94,13 @@ def test_fk_of_another_frame_and_the_human_table(capsys):
     np.testing.assert_allclose(json.loads(out)["position"], [0.5 * np.cos(0.4), 0.5 * np.sin(0.4), 0], atol=1e-12)
     status, out, _ = cli(capsys, "fk", PLANAR_2R, "--q", "0.4", "-0.25")
     assert status == 0
-    matrix = [line for line in out.splitlines()[2:6]]
+    matrix = out.splitlines()[2:6]
     assert len({len(line) for line in matrix}) == 1  # the 4×4 block is aligned
-    np.testing.assert_allclose([[float(v) for v in line.split()] for line in matrix], planar_2r_pose([0.4, -0.25]), atol=1e-6)
+    np.testing.assert_allclose([[float(v) for v in line.split()] for line in matrix], planar_2r_pose([0.4, -0.25]),
+                               atol=1e-6)
     position = next(line for line in out.splitlines() if "position" in line)
-    np.testing.assert_allclose([float(v) for v in position.split()[-3:]], planar_2r_pose([0.4, -0.25])[:3, 3], atol=1e-6)
+    np.testing.assert_allclose([float(v) for v in position.split()[-3:]], planar_2r_pose([0.4, -0.25])[:3, 3],
+                               atol=1e-6)
 
 
 def test_fk_panda_hand_agrees_with_yourdfpy(capsys):
@@ -106,12 +108,15 @@ def test_fk_panda_hand_agrees_with_yourdfpy(capsys):
 
     import yourdfpy
 
-    q = np.random.default_rng(7).uniform(-1, 1, 9) * [1, 1, 1, 0, 1, 0, 1, 0, 0] + [0, 0, 0, -1.5, 0, 1.5, 0, 0.01, 0.01]
-    status, out, _ = cli(capsys, "fk", "panda", "--q", *q, "--json")
+    q = (np.random.default_rng(7).uniform(-1, 1, 9) * [1, 1, 1, 0, 1, 0, 1, 0, 0]
+         + [0, 0, 0, -1.5, 0, 1.5, 0, 0.01, 0.01])
+    _status, out, _ = cli(capsys, "fk", "panda", "--q", *q, "--json")
     robot = kin.load("panda")
-    urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode()), load_meshes=False, build_collision_scene_graph=False)
-    urdf.update_cfg(dict(zip(robot.joint_names, q)))
-    np.testing.assert_allclose(json.loads(out)["transform"], urdf.get_transform("panda_hand", urdf.base_link), atol=1e-9)
+    urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode()), load_meshes=False,
+                              build_collision_scene_graph=False)
+    urdf.update_cfg(dict(zip(robot.joint_names, q, strict=True)))
+    np.testing.assert_allclose(json.loads(out)["transform"], urdf.get_transform("panda_hand", urdf.base_link),
+                               atol=1e-9)
 
 
 def test_jacobian_json_world_and_local_against_the_chapter(capsys):
@@ -145,7 +150,8 @@ def test_ik_position_only_json_solves_the_chapter_arm(capsys):
 def test_ik_with_rpy_and_with_quat_reach_the_orientation(capsys):
     phi = 0.6  # tip of the 3R arm at (0.7, 0.3) pointing at φ: a turn about z
     for orientation in (["--rpy", 0, 0, phi], ["--quat", np.cos(phi / 2), 0, 0, np.sin(phi / 2)]):
-        status, out, _ = cli(capsys, "ik", PLANAR_3R, "--position", 0.7, 0.3, 0, *orientation, "--q0", 0.1, 0.5, -0.2, "--json")
+        status, out, _ = cli(capsys, "ik", PLANAR_3R, "--position", 0.7, 0.3, 0, *orientation,
+                             "--q0", 0.1, 0.5, -0.2, "--json")
         data = json.loads(out)
         assert status == 0 and data["success"] is True
         t1, t2, t3 = data["q"]  # the planar 3R arm's FK written out: tip position and φ = θ1 + θ2 + θ3
@@ -202,8 +208,10 @@ def test_info_lists_joints_limits_frames_and_the_dh_table(capsys):
     status, out, _ = cli(capsys, "info", "ur5")
     robot = kin.load("ur5")
     assert status == 0 and f"dof       {robot.dof}" in out and robot.ee_frame in out
-    rows = {line.split()[0]: line.split()[1:] for line in out.splitlines() if line.strip().startswith("shoulder_pan_joint")}
-    assert [float(v) for v in rows["shoulder_pan_joint"]] == pytest.approx([-2 * np.pi, 2 * np.pi], abs=1e-4)  # ur5_robot.urdf
+    rows = {line.split()[0]: line.split()[1:] for line in out.splitlines()
+            if line.strip().startswith("shoulder_pan_joint")}
+    limits = [float(v) for v in rows["shoulder_pan_joint"]]
+    assert limits == pytest.approx([-2 * np.pi, 2 * np.pi], abs=1e-4)  # ur5_robot.urdf
     status, out, _ = cli(capsys, "info", PLANAR_2R)
     assert "DH table" in out and "inf" in out
     dh_rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
@@ -234,7 +242,7 @@ def test_check_in_chunks_compares_the_same_samples_as_one_call(capsys):
 
     robot = kin.load("robots/puma560.toml")
     whole = check_robot(robot, samples=45, rng=np.random.default_rng(5))
-    status, out, _ = cli(capsys, "check", "robots/puma560.toml", "--samples", "45", "--seed", "5")
+    _status, out, _ = cli(capsys, "check", "robots/puma560.toml", "--samples", "45", "--seed", "5")
     for row in whole:
         line = next(line for line in out.splitlines() if line.startswith(row.name))
         assert float(line[len(row.name):].split()[1]) == pytest.approx(row.deviation, rel=1e-3, abs=1e-300)
@@ -274,8 +282,8 @@ def servers_of(pid: int) -> list[int]:
     found = []
     for entry in filter(str.isdigit, os.listdir("/proc")):
         try:
-            cmdline = open(f"/proc/{entry}/cmdline", "rb").read()
-            state = open(f"/proc/{entry}/stat").read().rsplit(")", 1)[1].split()[0]
+            cmdline = Path(f"/proc/{entry}/cmdline").read_bytes()
+            state = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[0]
         except OSError:
             continue
         if b"kinematics.viewer.server" in cmdline and f"--parent\0{pid}\0".encode() in cmdline and state != "Z":
@@ -286,14 +294,15 @@ def servers_of(pid: int) -> list[int]:
 def test_view_serves_on_the_port_given_and_stops_on_sigterm(capsys):
     port = free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    view = subprocess.Popen([sys.executable, "-m", "kinematics.cli", "view", PLANAR_2R, "--q", "-1e-05", "0.3", "--port", str(port)],
-                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+    command = [sys.executable, "-m", "kinematics.cli", "view", PLANAR_2R, "--q", "-1e-05", "0.3", "--port", str(port)]
+    view = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=ROOT, env=env)
     try:
         assert view.stdout.readline().strip() == f"kinematics viewer: http://127.0.0.1:{port}/static/"
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/static/", timeout=10) as page:
             assert "MeshCat.Viewer" in page.read().decode()
         assert len(servers_of(view.pid)) == 1
-        status, out, err = cli(capsys, "view", PLANAR_2R, "--port", port)  # the port is taken now
+        status, _out, err = cli(capsys, "view", PLANAR_2R, "--port", port)  # the port is taken now
         assert status == 2 and err.count("\n") == 1 and f"port {port}" in err
     finally:
         view.send_signal(signal.SIGTERM)
@@ -321,10 +330,12 @@ def test_demo_prints_fk_jacobian_ik_and_the_url_then_stops_without_a_terminal():
     assert "kinematics viewer: http://127.0.0.1:" in out and "viewer stops now" in out
     assert elapsed < 60
     robot = kin.load("panda")  # the printed hand position, against yourdfpy's FK at the ready pose
-    urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode()), load_meshes=False, build_collision_scene_graph=False)
-    urdf.update_cfg(dict(zip(robot.joint_names, READY)))
+    urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode()), load_meshes=False,
+                              build_collision_scene_graph=False)
+    urdf.update_cfg(dict(zip(robot.joint_names, READY, strict=True)))
     row = next(line.split() for line in out.splitlines() if line.split()[:1] == [robot.ee_frame])
-    np.testing.assert_allclose([float(v) for v in row[1:4]], urdf.get_transform(robot.ee_frame, urdf.base_link)[:3, 3], atol=1e-4)
+    np.testing.assert_allclose([float(v) for v in row[1:4]], urdf.get_transform(robot.ee_frame, urdf.base_link)[:3, 3],
+                               atol=1e-4)
     url = next(line for line in out.splitlines() if line.startswith("kinematics viewer:")).split(": ", 1)[1]
     with pytest.raises(OSError):  # the server is gone
         urllib.request.urlopen(url, timeout=5)
@@ -337,7 +348,8 @@ def test_demo_rotations_prints_the_worked_examples(capsys):
     assert "1.00 m" in out  # the document viewer's object sits 1 m along the camera axis (Eq. 3.152)
     # Eq. 3.124, current frame: R = [[0, 0, 1], [0, -1, 0], [1, 0, 0]], printed after "current frame"
     block = out.split("current frame")[1].splitlines()[1:4]
-    np.testing.assert_allclose([[float(v) for v in line.split()] for line in block], [[0, 0, 1], [0, -1, 0], [1, 0, 0]], atol=1e-3)
+    np.testing.assert_allclose([[float(v) for v in line.split()] for line in block], [[0, 0, 1], [0, -1, 0], [1, 0, 0]],
+                               atol=1e-3)
 
 
 def test_demo_on_a_terminal_serves_until_enter():

@@ -129,7 +129,7 @@ def test_ur5_parameters_are_those_of_robots_ur5_toml():
     table = kin.load_description(ROOT / "robots" / "ur5.toml")
     np.testing.assert_array_equal(table.base, np.eye(4))
     assert table.tool is None
-    for mine, theirs in zip(ur_table("ur5").links, table.links):
+    for mine, theirs in zip(ur_table("ur5").links, table.links, strict=True):
         assert (mine.a, mine.alpha, mine.d, mine.theta, mine.offset) == pytest.approx(
             (theirs.a, theirs.alpha, theirs.d, theirs.theta, theirs.offset), abs=1e-15)
 
@@ -154,12 +154,13 @@ def test_ur5_ik_finds_every_random_configuration_and_only_exact_solutions():
     rng = np.random.default_rng(14)
     Q = robot.random_q_batch(1000, rng)
     targets = table.fk(Q)
-    for q, target in zip(Q, targets):
+    for q, target in zip(Q, targets, strict=True):
         solutions = cf.ur_ik(target, "ur5", lower, upper)
         assert 1 <= len(solutions) <= 8
         assert contains(solutions, q)
         assert np.all((solutions >= lower) & (solutions <= upper))
-        np.testing.assert_allclose(table.fk(solutions), np.broadcast_to(target, (len(solutions), 4, 4)), rtol=0, atol=1e-9)
+        np.testing.assert_allclose(table.fk(solutions), np.broadcast_to(target, (len(solutions), 4, 4)),
+                                   rtol=0, atol=1e-9)
         # the solutions are distinct configurations
         assert all(not contains(solutions[:i], s, 1e-6) for i, s in enumerate(solutions))
 
@@ -257,7 +258,8 @@ def test_ur_ik_rejects_bad_input():
 
 
 def test_ur_batch_trigonometry_is_exact_to_rounding():
-    # ur_ik_batch takes cos and sin from one tangent of the half angle (its wrapping is kin.wrap_angle's, tests/test_angles.py)
+    # ur_ik_batch takes cos and sin from one tangent of the half angle
+    # (its wrapping is kin.wrap_angle's, tests/test_angles.py)
     from kinematics.closed_form.ur import _cos_sin
 
     rng = np.random.default_rng(17)

@@ -88,7 +88,7 @@ def test_a_free_flying_base_is_r3_times_so3_with_rotation_vector_coordinates():
     rng = np.random.default_rng(0)
     for _ in range(20):
         q = np.concatenate([rng.uniform(-2, 2, 3), rng.normal(0, 1.2, 3), rng.uniform(-1, 1, 1)])
-        H = kin.make_transform(kin.rotvec_to_matrix(q[3:6]), q[:3] + [0, 0, 0.5])
+        H = kin.make_transform(kin.rotvec_to_matrix(q[3:6]), q[:3] + np.array([0, 0, 0.5]))
         H = H @ kin.make_transform(kin.rot_y(q[6]), [0.3, 0, 0.1])
         np.testing.assert_allclose(robot.fk(q, "arm"), H, atol=1e-13)
         np.testing.assert_allclose(robot.jacobian(q, "arm"), user_fd_jacobian(robot, q, "arm"), atol=1e-7)

@@ -71,7 +71,8 @@ def test_panda_has_franka_published_modified_parameters():
 
 def test_joint_types_of_the_classic_arms():
     tables = {p.stem: load_description(p) for p in DESCRIPTIONS}
-    joints = {name: "".join(l.joint[0].upper() for l in t.links) for name, t in tables.items() if isinstance(t, DHTable)}
+    joints = {name: "".join(l.joint[0].upper() for l in t.links)
+              for name, t in tables.items() if isinstance(t, DHTable)}
     assert joints["scara"] == "RRPR"
     assert joints["stanford_arm"] == "RRPRRR"
     assert joints["puma560"] == "RRRRRR"
@@ -80,12 +81,16 @@ def test_joint_types_of_the_classic_arms():
 
 def test_puma560_matches_corke_and_armstrong():
     table = load_description(ROOT / "robots" / "puma560.toml")
-    assert [(l.a, l.d) for l in table.links] == [(0, 0.672), (0.4318, 0), (0.0203, 0.15005), (0, 0.4318), (0, 0), (0, 0)]
+    assert [(l.a, l.d) for l in table.links] == [
+        (0, 0.672), (0.4318, 0), (0.0203, 0.15005), (0, 0.4318), (0, 0), (0, 0),
+    ]
     np.testing.assert_allclose(np.degrees(table.lower), [-160, -45, -225, -110, -100, -266])
 
 
 def test_degrees_and_radians_give_the_same_table(tmp_path):
-    rad = write(tmp_path, MINIMAL.replace("alpha = 0.0", "alpha = 1.5707963267948966\nlower = -0.5\nupper = 1.0"), "rad.toml")
+    rad = write(
+        tmp_path, MINIMAL.replace("alpha = 0.0", "alpha = 1.5707963267948966\nlower = -0.5\nupper = 1.0"), "rad.toml"
+    )
     deg = write(
         tmp_path,
         MINIMAL.replace('convention = "standard"', 'convention = "standard"\nangle_unit = "deg"').replace(
@@ -122,7 +127,8 @@ def test_base_and_tool_rpy_follow_urdf(tmp_path):
 @pytest.mark.parametrize(
     "edit, words",
     [
-        (lambda t: t.replace('kind = "dh"', 'kind = "dh"\ncolour = "red"\nmass = 3'), ["unknown key(s) colour, mass", "top level", "valid keys"]),
+        (lambda t: t.replace('kind = "dh"', 'kind = "dh"\ncolour = "red"\nmass = 3'),
+         ["unknown key(s) colour, mass", "top level", "valid keys"]),
         (lambda t: t.replace("theta = 0.0", "theta = 0.0\nthetta = 1.0"), ["unknown key(s) thetta", "links[0]"]),
         (lambda t: t.replace('name = "arm"\n', ""), ["missing key(s) name", "top level"]),
         (lambda t: t.replace("d = 0.0\n", ""), ["missing key(s) d", "links[0]"]),

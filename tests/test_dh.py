@@ -47,7 +47,7 @@ def random_rows(rng, n):
 
 def test_standard_row_is_eq_3_162_and_its_four_factors():
     rng = np.random.default_rng(RNG_SEED)
-    for a, alpha, d, theta in zip(*random_rows(rng, 200)):
+    for a, alpha, d, theta in zip(*random_rows(rng, 200), strict=True):
         H = dh_transform(a, alpha, d, theta)
         np.testing.assert_allclose(H, eq_3_162(a, alpha, d, theta), rtol=0, atol=1e-15)
         np.testing.assert_allclose(H, Rz(theta) @ Tz(d) @ Tx(a) @ Rx(alpha), rtol=0, atol=1e-15)
@@ -55,7 +55,7 @@ def test_standard_row_is_eq_3_162_and_its_four_factors():
 
 def test_modified_row_is_craigs_four_factors():
     rng = np.random.default_rng(RNG_SEED + 1)
-    for a, alpha, d, theta in zip(*random_rows(rng, 200)):
+    for a, alpha, d, theta in zip(*random_rows(rng, 200), strict=True):
         H = dh_transform(a, alpha, d, theta, convention="modified")
         np.testing.assert_allclose(H, Rx(alpha) @ Tx(a) @ Rz(theta) @ Tz(d), rtol=0, atol=1e-15)
 
@@ -65,7 +65,7 @@ def test_dh_transform_batch_matches_single_rows():
     rows = random_rows(rng, 50)
     for convention in ("standard", "modified"):
         batch = dh_transform(*rows, convention=convention)
-        single = np.array([dh_transform(*row, convention=convention) for row in zip(*rows)])
+        single = np.array([dh_transform(*row, convention=convention) for row in zip(*rows, strict=True)])
         assert batch.shape == (50, 4, 4)
         np.testing.assert_array_equal(batch, single)
     # scalars broadcast against arrays
@@ -128,7 +128,7 @@ def test_fk_is_base_times_rows_times_tool_with_offsets(convention):
 def test_a_revolute_joint_turns_the_distal_frames_about_its_axis(convention):
     """Joint k turns everything beyond it about z_{k-1} (standard) or z_k (modified), Eq. 3.162."""
     rng = np.random.default_rng(RNG_SEED + 5)
-    table = DHTable([DHLink(*row) for row in zip(*random_rows(rng, 5))], convention=convention)
+    table = DHTable([DHLink(*row) for row in zip(*random_rows(rng, 5), strict=True)], convention=convention)
     for _ in range(20):
         q, delta = rng.uniform(-np.pi, np.pi, 5), rng.uniform(-1, 1)
         k = int(rng.integers(5))
@@ -182,18 +182,19 @@ def test_link_is_frozen_and_table_hands_out_copies():
 @pytest.mark.parametrize(
     "kwargs, words",
     [
-        (dict(a=np.nan, alpha=0, d=0, theta=0), ["a", "finite", "nan"]),
-        (dict(a="0.5", alpha=0, d=0, theta=0), ["a", "real number", "str"]),
-        (dict(a=0, alpha=True, d=0, theta=0), ["alpha", "real number", "bool"]),
-        (dict(a=0, alpha=0, d=np.inf, theta=0), ["d", "finite", "inf"]),
-        (dict(a=0, alpha=0, d=0, theta=[1, 2]), ["theta", "real number"]),
-        (dict(a=0, alpha=0, d=0, theta=0, joint="spherical"), ["joint", "revolute, prismatic, fixed", "spherical"]),
-        (dict(a=0, alpha=0, d=0, theta=0, lower=1, upper=-1), ["lower", "upper", "1.0", "-1.0"]),
-        (dict(a=0, alpha=0, d=0, theta=0, lower=np.nan), ["lower", "finite"]),
-        (dict(a=0, alpha=0, d=0, theta=0, joint="fixed", lower=0), ["fixed", "lower"]),
-        (dict(a=0, alpha=0, d=0, theta=0, joint="fixed", offset=0.1), ["fixed", "offset", "0.1"]),
-        (dict(a=0, alpha=0, d=0, theta=0, name="has space"), ["name", "'has space'"]),
-        (dict(a=0, alpha=0, d=0, theta=0, name=""), ["name", "''"]),
+        ({"a": np.nan, "alpha": 0, "d": 0, "theta": 0}, ["a", "finite", "nan"]),
+        ({"a": "0.5", "alpha": 0, "d": 0, "theta": 0}, ["a", "real number", "str"]),
+        ({"a": 0, "alpha": True, "d": 0, "theta": 0}, ["alpha", "real number", "bool"]),
+        ({"a": 0, "alpha": 0, "d": np.inf, "theta": 0}, ["d", "finite", "inf"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": [1, 2]}, ["theta", "real number"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "joint": "spherical"},
+         ["joint", "revolute, prismatic, fixed", "spherical"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "lower": 1, "upper": -1}, ["lower", "upper", "1.0", "-1.0"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "lower": np.nan}, ["lower", "finite"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "joint": "fixed", "lower": 0}, ["fixed", "lower"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "joint": "fixed", "offset": 0.1}, ["fixed", "offset", "0.1"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "name": "has space"}, ["name", "'has space'"]),
+        ({"a": 0, "alpha": 0, "d": 0, "theta": 0, "name": ""}, ["name", "''"]),
     ],
 )
 def test_bad_links_are_rejected(kwargs, words):
@@ -209,11 +210,11 @@ def test_bad_links_are_rejected(kwargs, words):
         (([],), {}, ["links", "at least one"]),
         ((5,), {}, ["links", "sequence", "int"]),
         (([DHLink(0, 0, 0, 0), (0, 0, 0, 0)],), {}, ["links[1]", "DHLink", "tuple"]),
-        (([DHLink(0, 0, 0, 0)],), dict(convention="craig"), ["convention", "standard, modified", "craig"]),
-        (([DHLink(0, 0, 0, 0)],), dict(name="my robot"), ["name", "'my robot'"]),
-        (([DHLink(0, 0, 0, 0)],), dict(base=np.eye(3)), ["base", "4×4", "(3, 3)"]),
-        (([DHLink(0, 0, 0, 0)],), dict(tool=np.diag([2.0, 2.0, 2.0, 1.0])), ["tool", "rotation"]),
-        (([DHLink(0, 0, 0, 0)],), dict(base=np.full((4, 4), np.nan)), ["base", "finite"]),
+        (([DHLink(0, 0, 0, 0)],), {"convention": "craig"}, ["convention", "standard, modified", "craig"]),
+        (([DHLink(0, 0, 0, 0)],), {"name": "my robot"}, ["name", "'my robot'"]),
+        (([DHLink(0, 0, 0, 0)],), {"base": np.eye(3)}, ["base", "4×4", "(3, 3)"]),
+        (([DHLink(0, 0, 0, 0)],), {"tool": np.diag([2.0, 2.0, 2.0, 1.0])}, ["tool", "rotation"]),
+        (([DHLink(0, 0, 0, 0)],), {"base": np.full((4, 4), np.nan)}, ["base", "finite"]),
         (([DHLink(0, 0, 0, 0, name="j"), DHLink(0, 0, 0, 0, name="j")],), {}, ["links[1]", "'j'", "twice"]),
         (([DHLink(0, 0, 0, 0, name="frame_1")],), {}, ["links[0]", "'frame_1'", "reserved"]),
         (([DHLink(0, 0, 0, 0), DHLink(0, 0, 0, 0, name="joint1")],), {}, ["'joint1'", "default"]),

@@ -6,8 +6,7 @@ tables of the UR5 and the Panda, the chapter's planar 2R arm (Eq. 3.163 and the 
 of Eq. 3.198), and the DH tables that DH-built robots were made from.
 """
 
-import doctest
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -17,7 +16,6 @@ from hypothesis import strategies as st
 import kinematics as kin
 from kinematics.closed_form import planar_2r_fk
 from kinematics.dh import DHLink, DHTable
-from kinematics.robot import dh_table as dh_extract
 from kinematics.robot.dh_table import dh_from_robot
 
 # (robot, tip, base): every serial arm of example-robot-data with its default tip, and
@@ -49,7 +47,7 @@ PLANAR_2R = """<robot name="planar_2r">
 </robot>"""
 
 
-@lru_cache(maxsize=None)
+@cache
 def robot(name):
     return kin.load(name)
 
@@ -121,7 +119,7 @@ def test_standard_frames_follow_the_chapter_procedure(name, tip, base):
     axes, p_tip = joint_axes(r, table, q, tip, base)
     frames = table.frames(np.zeros(table.dof))
     n = len(table.links)
-    for k, ((w, v), link) in enumerate(zip(axes, table.links)):
+    for k, ((w, v), link) in enumerate(zip(axes, table.links, strict=True)):
         z, o = frames[k][:3, 2], frames[k][:3, 3]
         np.testing.assert_allclose(z, w, atol=1e-9)  # ẑ_{k} along joint k+1, its positive direction
         if v is not None:  # revolute: the joint's velocity column is ẑ × (p_tip − o) iff o is on the axis

@@ -43,7 +43,7 @@ class PinocchioArm:
 
     def configuration(self, q):
         x = pin.neutral(self.model)
-        for (i, nq), v in zip(self.slots, q):
+        for (i, nq), v in zip(self.slots, q, strict=True):
             x[i : i + nq] = [np.cos(v), np.sin(v)] if nq == 2 else [v]
         return x
 
@@ -117,7 +117,8 @@ def test_shipped_urdfs_load_in_yourdfpy_with_the_same_fk(path):
     for k, q in enumerate(Q):
         robot.update_cfg(q)
         np.testing.assert_allclose(robot.get_transform(table.ee_frame, "base_link"), dh_ee[k], rtol=0, atol=1e-12)
-        np.testing.assert_allclose(robot.get_transform(f"frame_{n // 2}", "base_link"), dh_frames[n // 2][k], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(robot.get_transform(f"frame_{n // 2}", "base_link"), dh_frames[n // 2][k],
+                                   rtol=0, atol=1e-12)
 
 
 def test_joint_types_and_limits_as_pinocchio_reads_them():
@@ -132,7 +133,7 @@ def test_joint_types_and_limits_as_pinocchio_reads_them():
     assert model.nq == 6 and model.nv == 5  # the continuous joint takes (cos, sin)
     np.testing.assert_array_equal(model.lowerPositionLimit[2:], [-1, -UNBOUNDED, 0, -UNBOUNDED])
     np.testing.assert_array_equal(model.upperPositionLimit[2:], [2, UNBOUNDED, UNBOUNDED, 0.5])
-    assert UNBOUNDED == sys.float_info.max
+    assert sys.float_info.max == UNBOUNDED
 
 
 @pytest.mark.parametrize("path", DESCRIPTIONS, ids=lambda p: p.stem)
@@ -161,7 +162,7 @@ def test_rods_join_the_dh_frame_origins(path):
     pin.forwardKinematics(model, data, arm.configuration(q))
     pin.updateGeometryPlacements(model, data, geometry, gdata)
     spheres, rods = [], []
-    for obj, placement in zip(geometry.geometryObjects, gdata.oMg):
+    for obj, placement in zip(geometry.geometryObjects, gdata.oMg, strict=True):
         if obj.name.startswith(("link_", "frame_")) and np.allclose(obj.meshColor[:3], [0.75, 0.75, 0.75]):
             if isinstance(obj.geometry, pin.hppfcl.Sphere):
                 spheres.append(placement.translation.copy())
@@ -199,7 +200,7 @@ def test_ur5_table_reproduces_example_robot_data_up_to_base_and_tool():
     arm = PinocchioArm(model, table.joint_names)
     rng = np.random.default_rng(RNG_SEED + 5)
     q0 = random_q(table, rng, 1)[0]
-    base_link, tool0 = arm.frames(q0, ["base_link", "tool0"])
+    _base_link, tool0 = arm.frames(q0, ["base_link", "tool0"])
     # DH frame {0} is the controller's base frame: ur_description's "base" link (base_link turned by π)
     (base,) = arm.frames(q0, ["base"])
     B = np.linalg.inv(base)

@@ -64,7 +64,7 @@ def random_rotations(n, seed):
 
 
 def check_ranges(E, order):
-    assert np.all(E > -np.pi) and np.all(E <= np.pi)
+    assert np.all(-np.pi < E) and np.all(np.pi >= E)
     beta = E[..., 1]
     if proper(order):
         assert np.all(beta >= 0.0) and np.all(beta <= np.pi)
@@ -120,7 +120,8 @@ def test_zyx_current_matches_eq_3_79():
 def test_euler_to_matrix_matches_scipy(order, frame):
     A = np.random.default_rng(4).uniform(-np.pi, np.pi, (2000, 3))
     seq = order if frame == "current" else order.lower()
-    np.testing.assert_allclose(kin.euler_to_matrix(A, order, frame), Rotation.from_euler(seq, A).as_matrix(), atol=1e-14)
+    np.testing.assert_allclose(kin.euler_to_matrix(A, order, frame), Rotation.from_euler(seq, A).as_matrix(),
+                               atol=1e-14)
 
 
 def test_euler_to_matrix_matches_pinocchio_rpy():
@@ -211,7 +212,7 @@ def test_integer_rotations_at_lock(order, frame):
     beta = E[:, 1]
     at_lock = np.isclose(np.abs(np.sin(beta)) if proper(order) else np.abs(np.cos(beta)), 0.0, atol=1e-15)
     assert at_lock.any()
-    for R, e in zip(cube[at_lock], E[at_lock]):
+    for R, e in zip(cube[at_lock], E[at_lock], strict=True):
         with pytest.warns(kin.GimbalLockWarning):
             single = kin.matrix_to_euler(R, order, frame)
         np.testing.assert_allclose(single, e, atol=0)

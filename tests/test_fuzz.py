@@ -30,12 +30,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).parent))
-import strategies as S  # noqa: E402
-from timing import time_limit  # noqa: E402
+import strategies as S
+from timing import time_limit
 
-import kinematics as kin  # noqa: E402
-from kinematics import closed_form, mobile  # noqa: E402
-from kinematics.velocity import is_singular, manipulability, task_rows  # noqa: E402
+import kinematics as kin
+from kinematics import closed_form, mobile
+from kinematics.velocity import is_singular, manipulability, task_rows
 
 FUZZ = os.environ.get("KINEMATICS_FUZZ", "") not in ("", "0")
 _COMMON = {"deadline": None, "suppress_health_check": list(HealthCheck), "print_blob": True}
@@ -96,7 +96,8 @@ def robots():
     """A planar 2R arm (shipped URDF), a one-joint arm, the UR5 and a mobile manipulator (planar base)."""
     one_joint = (
         '<robot name="one"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
-        '<child link="b"/><origin xyz="0.3 0.1 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+        '<child link="b"/><origin xyz="0.3 0.1 0"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
         "</joint></robot>"
     )
     return {
@@ -152,7 +153,7 @@ def _elementary(axis: str, angle: float) -> np.ndarray:
 def test_euler_angles_near_gimbal_lock_are_finite_and_reproduce_the_rotation(lock):
     order, frame, angles = lock
     with case("rotations/quaternions"):
-        Ra, Rb, Rc = (_elementary(axis, a) for axis, a in zip(order, angles))
+        Ra, Rb, Rc = (_elementary(axis, a) for axis, a in zip(order, angles, strict=True))
         R = Ra @ Rb @ Rc if frame == "current" else Rc @ Rb @ Ra  # Eqs. 3.72 / 3.73
         np.testing.assert_allclose(kin.euler_to_matrix(angles, order, frame), R, atol=1e-12)
         with warnings.catch_warnings(record=True) as caught:
@@ -269,7 +270,8 @@ def test_a_dh_link_with_a_bad_number_names_the_field(link, field, bad, none):
 
 
 @examples(10, 400)
-@given(link=S.dh_links(joint="prismatic"), gap=st.floats(1e-9, 10.0), joint=st.sampled_from(["rotary", "", "Revolute", None, 1]))
+@given(link=S.dh_links(joint="prismatic"), gap=st.floats(1e-9, 10.0),
+       joint=st.sampled_from(["rotary", "", "Revolute", None, 1]))
 def test_inverted_limits_and_unknown_joint_types_are_rejected(link, gap, joint):
     with case("DH tables"):
         message = assert_rejected(lambda: kin.DHLink(**{**link, "lower": 1.0, "upper": 1.0 - gap}), "lower")
@@ -321,7 +323,8 @@ def _transform():
 
 
 def _matrix(value=J0, batch=True):
-    """Bad Jacobians: any non-empty (m, n) (or (N, m, n) with ``batch``) array is one: only entries, dimensions, types are wrong."""
+    """Bad Jacobians: any non-empty (m, n) (or (N, m, n) with ``batch``) array is one: only entries, dimensions,
+    types are wrong."""
     dims = (2, 3) if batch else (2,)
     return st.one_of(S.bad_arrays(value, accepts=lambda s: len(s) in dims and 0 not in s), st.just(np.ones((2, 0))))
 
@@ -339,24 +342,30 @@ FUNCTIONS = {
     "matrix_to_euler": (kin.matrix_to_euler, {"R": R0, "order": "XYZ", "frame": "fixed", "lock_tol": 1e-10},
                         {"R": _rotation(), "order": BAD_CHOICES, "frame": BAD_CHOICES, "lock_tol": _positive()}),
     "axis_angle_to_matrix": (kin.axis_angle_to_matrix, {"axis": [0.0, 0.6, 0.8], "angle": 0.5},
-                             {"axis": st.one_of(S.bad_arrays([0.0, 0.6, 0.8]), st.just([0.0, 0.0, 0.0])), "angle": S.bad_arrays(0.5)}),
+                             {"axis": st.one_of(S.bad_arrays([0.0, 0.6, 0.8]), st.just([0.0, 0.0, 0.0])),
+                              "angle": S.bad_arrays(0.5)}),
     "matrix_to_axis_angle": (kin.matrix_to_axis_angle, {"R": R0}, {"R": _rotation()}),
     "rotvec_to_matrix": (kin.rotvec_to_matrix, {"rotvec": [0.1, 0.2, 0.3]}, {"rotvec": S.bad_arrays([0.1, 0.2, 0.3])}),
     "matrix_to_rotvec": (kin.matrix_to_rotvec, {"R": R0}, {"R": _rotation()}),
-    "quat_multiply": (kin.quat_multiply, {"q": Q0, "n": [1.0, 2.0, 3.0, 4.0]}, {"q": S.bad_arrays(Q0), "n": S.bad_arrays(Q0)}),
+    "quat_multiply": (kin.quat_multiply, {"q": Q0, "n": [1.0, 2.0, 3.0, 4.0]},
+                      {"q": S.bad_arrays(Q0), "n": S.bad_arrays(Q0)}),
     "quat_conjugate": (kin.quat_conjugate, {"q": [1.0, 2.0, 3.0, 4.0]}, {"q": S.bad_arrays(Q0)}),
-    "quat_inverse": (kin.quat_inverse, {"q": [1.0, 2.0, 3.0, 4.0]}, {"q": st.one_of(S.bad_arrays(Q0), st.just(np.zeros(4)))}),
+    "quat_inverse": (kin.quat_inverse, {"q": [1.0, 2.0, 3.0, 4.0]},
+                     {"q": st.one_of(S.bad_arrays(Q0), st.just(np.zeros(4)))}),
     "quat_canonical": (kin.quat_canonical, {"q": -Q0}, {"q": _unit_quaternion()}),
-    "quat_rotate": (kin.quat_rotate, {"q": Q0, "p": [1.0, 2.0, 3.0]}, {"q": _unit_quaternion(), "p": S.bad_arrays([1.0, 2.0, 3.0])}),
+    "quat_rotate": (kin.quat_rotate, {"q": Q0, "p": [1.0, 2.0, 3.0]},
+                    {"q": _unit_quaternion(), "p": S.bad_arrays([1.0, 2.0, 3.0])}),
     "quat_to_matrix": (kin.quat_to_matrix, {"q": Q0}, {"q": _unit_quaternion()}),
     "matrix_to_quat": (kin.matrix_to_quat, {"R": R0}, {"R": _rotation()}),
     "axis_angle_to_quat": (kin.axis_angle_to_quat, {"axis": [0.0, 0.6, 0.8], "angle": 0.5},
-                           {"axis": st.one_of(S.bad_arrays([0.0, 0.6, 0.8]), st.just([0.0, 0.0, 0.0])), "angle": S.bad_arrays(0.5)}),
+                           {"axis": st.one_of(S.bad_arrays([0.0, 0.6, 0.8]), st.just([0.0, 0.0, 0.0])),
+                            "angle": S.bad_arrays(0.5)}),
     "quat_to_axis_angle": (kin.quat_to_axis_angle, {"q": Q0}, {"q": _unit_quaternion()}),
     "quat_slerp": (kin.quat_slerp, {"q0": Q0, "q1": [1.0, 0.0, 0.0, 0.0], "t": 0.5},
                    {"q0": _unit_quaternion(), "q1": _unit_quaternion(),
                     "t": st.one_of(S.bad_arrays(0.5), st.sampled_from([-1e-9, 1.0 + 1e-9, 2.0, [0.5, 1.5]]))}),
-    "make_transform": (kin.make_transform, {"R": R0, "p": [1.0, 2.0, 3.0]}, {"R": _rotation(), "p": S.bad_arrays([1.0, 2.0, 3.0])}),
+    "make_transform": (kin.make_transform, {"R": R0, "p": [1.0, 2.0, 3.0]},
+                       {"R": _rotation(), "p": S.bad_arrays([1.0, 2.0, 3.0])}),
     "invert_transform": (kin.invert_transform, {"H": H0}, {"H": _transform()}),
     "compose": (kin.compose, {"H": H0, "motion": H0, "frame": "fixed"},
                 {"H": _transform(), "motion": _transform(), "frame": BAD_CHOICES}),
@@ -365,13 +374,16 @@ FUNCTIONS = {
     "transform_directions": (kin.transform_directions, {"H": H0, "directions": [1.0, 2.0, 3.0]},
                              {"H": _transform(), "directions": S.bad_arrays([1.0, 2.0, 3.0])}),
     "dh_transform": (kin.dh_transform, {"a": 0.1, "alpha": 0.2, "d": 0.3, "theta": 0.4, "convention": "standard"},
-                     {"a": S.bad_arrays(0.1), "alpha": S.bad_arrays(0.2), "d": S.bad_arrays(0.3), "theta": S.bad_arrays(0.4),
-                      "convention": BAD_CHOICES}),
-    "point_velocity": (kin.point_velocity, {"v_B": [1.0, 0, 0], "R_B": R0, "omega_B": [0, 0, 1.0], "p_A_B": [1.0, 2, 3], "v_A_B": [0, 1.0, 0]},
+                     {"a": S.bad_arrays(0.1), "alpha": S.bad_arrays(0.2), "d": S.bad_arrays(0.3),
+                      "theta": S.bad_arrays(0.4), "convention": BAD_CHOICES}),
+    "point_velocity": (kin.point_velocity,
+                       {"v_B": [1.0, 0, 0], "R_B": R0, "omega_B": [0, 0, 1.0],
+                        "p_A_B": [1.0, 2, 3], "v_A_B": [0, 1.0, 0]},
                        {"v_B": S.bad_arrays([1.0, 0, 0]), "R_B": _rotation(), "omega_B": S.bad_arrays([0, 0, 1.0]),
                         "p_A_B": S.bad_arrays([1.0, 2, 3]), "v_A_B": S.bad_arrays([0, 1.0, 0])}),
     "inverse_velocity": (kin.inverse_velocity, {"J": J0, "xdot": [1.0, 2.0], "method": "dls", "damping": 0.1},
-                         {"J": _matrix(), "xdot": S.bad_arrays([1.0, 2.0]), "method": BAD_CHOICES, "damping": _positive()}),
+                         {"J": _matrix(), "xdot": S.bad_arrays([1.0, 2.0]), "method": BAD_CHOICES,
+                          "damping": _positive()}),
     "null_space": (kin.null_space, {"J": J0, "tol": 1e-10}, {"J": _matrix(batch=False), "tol": _nonnegative()}),
     "manipulability": (manipulability, {"J": J0}, {"J": _matrix()}),
     "is_singular": (is_singular, {"J": J0, "tol": 1e-6}, {"J": _matrix(), "tol": _nonnegative()}),
@@ -380,24 +392,37 @@ FUNCTIONS = {
     "planar_2r_fk": (closed_form.planar_2r_fk, {"l1": 1.0, "l2": 0.5, "theta1": 0.1, "theta2": 0.2},
                      {"l1": _positive(), "l2": _positive(), "theta1": S.bad_arrays(0.1), "theta2": S.bad_arrays(0.2)}),
     "planar_2r_jacobian": (closed_form.planar_2r_jacobian, {"l1": 1.0, "l2": 0.5, "theta1": 0.1, "theta2": 0.2},
-                           {"l1": _positive(), "l2": _positive(), "theta1": S.bad_arrays(0.1), "theta2": S.bad_arrays(0.2)}),
+                           {"l1": _positive(), "l2": _positive(),
+                            "theta1": S.bad_arrays(0.1), "theta2": S.bad_arrays(0.2)}),
     "planar_2r_ik": (closed_form.planar_2r_ik, {"l1": 1.0, "l2": 0.5, "x": 1.2, "y": 0.3, "tol": 1e-9},
-                     {"l1": _positive(), "l2": _positive(), "x": S.bad_numbers(), "y": S.bad_numbers(), "tol": _nonnegative()}),
-    "planar_2r_ik_geometric": (closed_form.planar_2r_ik_geometric, {"l1": 1.0, "l2": 0.5, "x": 1.2, "y": 0.3, "tol": 1e-9},
-                               {"l1": _positive(), "l2": _positive(), "x": S.bad_numbers(), "y": S.bad_numbers(), "tol": _nonnegative()}),
-    "planar_2r_singular": (closed_form.planar_2r_singular, {"theta2": 0.1, "tol": 1e-9}, {"theta2": S.bad_arrays(0.1), "tol": _nonnegative()}),
-    "planar_3r_ik": (closed_form.planar_3r_ik, {"l1": 1.0, "l2": 0.8, "l3": 0.2, "x": 1.2, "y": 0.3, "phi": 0.1, "tol": 1e-9},
-                     {"l1": _positive(), "l2": _positive(), "l3": _positive(), "x": S.bad_numbers(), "y": S.bad_numbers(),
-                      "phi": S.bad_numbers(), "tol": _nonnegative()}),
+                     {"l1": _positive(), "l2": _positive(),
+                      "x": S.bad_numbers(), "y": S.bad_numbers(), "tol": _nonnegative()}),
+    "planar_2r_ik_geometric": (closed_form.planar_2r_ik_geometric,
+                               {"l1": 1.0, "l2": 0.5, "x": 1.2, "y": 0.3, "tol": 1e-9},
+                               {"l1": _positive(), "l2": _positive(),
+                                "x": S.bad_numbers(), "y": S.bad_numbers(), "tol": _nonnegative()}),
+    "planar_2r_singular": (closed_form.planar_2r_singular, {"theta2": 0.1, "tol": 1e-9},
+                           {"theta2": S.bad_arrays(0.1), "tol": _nonnegative()}),
+    "planar_3r_ik": (closed_form.planar_3r_ik,
+                     {"l1": 1.0, "l2": 0.8, "l3": 0.2, "x": 1.2, "y": 0.3, "phi": 0.1, "tol": 1e-9},
+                     {"l1": _positive(), "l2": _positive(), "l3": _positive(), "x": S.bad_numbers(),
+                      "y": S.bad_numbers(), "phi": S.bad_numbers(), "tol": _nonnegative()}),
     "geometric_jacobian": (closed_form.geometric_jacobian,
-                           {"axes": [[0, 0, 1.0], [0, 0, 1.0]], "origins": [[0, 0, 0.0], [1.0, 0, 0]], "kinds": ["revolute", "prismatic"], "p_end": [2.0, 0, 0]},
-                           {"axes": S.bad_arrays([[0, 0, 1.0], [0, 0, 1.0]]), "origins": S.bad_arrays([[0, 0, 0.0], [1.0, 0, 0]]),
-                            "kinds": st.sampled_from([["revolute"], ["revolute", "helical"], "rr", [1, 2]]), "p_end": S.bad_arrays([2.0, 0, 0])}),
+                           {"axes": [[0, 0, 1.0], [0, 0, 1.0]], "origins": [[0, 0, 0.0], [1.0, 0, 0]],
+                            "kinds": ["revolute", "prismatic"], "p_end": [2.0, 0, 0]},
+                           {"axes": S.bad_arrays([[0, 0, 1.0], [0, 0, 1.0]]),
+                            "origins": S.bad_arrays([[0, 0, 0.0], [1.0, 0, 0]]),
+                            "kinds": st.sampled_from([["revolute"], ["revolute", "helical"], "rr", [1, 2]]),
+                            "p_end": S.bad_arrays([2.0, 0, 0])}),
     "ur_fk": (closed_form.ur_fk, {"q": [0.1] * 6, "arm": "ur5"},
-              {"q": S.bad_arrays([0.1] * 6), "arm": st.one_of(BAD_CHOICES, S.bad_arrays([0.1] * 6), st.just([0.1, 0, 0.3, 0.1, 0.1, 0.1]))}),
-    "ur_ik": (closed_form.ur_ik, {"target": UR_TARGET, "arm": "ur5", "lower": [-6.0] * 6, "upper": [6.0] * 6, "tol": 1e-9},
-              {"target": _transform(), "arm": BAD_CHOICES, "lower": st.one_of(S.bad_arrays([-6.0] * 6).filter(lambda v: not _infinite(v)), st.just([7.0] * 6)),
-               "upper": st.one_of(S.bad_arrays([6.0] * 6).filter(lambda v: not _infinite(v)), st.just([-7.0] * 6)), "tol": _positive()}),
+              {"q": S.bad_arrays([0.1] * 6),
+               "arm": st.one_of(BAD_CHOICES, S.bad_arrays([0.1] * 6), st.just([0.1, 0, 0.3, 0.1, 0.1, 0.1]))}),
+    "ur_ik": (closed_form.ur_ik,
+              {"target": UR_TARGET, "arm": "ur5", "lower": [-6.0] * 6, "upper": [6.0] * 6, "tol": 1e-9},
+              {"target": _transform(), "arm": BAD_CHOICES,
+               "lower": st.one_of(S.bad_arrays([-6.0] * 6).filter(lambda v: not _infinite(v)), st.just([7.0] * 6)),
+               "upper": st.one_of(S.bad_arrays([6.0] * 6).filter(lambda v: not _infinite(v)), st.just([-7.0] * 6)),
+               "tol": _positive()}),
     "ur_ik_batch": (closed_form.ur_ik_batch, {"targets": UR_TARGET[None], "arm": "ur5", "tol": 1e-9},
                     {"targets": _transform(), "arm": BAD_CHOICES, "tol": _positive()}),
 }
@@ -414,7 +439,8 @@ def _infinite(value) -> bool:
     return bool(np.isinf(array).any() and not np.isnan(array).any() and array.shape == (6,))
 
 
-_VELOCITY = {n for n in FUNCTIONS if n.startswith(("planar", "ur_", "geometric", "inverse", "null", "manip", "is_sing", "task", "point"))}
+_VELOCITY = {n for n in FUNCTIONS
+             if n.startswith(("planar", "ur_", "geometric", "inverse", "null", "manip", "is_sing", "task", "point"))}
 _ALIASES = {  # a bad shape of one argument may be reported as a mismatch with another
     ("compose", "motion"): ("rotation part of motion",), ("compose", "H"): ("rotation part of H",),
     ("inverse_velocity", "J"): ("xdot",), ("geometric_jacobian", "axes"): ("origins",),
@@ -463,7 +489,8 @@ def _robot_calls(robot):
         "jacobian": (lambda **k: robot.jacobian(**k), {"q": q, "frame": None, "reference": "world"}),
         "fk_frames": (lambda **k: robot.fk_frames(**k), {"q": q}),
         "fk_batch": (lambda **k: robot.fk_batch(**k), {"Q": np.stack([q, q]), "frame": None}),
-        "jacobian_batch": (lambda **k: robot.jacobian_batch(**k), {"Q": np.stack([q, q]), "frame": None, "reference": "world"}),
+        "jacobian_batch": (lambda **k: robot.jacobian_batch(**k),
+                           {"Q": np.stack([q, q]), "frame": None, "reference": "world"}),
         "pinocchio_q": (lambda **k: robot.pinocchio_q(**k), {"q": q}),
         "manipulability": (lambda **k: robot.manipulability(**k), {"q": q, "frame": None, "rows": None}),
         "is_singular": (lambda **k: robot.is_singular(**k), {"q": q, "frame": None, "tol": 1e-6, "rows": None}),
@@ -478,12 +505,12 @@ BAD_FRAMES = st.sampled_from(["", "no_such_frame", "TOOL0", 0, 1.5, ["tool0"], {
 @st.composite
 def bad_robot_calls(draw):
     robot_name = draw(st.sampled_from(["planar_2r", "one_joint", "ur5", "mobile"]))
-    method = draw(st.sampled_from(["fk", "jacobian", "fk_frames", "fk_batch", "jacobian_batch", "pinocchio_q", "manipulability",
-                                   "is_singular", "random_q", "difference"]))
+    method = draw(st.sampled_from(["fk", "jacobian", "fk_frames", "fk_batch", "jacobian_batch", "pinocchio_q",
+                                   "manipulability", "is_singular", "random_q", "difference"]))
     argument = draw(st.sampled_from({
         "fk": ["q", "frame"], "jacobian": ["q", "frame", "reference"], "fk_frames": ["q"], "fk_batch": ["Q", "frame"],
-        "jacobian_batch": ["Q", "frame", "reference"], "pinocchio_q": ["q"], "manipulability": ["q", "frame", "rows"], "is_singular": ["q", "frame", "tol", "rows"],
-        "random_q": ["rng"], "difference": ["q1", "q0"],
+        "jacobian_batch": ["Q", "frame", "reference"], "pinocchio_q": ["q"], "manipulability": ["q", "frame", "rows"],
+        "is_singular": ["q", "frame", "tol", "rows"], "random_q": ["rng"], "difference": ["q1", "q0"],
     }[method]))
     return robot_name, method, argument, draw(st.data())
 
@@ -522,7 +549,8 @@ def test_robot_methods_name_the_bad_argument_and_list_the_valid_choices(robots, 
 
 @examples(20, 1000)
 @given(robot_name=st.sampled_from(["planar_2r", "one_joint", "ur5", "mobile"]), seed=st.integers(0, 2**32 - 1),
-       offsets=st.lists(S.near_singular_angles(), min_size=9, max_size=9), reference=st.sampled_from(["world", "local"]))
+       offsets=st.lists(S.near_singular_angles(), min_size=9, max_size=9),
+       reference=st.sampled_from(["world", "local"]))
 def test_robot_results_near_singular_configurations_are_finite_and_shaped(robots, robot_name, seed, offsets, reference):
     robot = robots[robot_name]
     with case("Robot API"):
@@ -571,10 +599,11 @@ IK_ROBOTS = ("planar_2r", "one_joint", "ur5")
 
 
 @examples(15, 800)
-@given(robot_name=st.sampled_from(IK_ROBOTS), seed=st.integers(0, 2**32 - 1), kind=st.sampled_from(["pose", "position", "far"]),
-       method=st.sampled_from(["dls", "pinv", "transpose"]), seed_outside=st.booleans(), singular=st.booleans())
-def test_ik_returns_a_finite_result_for_reachable_unreachable_and_singular_targets(robots, robot_name, seed, kind, method,
-                                                                                   seed_outside, singular):
+@given(robot_name=st.sampled_from(IK_ROBOTS), seed=st.integers(0, 2**32 - 1),
+       kind=st.sampled_from(["pose", "position", "far"]), method=st.sampled_from(["dls", "pinv", "transpose"]),
+       seed_outside=st.booleans(), singular=st.booleans())
+def test_ik_returns_a_finite_result_for_reachable_unreachable_and_singular_targets(robots, robot_name, seed, kind,
+                                                                                   method, seed_outside, singular):
     robot = robots[robot_name]
     rng = np.random.default_rng(seed)
     q_goal = np.zeros(robot.dof) if singular else robot.random_q(rng)  # q = 0 stretches the 2R arm out
@@ -598,7 +627,8 @@ def test_ik_returns_a_finite_result_for_reachable_unreachable_and_singular_targe
 
 @st.composite
 def bad_ik_calls(draw):
-    argument = draw(st.sampled_from(["target", "frame", "q0", "method", "tol", "max_iter", "restarts", "rng", "respect_limits"]))
+    argument = draw(st.sampled_from(["target", "frame", "q0", "method", "tol", "max_iter", "restarts", "rng",
+                                     "respect_limits"]))
     bad = {
         "target": st.one_of(S.non_transforms(), S.bad_arrays(np.eye(4)), S.bad_arrays([0.1, 0.2, 0.3])),
         "frame": BAD_FRAMES, "q0": S.bad_arrays(np.zeros(6)), "method": BAD_CHOICES, "tol": _positive(),
@@ -639,7 +669,7 @@ def run_cli(argv: list[str]) -> tuple[int, str, str]:
 @given(argv=S.cli_arguments())
 def test_the_command_line_ends_with_status_0_1_or_2_and_one_error_line(argv):
     with case("CLI arguments"):
-        status, out, err = run_cli(argv)
+        status, _out, err = run_cli(argv)
         assert status in (0, 1, 2), (argv, status, err[-500:])
         assert "Traceback" not in err, (argv, err[-2000:])
         if status == 2:
@@ -654,7 +684,8 @@ MODELS = {"unicycle": mobile.Unicycle(), "cart": mobile.UnsteeredCart(), "diff":
 
 
 @examples(20, 1000)
-@given(name=st.sampled_from(sorted(MODELS)), q=S.vectors(3), u=st.lists(st.one_of(S.finite(5.0), S.near_singular_angles()), min_size=3, max_size=3),
+@given(name=st.sampled_from(sorted(MODELS)), q=S.vectors(3),
+       u=st.lists(st.one_of(S.finite(5.0), S.near_singular_angles()), min_size=3, max_size=3),
        dt=st.one_of(st.floats(-10, 10), st.sampled_from([1e-300, 0.0, 1e6])))
 def test_wheeled_models_give_finite_motion_that_honours_their_constraints(name, q, u, dt):
     model = MODELS[name]
@@ -672,7 +703,8 @@ def bad_mobile_calls(draw):
     name = draw(st.sampled_from(sorted(MODELS)))
     model = MODELS[name]
     method = draw(st.sampled_from(["G", "W", "qdot", "step", "satisfies_constraints"]))
-    valid = {"G": {"q": [0.0, 0.0, 0.1]}, "W": {"q": [0.0, 0.0, 0.1]}, "qdot": {"q": [0.0, 0.0, 0.1], "u": [0.5] * model.m},
+    valid = {"G": {"q": [0.0, 0.0, 0.1]}, "W": {"q": [0.0, 0.0, 0.1]},
+             "qdot": {"q": [0.0, 0.0, 0.1], "u": [0.5] * model.m},
              "step": {"q": [0.0, 0.0, 0.1], "u": [0.5] * model.m, "dt": 0.1},
              "satisfies_constraints": {"q": [0.0, 0.0, 0.1], "qdot": [0.0, 0.0, 0.0], "tol": 1e-9}}[method]
     argument = draw(st.sampled_from(sorted(valid)))
@@ -695,15 +727,21 @@ MOBILE_FUNCTIONS = {
     "forward": (MODELS["diff"].forward, {"v_l": 0.5, "v_r": 0.7}, {"v_l": S.bad_arrays(0.5), "v_r": S.bad_arrays(0.7)}),
     "inverse": (MODELS["diff"].inverse, {"v": 0.5, "omega": 0.7}, {"v": S.bad_arrays(0.5), "omega": S.bad_arrays(0.7)}),
     "omega": (MODELS["bicycle"].omega, {"v": 0.5, "alpha": 0.3}, {"v": S.bad_arrays(0.5), "alpha": S.bad_arrays(0.3)}),
-    "steering_angle": (MODELS["bicycle"].steering_angle, {"v": 0.5, "omega": 0.3}, {"v": S.bad_arrays(0.5), "omega": S.bad_arrays(0.3)}),
-    "instantaneous_center": (mobile.instantaneous_center, {"positions": [[0, 0.0], [1.0, 0]], "y_axes": [[0, 1.0], [0, 1.0]], "tol": 1e-9},
-                             {"positions": S.bad_arrays([[0, 0.0], [1.0, 0]]), "y_axes": st.one_of(S.bad_arrays([[0, 1.0], [0, 1.0]]), st.just([[0, 0.0], [0, 1.0]])),
+    "steering_angle": (MODELS["bicycle"].steering_angle, {"v": 0.5, "omega": 0.3},
+                       {"v": S.bad_arrays(0.5), "omega": S.bad_arrays(0.3)}),
+    "instantaneous_center": (mobile.instantaneous_center,
+                             {"positions": [[0, 0.0], [1.0, 0]], "y_axes": [[0, 1.0], [0, 1.0]], "tol": 1e-9},
+                             {"positions": S.bad_arrays([[0, 0.0], [1.0, 0]]),
+                              "y_axes": st.one_of(S.bad_arrays([[0, 1.0], [0, 1.0]]), st.just([[0, 0.0], [0, 1.0]])),
                               "tol": _nonnegative()}),
-    "simulate": (lambda **k: mobile.simulate(MODELS["unicycle"], **k), {"q0": [0, 0, 0.0], "controls": [[1.0, 0.5]] * 3, "dt": 0.1},
-                 {"q0": S.bad_arrays([0, 0, 0.0]), "controls": S.bad_arrays([[1.0, 0.5]] * 3, accepts=lambda s: len(s) == 2 and s[1] == 2),
+    "simulate": (lambda **k: mobile.simulate(MODELS["unicycle"], **k),
+                 {"q0": [0, 0, 0.0], "controls": [[1.0, 0.5]] * 3, "dt": 0.1},
+                 {"q0": S.bad_arrays([0, 0, 0.0]),
+                  "controls": S.bad_arrays([[1.0, 0.5]] * 3, accepts=lambda s: len(s) == 2 and s[1] == 2),
                   "dt": S.bad_arrays(0.1, accepts=lambda s: s in ((), (3,)))}),
     "integrate_body_velocity": (mobile.integrate_body_velocity, {"q": [0, 0, 0.0], "xi": [1.0, 0, 0.5], "dt": 0.1},
-                                {"q": S.bad_arrays([0, 0, 0.0]), "xi": S.bad_arrays([1.0, 0, 0.5]), "dt": S.bad_numbers()}),
+                                {"q": S.bad_arrays([0, 0, 0.0]), "xi": S.bad_arrays([1.0, 0, 0.5]),
+                                 "dt": S.bad_numbers()}),
     "wrap_angle": (mobile.wrap_angle, {"theta": 4.0}, {"theta": S.bad_arrays(4.0, accepts=lambda s: True)}),
 }
 
@@ -711,9 +749,10 @@ MOBILE_FUNCTIONS = {
 @examples(20, 800)
 @given(call=bad_calls(MOBILE_FUNCTIONS))
 def test_mobile_functions_name_the_bad_argument(call):
-    name, function, kwargs, argument = call
+    _name, function, kwargs, argument = call
     with case("mobile"):
-        assert_rejected(lambda: function(**kwargs), argument, *(("b (track width)", "b (wheelbase)") if argument == "b" else ()))
+        aliases = ("b (track width)", "b (wheelbase)") if argument == "b" else ()
+        assert_rejected(lambda: function(**kwargs), argument, *aliases)
 
 
 def _numbers(result):
@@ -733,6 +772,8 @@ def _numbers(result):
 def test_the_valid_calls_of_the_tables_succeed_with_finite_results(name):
     """The control of the bad-argument tests: with every argument valid, each call succeeds."""
     function, valid, _ = FUNCTIONS.get(name) or MOBILE_FUNCTIONS[name]
-    with case("mobile" if name in MOBILE_FUNCTIONS else "velocity/closed forms" if name in _VELOCITY else "rotations/quaternions"):
+    category = ("mobile" if name in MOBILE_FUNCTIONS else "velocity/closed forms" if name in _VELOCITY
+                else "rotations/quaternions")
+    with case(category):
         result = function(**valid)
         assert_finite(_numbers(result))

@@ -91,7 +91,9 @@ def test_so2_products_are_eqs_3_104_and_3_106():
     a, b = rng.uniform(-np.pi, np.pi, size=(2, N))
     ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
     written_out = np.stack(
-        [np.stack([ca * cb - sa * sb, -ca * sb - sa * cb], -1), np.stack([ca * sb + sa * cb, ca * cb - sa * sb], -1)], -2
+        [np.stack([ca * cb - sa * sb, -ca * sb - sa * cb], -1),
+         np.stack([ca * sb + sa * cb, ca * cb - sa * sb], -1)],
+        -2,
     )
     np.testing.assert_allclose(kin.rot_2d(a) @ kin.rot_2d(b), written_out, atol=1e-15)  # Eq. 3.104
     np.testing.assert_allclose(kin.rot_2d(b) @ kin.rot_2d(a), written_out, atol=1e-15)  # Eq. 3.106

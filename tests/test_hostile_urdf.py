@@ -16,13 +16,13 @@ import secrets
 import subprocess
 import sys
 import time
-import tomllib
 from pathlib import Path
 
 import pytest
+import tomllib
+from timing import time_limit
 
 import kinematics as kin
-from timing import time_limit
 
 HOSTILE = Path(__file__).parent / "data" / "hostile"
 EXPECTED = tomllib.loads((HOSTILE / "EXPECTED.toml").read_text(encoding="utf-8"))
@@ -148,7 +148,8 @@ from pathlib import Path
 
 cases, secret = json.loads(sys.argv[1]), sys.argv[2]
 opened = []
-sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == "open" and secret in str(args[0]) else None)
+sys.addaudithook(lambda event, args: opened.append(str(args[0]))
+                 if event == "open" and secret in str(args[0]) else None)
 import kinematics as kin
 
 for name, path in cases:
@@ -192,13 +193,15 @@ def huge_file(path: Path, secret: Path) -> None:
 
 
 def billion_laughs(path: Path, secret: Path) -> None:
-    entities = ['<!ENTITY lol "lol">'] + [f'<!ENTITY lol{i} "{f"&lol{i - 1};" * 10 if i > 1 else "&lol;" * 10}">' for i in range(1, 10)]
+    entities = ['<!ENTITY lol "lol">']
+    entities += [f'<!ENTITY lol{i} "{f"&lol{i - 1};" * 10 if i > 1 else "&lol;" * 10}">' for i in range(1, 10)]
     path.write_text(f'<?xml version="1.0"?><!DOCTYPE robot [{"".join(entities)}]>' + _robot('<link name="&lol9;"/>'))
 
 
 def external_entity_secret(path: Path, secret: Path) -> None:
     path.write_text(
-        f'<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY s SYSTEM "file://{secret}"><!ENTITY % p SYSTEM "file://{secret}"> %p;]>'
+        f'<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY s SYSTEM "file://{secret}">'
+        f'<!ENTITY % p SYSTEM "file://{secret}"> %p;]>'
         + _robot('<link name="&s;"/>', name="&s;")
     )
 
@@ -221,13 +224,16 @@ def too_many_attributes(path: Path, secret: Path) -> None:
 
 
 def too_many_links(path: Path, secret: Path) -> None:
-    joints = "".join(f'<joint name="j{i}" type="fixed"><parent link="l0"/><child link="l{i}"/></joint>' for i in range(1, 10_002))
+    joints = "".join(f'<joint name="j{i}" type="fixed"><parent link="l0"/><child link="l{i}"/></joint>'
+                     for i in range(1, 10_002))
     path.write_text(_robot("".join(_link(i) for i in range(10_002)) + joints))
 
 
 def too_many_dof(path: Path, secret: Path) -> None:
     """A chain of 129 revolute joints (Pinocchio's Data would need nv³ numbers)."""
-    path.write_text(_robot("".join(_link(i) for i in range(130)) + "".join(_revolute(i, f"l{i}", f"l{i + 1}") for i in range(129))))
+    links = "".join(_link(i) for i in range(130))
+    joints = "".join(_revolute(i, f"l{i}", f"l{i + 1}") for i in range(129))
+    path.write_text(_robot(links + joints))
 
 
 def very_long_name(path: Path, secret: Path) -> None:

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from samples import MOBILE_ARM
 from scipy.spatial.transform import Rotation
 
 import kinematics as kin
 from kinematics import closed_form as cf
 from kinematics.ik.solver import solve_ik
-from samples import MOBILE_ARM
 
 ROOT = Path(__file__).resolve().parents[1]
 TOL = 1e-6
@@ -163,7 +163,7 @@ def ur5_solutions(ur5, target):
     solutions = []
     for q in cf.ur_ik(T_base):
         choices = [[a + k * 2 * np.pi for k in (-1, 0, 1) if lo <= a + k * 2 * np.pi <= hi]
-                   for a, lo, hi in zip(q, ur5.lower, ur5.upper)]
+                   for a, lo, hi in zip(q, ur5.lower, ur5.upper, strict=True)]
         solutions += [np.array(c) for c in np.stack(np.meshgrid(*choices), -1).reshape(-1, 6)]
     return np.array(solutions)
 
@@ -255,8 +255,8 @@ def test_the_result_is_a_frozen_ikresult_exported_at_the_top_level(ur5):
 
 def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
     """A table entry turned about the base and tool axes is found again, turned to fit (ik_seeds)."""
-    from kinematics.ik.solver import SEED_LENGTH, SEED_WINDOW
     from kinematics.ik.seeds import SeedTable
+    from kinematics.ik.solver import SEED_LENGTH, SEED_WINDOW
 
     for robot in (ur5, panda, kinova, kin.load("talos_arm")):
         fid = robot.frame_id()
@@ -273,8 +273,8 @@ def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
 
 def test_seed_table_prefers_well_conditioned_entries(ur5):
     """With the manipulability term, a near-singular entry loses to a nearby better-conditioned one."""
-    from kinematics.ik.solver import SEED_CONDITIONING, SEED_LENGTH, SEED_WINDOW
     from kinematics.ik.seeds import SeedTable, _log_manipulability
+    from kinematics.ik.solver import SEED_CONDITIONING, SEED_LENGTH, SEED_WINDOW
 
     fid = ur5.frame_id()
     Q = ur5.coordinates.sample(np.random.default_rng(6), 4000)

@@ -36,7 +36,7 @@ def test_tricycle_a_is_consistent_and_turns_about_the_origin():
     np.testing.assert_allclose(result.residual, 0.0, atol=1e-14)
     assert result.consistent
     np.testing.assert_allclose(result.center, [0.0, 0.0], atol=1e-14)
-    for p, y, t in zip(POSITIONS, Y_AXES_A, result.t):  # centre = p_i − t_i y_i for every wheel
+    for p, y, t in zip(POSITIONS, Y_AXES_A, result.t, strict=True):  # centre = p_i − t_i y_i for every wheel
         np.testing.assert_allclose(np.subtract(p, t * np.asarray(y)), result.center, atol=1e-14)
     printed = np.array([1.3333, -0.5, -0.6667])
     assert np.abs(A @ printed - b).max() > 0.8  # the printed t is not a solution

@@ -11,7 +11,14 @@ from hypothesis import strategies as st
 
 import kinematics as kin
 from kinematics.mobile import (
-    Bicycle, DifferentialDrive, Omnidirectional, UnsteeredCart, Unicycle, lie_algebra_rank, lie_bracket, simulate,
+    Bicycle,
+    DifferentialDrive,
+    Omnidirectional,
+    Unicycle,
+    UnsteeredCart,
+    lie_algebra_rank,
+    lie_bracket,
+    simulate,
 )
 
 MODELS = [Unicycle(), UnsteeredCart(), Omnidirectional(), DifferentialDrive(0.4), Bicycle(1.2)]
@@ -104,7 +111,7 @@ def test_constraint_check_accepts_G_u_and_rejects_slip(model):
 def test_qdot_batches_and_validates():
     model = Unicycle()
     Q, U = np.random.default_rng(13).uniform(-1, 1, (5, 3)), np.random.default_rng(14).uniform(-1, 1, (5, 2))
-    np.testing.assert_allclose(model.qdot(Q, U), [model.qdot(q, u) for q, u in zip(Q, U)], atol=1e-15)
+    np.testing.assert_allclose(model.qdot(Q, U), [model.qdot(q, u) for q, u in zip(Q, U, strict=True)], atol=1e-15)
     with pytest.raises(kin.KinematicsError, match="u"):
         model.qdot([0, 0, 0], [1.0])
     with pytest.raises(kin.KinematicsError, match="q"):
@@ -119,7 +126,7 @@ def symbolic_bracket(f, g, q):
 
 
 def test_lie_brackets_match_sympy():
-    x, y, th = q = sp.symbols("x y theta")
+    _x, _y, th = q = sp.symbols("x y theta")
     Q = sp.Matrix(q)
     g1, g2 = sp.Matrix([sp.cos(th), sp.sin(th), 0]), sp.Matrix([0, 0, 1])
     b12 = symbolic_bracket(g1, g2, Q)
@@ -129,7 +136,7 @@ def test_lie_brackets_match_sympy():
     numeric_b12, numeric_b1_12 = lie_bracket(f1, f2), lie_bracket(f1, lie_bracket(f1, f2))
     rng = np.random.default_rng(15)
     for value in rng.uniform(-3, 3, (20, 3)):
-        subs = dict(zip(q, value))
+        subs = dict(zip(q, value, strict=True))
         np.testing.assert_allclose(numeric_b12(value), np.array(b12.subs(subs), dtype=float).ravel(), atol=1e-8)
         np.testing.assert_allclose(numeric_b1_12(value), np.array(b1_12.subs(subs), dtype=float).ravel(), atol=1e-6)
     # a field with position dependence: [x ∂/∂y, ∂/∂x] = −∂/∂y
@@ -138,7 +145,8 @@ def test_lie_brackets_match_sympy():
 
 
 @pytest.mark.parametrize("model, instantaneous, reachable", [
-    (Unicycle(), 2, 3), (UnsteeredCart(), 1, 1), (Omnidirectional(), 3, 3), (DifferentialDrive(0.4), 2, 3), (Bicycle(1.2), 2, 3),
+    (Unicycle(), 2, 3), (UnsteeredCart(), 1, 1), (Omnidirectional(), 3, 3),
+    (DifferentialDrive(0.4), 2, 3), (Bicycle(1.2), 2, 3),
 ], ids=IDS)
 def test_degrees_of_freedom_and_holonomy(model, instantaneous, reachable):
     assert model.instantaneous_dof == instantaneous
@@ -150,8 +158,13 @@ def test_rank_condition_needs_second_level_brackets_for_a_car_with_its_steering_
     """The kinematic car on (x, y, θ, φ): g1 = (cos θ, sin θ, tan φ / L, 0), g2 = ∂/∂φ. [g1, g2] gives a third
     direction and only [g1, [g1, g2]] the fourth, so all of R^2 × S × (−π/2, π/2) is reachable."""
     L = 1.5
-    g1 = lambda v: np.array([np.cos(v[2]), np.sin(v[2]), np.tan(v[3]) / L, 0.0])
-    g2 = lambda v: np.array([0.0, 0.0, 0.0, 1.0])
+
+    def g1(v):
+        return np.array([np.cos(v[2]), np.sin(v[2]), np.tan(v[3]) / L, 0.0])
+
+    def g2(v):
+        return np.array([0.0, 0.0, 0.0, 1.0])
+
     q = np.array([0.3, -0.2, 0.7, 0.25])
     b12 = lie_bracket(g1, g2)(q)
     np.testing.assert_allclose(b12, [0.0, 0.0, -1.0 / (L * np.cos(q[3]) ** 2), 0.0], atol=1e-8)  # −∂g1/∂φ
@@ -169,11 +182,12 @@ def test_cart_integrated_constraints_eqs_3_16_3_17_cut_its_reachable_dof():
     f = cart.integrated_constraints(path, q0)
     np.testing.assert_allclose(f, 0.0, atol=1e-13)  # every pose reached obeys f(q) = 0 (Eq. 3.15)
     # written out: (y − y0) cos θ0 − (x − x0) sin θ0 and θ − θ0
-    np.testing.assert_allclose((path[:, 1] - q0[1]) * np.cos(q0[2]) - (path[:, 0] - q0[0]) * np.sin(q0[2]), 0.0, atol=1e-13)
+    written_out = (path[:, 1] - q0[1]) * np.cos(q0[2]) - (path[:, 0] - q0[0]) * np.sin(q0[2])
+    np.testing.assert_allclose(written_out, 0.0, atol=1e-13)
     # two independent holonomic constraints leave 3 − 2 = 1 reachable DOF, the Lie-rank count
     h = 1e-6
-    gradient = np.array([(cart.integrated_constraints(q0 + h * e, q0) - cart.integrated_constraints(q0 - h * e, q0)) / (2 * h)
-                         for e in np.eye(3)]).T
+    gradient = np.array([(cart.integrated_constraints(q0 + h * e, q0) - cart.integrated_constraints(q0 - h * e, q0))
+                         / (2 * h) for e in np.eye(3)]).T
     assert np.linalg.matrix_rank(gradient, tol=1e-6) == 2
     assert 3 - np.linalg.matrix_rank(gradient, tol=1e-6) == cart.reachable_dof == 1
     np.testing.assert_allclose(gradient @ cart.G(q0), 0.0, atol=1e-9)  # the freedoms are tangent to f = 0

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import kinematics as kin
-from kinematics.mobile import Bicycle, DifferentialDrive, Omnidirectional, UnsteeredCart, Unicycle, simulate, wrap_angle
+from kinematics.mobile import Bicycle, DifferentialDrive, Omnidirectional, Unicycle, UnsteeredCart, simulate, wrap_angle
 
 MODELS = [Unicycle(), UnsteeredCart(), Omnidirectional(), DifferentialDrive(0.4), Bicycle(1.2)]
 IDS = [type(m).__name__ for m in MODELS]
@@ -64,7 +64,8 @@ def test_steps_compose(model):
     whole = model.step(q0, u, 1.7)
     halves = model.step(model.step(q0, u, 0.9), u, 0.8)
     np.testing.assert_allclose(whole, halves, atol=1e-13)
-    np.testing.assert_allclose(model.step(whole, u, -1.7), np.append(q0[:2], wrap_angle(q0[2])), atol=1e-13)  # backwards
+    # backwards
+    np.testing.assert_allclose(model.step(whole, u, -1.7), np.append(q0[:2], wrap_angle(q0[2])), atol=1e-13)
 
 
 def test_simulate_chains_exact_steps_and_accepts_per_step_durations():
@@ -81,7 +82,8 @@ def test_simulate_chains_exact_steps_and_accepts_per_step_durations():
     path = simulate(model, q0, controls, durations)
     np.testing.assert_allclose(path[-1], model.step(path[-2], controls[-1], durations[-1]), atol=0)
     # a constant control split into many steps lands where one long step does
-    np.testing.assert_allclose(simulate(model, q0, [[0.5, 0.3]] * 50, 0.1)[-1], model.step(q0, [0.5, 0.3], 5.0), atol=1e-12)
+    np.testing.assert_allclose(simulate(model, q0, [[0.5, 0.3]] * 50, 0.1)[-1], model.step(q0, [0.5, 0.3], 5.0),
+                               atol=1e-12)
     with pytest.raises(kin.KinematicsError, match="controls"):
         simulate(model, q0, [[1.0]], 0.1)
     with pytest.raises(kin.KinematicsError, match="dt"):
@@ -92,4 +94,5 @@ def test_step_batches_over_poses_and_controls():
     model = Omnidirectional()
     rng = np.random.default_rng(23)
     Q, U = rng.uniform(-1, 1, (6, 3)), rng.uniform(-1, 1, (6, 3))
-    np.testing.assert_allclose(model.step(Q, U, 0.7), [model.step(q, u, 0.7) for q, u in zip(Q, U)], atol=1e-15)
+    np.testing.assert_allclose(model.step(Q, U, 0.7), [model.step(q, u, 0.7) for q, u in zip(Q, U, strict=True)],
+                               atol=1e-15)

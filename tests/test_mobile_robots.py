@@ -9,10 +9,15 @@ import pytest
 import kinematics as kin
 from kinematics.crosscheck import user_fd_jacobian
 from kinematics.descriptions import load_description
-from kinematics.mobile import (
-    DifferentialDrive, Omnidirectional, Unicycle, whole_body_jacobian, whole_body_names, whole_body_velocity_map,
-)
 from kinematics.descriptions.mobile import MobileBase, MobileManipulator
+from kinematics.mobile import (
+    DifferentialDrive,
+    Omnidirectional,
+    Unicycle,
+    whole_body_jacobian,
+    whole_body_names,
+    whole_body_velocity_map,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "robots"
@@ -70,7 +75,8 @@ def test_jacobians_match_finite_differences(youbot):
     for _ in range(10):
         q = random_q(youbot, rng)
         for frame in (None, "base_footprint", "arm_frame_3"):
-            np.testing.assert_allclose(youbot.jacobian(q, frame), user_fd_jacobian(youbot, q, frame or youbot.ee_frame), atol=1e-8)
+            np.testing.assert_allclose(youbot.jacobian(q, frame), user_fd_jacobian(youbot, q, frame or youbot.ee_frame),
+                                       atol=1e-8)
     # base columns are ∂/∂x, ∂/∂y in world axes and ∂/∂θ, whatever the heading
     J = youbot.jacobian(q, "base_footprint")
     np.testing.assert_allclose(J[:, :3], [[1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1]], atol=1e-15)
@@ -87,17 +93,18 @@ def test_whole_body_jacobian_of_a_differential_drive_follows_the_constrained_mot
         J_wb = whole_body_jacobian(diff_arm, model, q)
         assert J_wb.shape == (6, 7)
 
-        def pose(t):
+        def pose(t, q=q, u=u, rates=rates):
             return diff_arm.fk(np.concatenate([model.step(q[:3], u, t), q[3:] + t * rates]))
 
         Hp, Hm = pose(h), pose(-h)
-        twist = np.concatenate([(Hp[:3, 3] - Hm[:3, 3]) / (2 * h), kin.matrix_to_rotvec(Hp[:3, :3] @ Hm[:3, :3].T) / (2 * h)])
+        twist = np.concatenate([(Hp[:3, 3] - Hm[:3, 3]) / (2 * h),
+                                kin.matrix_to_rotvec(Hp[:3, :3] @ Hm[:3, :3].T) / (2 * h)])
         np.testing.assert_allclose(J_wb @ np.concatenate([u, rates]), twist, atol=1e-8)
         # the base part of T maps (v, ω) into velocities the drive allows (W G = 0, Eq. 3.6)
         T = whole_body_velocity_map(diff_arm, model, q)
         assert model.satisfies_constraints(q[:3], T[:3] @ np.concatenate([u, rates]))
         np.testing.assert_array_equal(T[3:, 2:], np.eye(5))
-    assert whole_body_names(diff_arm, model) == ["base_v", "base_omega"] + diff_arm.joint_names[3:]
+    assert whole_body_names(diff_arm, model) == ["base_v", "base_omega", *diff_arm.joint_names[3:]]
 
 
 def test_wheels_of_the_diff_drive_roll_without_slip_at_the_speeds_of_eqs_3_42_3_43(diff_arm):
@@ -107,7 +114,7 @@ def test_wheels_of_the_diff_drive_roll_without_slip_at_the_speeds_of_eqs_3_42_3_
     for _ in range(10):
         q = random_q(diff_arm, rng)
         v, omega = rng.uniform(-1, 1, 2)
-        speeds = dict(zip(("left_wheel", "right_wheel"), model.inverse(v, omega)))
+        speeds = dict(zip(("left_wheel", "right_wheel"), model.inverse(v, omega), strict=True))
         for wheel, speed in speeds.items():
             velocity = whole_body_jacobian(diff_arm, model, q, wheel)[:3, :2] @ [v, omega]
             R = diff_arm.fk(q, wheel)[:3, :3]
@@ -124,7 +131,8 @@ def test_omnidirectional_whole_body_jacobian_is_the_body_twist(youbot):
     rng = np.random.default_rng(34)
     q = random_q(youbot, rng)
     J_local = whole_body_jacobian(youbot, model, q, "base_footprint", reference="local")
-    np.testing.assert_allclose(J_local[:, :3], [[1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1]], atol=1e-15)
+    np.testing.assert_allclose(J_local[:, :3], [[1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1]],
+                               atol=1e-15)
     np.testing.assert_allclose(J_local[:, 3:], 0.0, atol=1e-15)  # the arm does not move the base
     assert whole_body_jacobian(youbot, model, q).shape == (6, 8)
 
@@ -156,7 +164,8 @@ def wheel(name, kind, x, y, yaw=0.0):
 
 
 def test_ackermann_base_gives_the_bicycle_half_model(tmp_path):
-    wheels = wheel("rl", "fixed", 0, 0.3) + wheel("rr", "fixed", 0, -0.3) + wheel("fl", "steered", 1.2, 0.3) + wheel("fr", "steered", 1.2, -0.3)
+    wheels = (wheel("rl", "fixed", 0, 0.3) + wheel("rr", "fixed", 0, -0.3)
+              + wheel("fl", "steered", 1.2, 0.3) + wheel("fr", "steered", 1.2, -0.3))
     path = write(tmp_path, "car.toml", BASE.format(name="car", drive="ackermann", wheels=wheels))
     model = kin.mobile.drive_model(load_description(path))
     assert isinstance(model, kin.mobile.Bicycle) and model.b == pytest.approx(1.2)
@@ -166,7 +175,8 @@ def test_ackermann_base_gives_the_bicycle_half_model(tmp_path):
 
 
 @pytest.mark.parametrize("drive, wheels, message", [
-    ("differential", wheel("a", "fixed", 0, 0.2) + wheel("b", "fixed", 0, -0.2) + wheel("c", "fixed", 0.3, 0), "exactly 2 fixed"),
+    ("differential", wheel("a", "fixed", 0, 0.2) + wheel("b", "fixed", 0, -0.2) + wheel("c", "fixed", 0.3, 0),
+     "exactly 2 fixed"),
     ("differential", wheel("a", "fixed", 0.1, 0.2) + wheel("b", "fixed", 0, -0.2), "x = 0"),
     ("differential", wheel("a", "fixed", 0, 0.2, 0.5) + wheel("b", "fixed", 0, -0.2), "yaw"),
     ("differential", wheel("a", "fixed", 0, 0.3) + wheel("b", "fixed", 0, -0.2), "symmetric"),
@@ -194,11 +204,13 @@ ARM_URDF = """<robot name="stick">
 def test_manipulator_with_a_urdf_arm_and_the_errors_of_its_references(tmp_path):
     write(tmp_path, "arm.urdf", ARM_URDF)
     write(tmp_path, "base.toml", BASE.format(name="base", drive="omnidirectional", wheels=wheel("w", "omni", 0, 0)))
-    text = 'kind = "mobile_manipulator"\nname = "mm"\nbase = "base.toml"\n[arm]\ndescription = "arm.urdf"\nxyz = [0.2, 0, 0.3]\n'
+    text = ('kind = "mobile_manipulator"\nname = "mm"\nbase = "base.toml"\n'
+            '[arm]\ndescription = "arm.urdf"\nxyz = [0.2, 0, 0.3]\n')
     robot = kin.load(write(tmp_path, "mm.toml", text))
     assert robot.joint_names == ["base_x", "base_y", "base_theta", "hinge"] and robot.ee_frame == "tip"
     q = np.array([1.0, 2.0, 0.5, 0.4])
-    expected = planar(1.0, 2.0, 0.5) @ kin.make_transform(p=[0.2, 0, 0.3]) @ kin.make_transform(kin.rot_y(0.4), [0, 0, 0.1])
+    expected = (planar(1.0, 2.0, 0.5) @ kin.make_transform(p=[0.2, 0, 0.3])
+                @ kin.make_transform(kin.rot_y(0.4), [0, 0, 0.1]))
     np.testing.assert_allclose(robot.fk(q), expected, atol=1e-14)
     with pytest.raises(kin.KinematicsError, match="kind = \"mobile_base\""):
         load_description(write(tmp_path, "mm2.toml", text.replace('base = "base.toml"', 'base = "mm.toml"')))
@@ -206,9 +218,9 @@ def test_manipulator_with_a_urdf_arm_and_the_errors_of_its_references(tmp_path):
         load_description(write(tmp_path, "mm3.toml", text.replace('base = "base.toml"', 'base = "none.toml"')))
     write(tmp_path, "clash.urdf", ARM_URDF.replace('"tip"', '"w"'))  # the arm's tip is named like the base's wheel
     clash = text.replace("arm.urdf", "clash.urdf")
-    with pytest.raises(kin.KinematicsError, match="clash.*w.*prefix"):
+    with pytest.raises(kin.KinematicsError, match=r"clash.*w.*prefix"):
         load_description(write(tmp_path, "mm4.toml", clash))
     prefixed = kin.load(write(tmp_path, "mm5.toml", clash.replace("[arm]\n", '[arm]\nprefix = "arm_"\n')))
     assert prefixed.joint_names[3] == "arm_hinge" and "arm_w" in prefixed.frame_names
-    with pytest.raises(kin.KinematicsError, match=".toml.*or a .urdf"):
+    with pytest.raises(kin.KinematicsError, match=r"\.toml.*or a \.urdf"):
         load_description(write(tmp_path, "mm6.toml", text.replace("arm.urdf", "arm.sdf")))

@@ -1,4 +1,5 @@
-"""Steering kinematics (chapter §3.2.2): differential drive (Eqs. 3.35–3.43) and the bicycle (Eqs. 3.44–3.47, Fig. 3.9)."""
+"""Steering kinematics (chapter §3.2.2): differential drive (Eqs. 3.35–3.43) and the bicycle
+(Eqs. 3.44–3.47, Fig. 3.9)."""
 
 import numpy as np
 import pytest

@@ -90,7 +90,7 @@ def from_pin(quaternion):
 def test_multiply_is_eq_3_98_for_any_quaternions():
     rng = np.random.default_rng(0)
     q, n = rng.normal(scale=3.0, size=(2, 200, 4))
-    expected = np.array([eq_3_98(a, b) for a, b in zip(q, n)])
+    expected = np.array([eq_3_98(a, b) for a, b in zip(q, n, strict=True)])
     np.testing.assert_allclose(kin.quat_multiply(q, n), expected, rtol=0, atol=1e-13)
     np.testing.assert_allclose(kin.quat_multiply(q[0], n[0]), expected[0], rtol=0, atol=1e-13)
 
@@ -194,7 +194,7 @@ def test_rotate_batches(q_shape, p_shape):
     p = rng.normal(size=p_shape)
     expected = np.einsum("...ij,...j->...i", kin.quat_to_matrix(q), p)
     result = kin.quat_rotate(q, p)
-    assert result.shape == expected.shape == np.broadcast_shapes(q_shape[:-1], p_shape[:-1]) + (3,)
+    assert result.shape == expected.shape == (*np.broadcast_shapes(q_shape[:-1], p_shape[:-1]), 3)
     np.testing.assert_allclose(result, expected, atol=1e-13)
 
 
@@ -379,7 +379,7 @@ def test_quat_to_matrix_and_product_match_pinocchio():
     pin_q = [pin.Quaternion(*a) for a in q]  # this constructor takes (w, x, y, z)
     pin_n = [pin.Quaternion(*a) for a in n]
     np.testing.assert_allclose(kin.quat_to_matrix(q), np.array([a.toRotationMatrix() for a in pin_q]), atol=1e-14)
-    pin_products = np.array([from_pin(a * b) for a, b in zip(pin_q, pin_n)])
+    pin_products = np.array([from_pin(a * b) for a, b in zip(pin_q, pin_n, strict=True)])
     np.testing.assert_allclose(kin.quat_multiply(q, n), pin_products, atol=1e-14)
 
 
@@ -430,7 +430,7 @@ def test_slerp_has_constant_angular_speed_about_a_fixed_axis():
 def test_slerp_matches_scipy():
     rng = np.random.default_rng(28)
     t = np.linspace(0.0, 1.0, 11)
-    for q0, q1 in zip(unit_quats(rng, 100), unit_quats(rng, 100)):
+    for q0, q1 in zip(unit_quats(rng, 100), unit_quats(rng, 100), strict=True):
         expected = Slerp([0.0, 1.0], Rotation.from_quat([q0, q1], scalar_first=True))(t).as_matrix()
         np.testing.assert_allclose(kin.quat_to_matrix(kin.quat_slerp(q0, q1, t)), expected, atol=1e-12)
 

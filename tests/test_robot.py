@@ -7,11 +7,11 @@ forward kinematics of the same URDF, and poses written out by hand for small URD
 import numpy as np
 import pinocchio as pin
 import pytest
+from samples import MOBILE_ARM
 
 import kinematics as kin
 from kinematics.crosscheck import user_fd_jacobian
 from kinematics.robot.example_robot_data import ROBOTS, share_dir
-from samples import MOBILE_ARM
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +97,7 @@ def test_fk_agrees_with_yourdfpy_for_every_frame(ur5):
     rng = np.random.default_rng(6)
     for _ in range(10):
         q = ur5.random_q(rng)
-        urdf.update_cfg(dict(zip(ur5.joint_names, q)))
+        urdf.update_cfg(dict(zip(ur5.joint_names, q, strict=True)))
         poses = ur5.fk_frames(q)
         for link in urdf.link_map:
             np.testing.assert_allclose(poses[link], urdf.get_transform(link, urdf.base_link), atol=1e-12)
@@ -108,7 +108,7 @@ def test_fk_frames_and_fk_batch_agree_with_fk(panda):
     Q = panda.random_q_batch(25, rng)
     batch = panda.fk_batch(Q, "panda_link5")
     assert batch.shape == (25, 4, 4)
-    for q, H in zip(Q, batch):
+    for q, H in zip(Q, batch, strict=True):
         np.testing.assert_allclose(H, panda.fk(q, "panda_link5"), rtol=0, atol=1e-12)
         frames = panda.fk_frames(q)
         assert set(frames) == set(panda.frame_names)
@@ -165,7 +165,7 @@ def test_limits_neutral_and_random_configurations(panda):
     np.testing.assert_array_equal(panda.neutral(), pin.neutral(model))
     rng = np.random.default_rng(8)
     Q = panda.random_q_batch(500, rng)
-    assert ((Q >= panda.lower) & (Q <= panda.upper)).all()
+    assert ((panda.lower <= Q) & (panda.upper >= Q)).all()
     np.testing.assert_array_equal(panda.random_q(3), panda.random_q(3))
 
 

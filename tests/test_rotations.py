@@ -89,7 +89,7 @@ def test_rot_2d_commutes_and_adds_angles_eqs_3_104_3_106():
 def test_batches_of_angles_give_stacks_of_matrices(rot, written_out, axis):
     R = rot(ANGLES)
     assert R.shape == (len(ANGLES), 3, 3)
-    for Ri, t in zip(R, ANGLES):
+    for Ri, t in zip(R, ANGLES, strict=True):
         np.testing.assert_allclose(Ri, written_out(t), atol=1e-15)
     assert rot(list(ANGLES[:4])).shape == (4, 3, 3)
     assert rot(np.array(0.5)).shape == (3, 3)
@@ -99,7 +99,7 @@ def test_batches_of_angles_give_stacks_of_matrices(rot, written_out, axis):
 def test_rot_2d_batch_shape():
     R = kin.rot_2d(ANGLES)
     assert R.shape == (len(ANGLES), 2, 2)
-    for Ri, t in zip(R, ANGLES):
+    for Ri, t in zip(R, ANGLES, strict=True):
         np.testing.assert_allclose(Ri, kin.rot_2d(t), atol=0)
 
 
@@ -171,7 +171,7 @@ def test_skew_is_the_cross_product_matrix():
     assert S.shape == (200, 3, 3)
     np.testing.assert_allclose(np.einsum("nij,nj->ni", S, w), np.cross(v, w), atol=1e-14)
     np.testing.assert_allclose(S, -np.swapaxes(S, 1, 2), atol=0)  # skew-symmetric
-    for vi, wi in zip(v[:10], w[:10]):
+    for vi, wi in zip(v[:10], w[:10], strict=True):
         np.testing.assert_allclose(kin.skew(vi) @ wi, np.cross(vi, wi), atol=1e-14)
     np.testing.assert_allclose(kin.skew([1.0, 2.0, 3.0]), [[0, -3, 2], [3, 0, -1], [-2, 1, 0]], atol=0)
 
@@ -238,7 +238,7 @@ def test_rotating_a_vector_within_one_frame_eq_3_64():
     rng = np.random.default_rng(11)
     axes = rng.normal(size=(30, 3))
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
-    for k, t, p in zip(axes, rng.uniform(-np.pi, np.pi, 30), rng.normal(size=(30, 3))):
+    for k, t, p in zip(axes, rng.uniform(-np.pi, np.pi, 30), rng.normal(size=(30, 3)), strict=True):
         R = kin.axis_angle_to_matrix(k, t)
         moved = R @ p
         np.testing.assert_allclose(moved, rotate_about(k, t, p), atol=1e-14)

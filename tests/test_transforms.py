@@ -25,7 +25,7 @@ def random_transforms(rng, n):
 
 def homogeneous(v, w):
     """``[v; w]`` for vectors ``(..., 3)``: w = 1 for points, 0 for directions."""
-    return np.concatenate([v, np.full(v.shape[:-1] + (1,), float(w))], axis=-1)
+    return np.concatenate([v, np.full((*v.shape[:-1], 1), float(w))], axis=-1)
 
 
 # --- Eq. 3.133 and composition (Eqs. 3.125–3.134) --------------------------------------------
@@ -129,10 +129,10 @@ def test_batch_shapes(function, h_shape, v_shape):
     H = H if h_shape == (5, 4, 4) else H[0]
     v = rng.normal(size=v_shape)
     out = function(H, v)
-    assert out.shape == np.broadcast_shapes(h_shape[:-2], v_shape[:-1]) + (3,)
+    assert out.shape == (*np.broadcast_shapes(h_shape[:-2], v_shape[:-1]), 3)
     w = 1.0 if function is kin.transform_points else 0.0
     Hb, vb = np.broadcast_to(H, (5, 4, 4)), np.broadcast_to(v, (5, 3))
-    expected = np.array([Hi[:3, :3] @ vi + w * Hi[:3, 3] for Hi, vi in zip(Hb, vb)])
+    expected = np.array([Hi[:3, :3] @ vi + w * Hi[:3, 3] for Hi, vi in zip(Hb, vb, strict=True)])
     np.testing.assert_allclose(out, expected if out.ndim == 2 else expected[0], atol=1e-14)
 
 
@@ -236,12 +236,14 @@ def test_matches_pinocchio_se3():
     R, p, H = random_transforms(rng, N)
     R2, p2, H2 = random_transforms(rng, N)
     points = rng.normal(size=(N, 3))
-    M = [pin.SE3(Ri, pi) for Ri, pi in zip(R, p)]
-    M2 = [pin.SE3(Ri, pi) for Ri, pi in zip(R2, p2)]
+    M = [pin.SE3(Ri, pi) for Ri, pi in zip(R, p, strict=True)]
+    M2 = [pin.SE3(Ri, pi) for Ri, pi in zip(R2, p2, strict=True)]
     np.testing.assert_allclose(kin.invert_transform(H), np.array([m.inverse().homogeneous for m in M]), atol=1e-13)
-    np.testing.assert_allclose(kin.compose(H, H2), np.array([(a * b).homogeneous for a, b in zip(M, M2)]), atol=1e-13)
-    np.testing.assert_allclose(kin.transform_points(H, points), np.array([m.act(x) for m, x in zip(M, points)]), atol=1e-13)
-    rotated = np.array([m.rotation @ x for m, x in zip(M, points)])
+    composed = np.array([(a * b).homogeneous for a, b in zip(M, M2, strict=True)])
+    np.testing.assert_allclose(kin.compose(H, H2), composed, atol=1e-13)
+    moved = np.array([m.act(x) for m, x in zip(M, points, strict=True)])
+    np.testing.assert_allclose(kin.transform_points(H, points), moved, atol=1e-13)
+    rotated = np.array([m.rotation @ x for m, x in zip(M, points, strict=True)])
     np.testing.assert_allclose(kin.transform_directions(H, points), rotated, atol=1e-13)
     np.testing.assert_allclose(kin.make_transform(R, p), np.array([m.homogeneous for m in M]), atol=0)
 
@@ -276,7 +278,7 @@ def bad_transforms():
 @pytest.mark.parametrize("function", USES_A_TRANSFORM)
 @pytest.mark.parametrize("case", bad_transforms())
 def test_bad_transforms_are_rejected(function, case):
-    with pytest.raises(kin.KinematicsError, match="H|motion"):
+    with pytest.raises(kin.KinematicsError, match=r"H|motion"):
         USES_A_TRANSFORM[function](bad_transforms()[case])
 
 
@@ -292,5 +294,5 @@ def test_compose_rejects_mixed_kinds_and_bad_frames():
         kin.compose(np.eye(3), np.eye(4))
     with pytest.raises(kin.KinematicsError, match="H"):
         kin.compose(np.eye(2), np.eye(2))
-    with pytest.raises(kin.KinematicsError, match="frame.*current.*fixed"):
+    with pytest.raises(kin.KinematicsError, match=r"frame.*current.*fixed"):
         kin.compose(np.eye(4), np.eye(4), "world")

@@ -43,7 +43,8 @@ CALLS = {
     "matrix_to_quat": ({"R": R0}, {"R": H0}),
     "axis_angle_to_quat": ({"axis": [0.0, 0.6, 0.8], "angle": 0.5}, {"axis": [[[1.0, 0.0, 0.0]]], "angle": [[0.5]]}),
     "quat_to_axis_angle": ({"q": Q0}, {"q": [1.0]}),
-    "quat_slerp": ({"q0": Q0, "q1": [1.0, 0.0, 0.0, 0.0], "t": 0.5}, {"q0": Q0[1:], "q1": np.eye(4)[None], "t": [[0.5]]}),
+    "quat_slerp": ({"q0": Q0, "q1": [1.0, 0.0, 0.0, 0.0], "t": 0.5},
+                   {"q0": Q0[1:], "q1": np.eye(4)[None], "t": [[0.5]]}),
     "make_transform": ({"R": R0, "p": [1.0, 2.0, 3.0]}, {"R": H0, "p": [1.0, 2.0]}),
     "invert_transform": ({"H": H0}, {"H": R0}),
     "compose": ({"H": H0, "motion": H0, "frame": "fixed"}, {"H": np.eye(5), "motion": R0}),
@@ -90,7 +91,8 @@ def test_the_good_calls_succeed_and_name_real_parameters(name):
     parameters = inspect.signature(getattr(kin, name)).parameters
     assert set(kwargs) <= set(parameters) and set(wrong_shapes) <= set(kwargs)
     result = call(name)
-    assert np.isfinite(np.concatenate([np.ravel(r) for r in (result if isinstance(result, tuple) else (result,))])).all()
+    results = result if isinstance(result, tuple) else (result,)
+    assert np.isfinite(np.concatenate([np.ravel(r) for r in results])).all()
 
 
 @pytest.mark.parametrize("name, arg", numeric_cases())
@@ -174,7 +176,7 @@ def test_mismatched_batch_sizes_are_rejected(case):
 def embed(R):
     """H0 with its rotation block replaced by R, ``(3, 3)`` or ``(N, 3, 3)``."""
     R = np.asarray(R)
-    H = np.broadcast_to(H0, R.shape[:-2] + (4, 4)).copy()
+    H = np.broadcast_to(H0, (*R.shape[:-2], 4, 4)).copy()
     H[..., :3, :3] = R
     return H
 
@@ -197,7 +199,8 @@ SHEAR[0, 1] = 1.0
 
 
 def perturbed(size):
-    return {"scaled": R0 * (1.0 + size), "sheared": R0 + size * SHEAR, "sheared batch": np.stack([R0, R0 + size * SHEAR])}
+    return {"scaled": R0 * (1.0 + size), "sheared": R0 + size * SHEAR,
+            "sheared batch": np.stack([R0, R0 + size * SHEAR])}
 
 
 NOT_ROTATIONS = {

@@ -102,7 +102,8 @@ def test_inverse_matches_scipy_solve_and_batches_match_single_calls():
         for k in range(5):
             np.testing.assert_allclose(batch[k], kin.inverse_velocity(J[k], xdot[k], method, damping), atol=1e-12)
     for k in range(5):
-        np.testing.assert_allclose(kin.inverse_velocity(J[k], xdot[k], "inverse"), scipy.linalg.solve(J[k], xdot[k]), atol=1e-10)
+        np.testing.assert_allclose(kin.inverse_velocity(J[k], xdot[k], "inverse"), scipy.linalg.solve(J[k], xdot[k]),
+                                   atol=1e-10)
 
 
 def test_dls_stays_bounded_at_a_singularity_where_inverse_refuses():
@@ -213,11 +214,13 @@ def moving_frame(t):
 
 
 def test_point_velocity_equals_finite_differences_of_a_moving_frame():
+    def world(s):
+        return moving_frame(s)[0] + moving_frame(s)[1] @ moving_frame(s)[2]
+
     for t in (0.0, 0.7, -1.3):
         h = 1e-6
-        world = lambda s: moving_frame(s)[0] + moving_frame(s)[1] @ moving_frame(s)[2]
         numeric = (world(t + h) - world(t - h)) / (2 * h)
-        p_B, R, p_A = moving_frame(t)
+        _p_B, R, p_A = moving_frame(t)
         v_B, v_A = np.array([np.cos(t), 2 * t, -2 * np.sin(2 * t)]), np.array([1.0, -t, 0.0])
         got = kin.point_velocity(v_B, R, [0.3, -1.2, 0.7], p_A, v_A)
         np.testing.assert_allclose(got, numeric, atol=1e-8)

@@ -42,7 +42,8 @@ def positions(obj):
 
 def visible(viewer, path):
     """The last "visible" value set on a path (meshcat's default is True)."""
-    values = [unpack(p)["value"] for p in viewer.window.node(f"/meshcat/{path}").properties if unpack(p)["property"] == "visible"]
+    properties = viewer.window.node(f"/meshcat/{path}").properties
+    values = [unpack(p)["value"] for p in properties if unpack(p)["property"] == "visible"]
     return values[-1] if values else True
 
 
@@ -50,7 +51,8 @@ def visible(viewer, path):
 def test_meshes_stl_obj_dae_from_a_urdf_with_scale_and_origin(tmp_path):
     (tmp_path / "meshes").mkdir()
     (tmp_path / "meshes" / "tri.stl").write_text(
-        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n")
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+        "endloop\nendfacet\nendsolid t\n")
     (tmp_path / "meshes" / "tri.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     (tmp_path / "meshes" / "tri.dae").write_text('<?xml version="1.0"?><COLLADA version="1.4.1"></COLLADA>\n')
     urdf = tmp_path / "arm.urdf"
@@ -72,19 +74,23 @@ def test_meshes_stl_obj_dae_from_a_urdf_with_scale_and_origin(tmp_path):
     assert formats == {"robot/base/visual_0": "stl", "robot/upper/visual_0": "obj", "robot/upper/visual_1": "dae"}
     obj = viewer.window.node("/meshcat/robot/upper/visual_0")
     assert unpack(obj.object)["object"]["geometries"][0]["data"] == (tmp_path / "meshes" / "tri.obj").read_text()
-    np.testing.assert_allclose(transform(viewer, "robot/base/visual_0"), np.diag([2.0, 3.0, 4.0, 1.0]))  # the mesh scale
+    # the mesh scale
+    np.testing.assert_allclose(transform(viewer, "robot/base/visual_0"), np.diag([2.0, 3.0, 4.0, 1.0]))
     material = scene_object(viewer, "robot/base/visual_0")["materials"][0]
     assert material["color"] == 0xFF0000  # the URDF's named material
     # link pose: the joint origin, then a turn of 0.7 rad about y (written out by hand)
     c, s = np.cos(0.7), np.sin(0.7)
-    np.testing.assert_allclose(transform(viewer, "robot/upper"), [[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0.5], [0, 0, 0, 1]], atol=1e-12)
-    np.testing.assert_allclose(transform(viewer, "robot/upper/visual_0"), [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0.25], [0, 0, 0, 1]], atol=1e-12)
+    np.testing.assert_allclose(transform(viewer, "robot/upper"),
+                               [[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0.5], [0, 0, 0, 1]], atol=1e-12)
+    np.testing.assert_allclose(transform(viewer, "robot/upper/visual_0"),
+                               [[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0.25], [0, 0, 0, 1]], atol=1e-12)
 
 
 def test_missing_mesh_is_a_urdf_error(tmp_path):
     urdf = tmp_path / "arm.urdf"
-    urdf.write_text('<robot name="a"><link name="b"><visual><geometry><mesh filename="nowhere.stl"/></geometry></visual></link></robot>')
-    with pytest.raises(kin.URDFError, match="nowhere.stl"):
+    urdf.write_text('<robot name="a"><link name="b"><visual><geometry><mesh filename="nowhere.stl"/></geometry>'
+                    '</visual></link></robot>')
+    with pytest.raises(kin.URDFError, match=r"nowhere\.stl"):
         Viewer(kin.load(str(urdf)), serve=False)
 
 
@@ -92,7 +98,8 @@ def test_panda_gets_every_dae_visual_of_its_urdf():
     robot = kin.load("panda")
     viewer = Viewer(robot, serve=False)
     text = robot.to_urdf()
-    visuals = [node for link, node in viewer.window.node("/meshcat/robot").items() for name in node if name.startswith("visual")]
+    visuals = [node for link, node in viewer.window.node("/meshcat/robot").items() for name in node
+               if name.startswith("visual")]
     assert len(visuals) == text.count("<visual>") == 11
     hand = scene_object(viewer, "robot/panda_hand/visual_0")["geometries"][0]
     assert hand["format"] == "dae"
@@ -123,9 +130,11 @@ def test_triads_for_world_joints_and_ee_show_and_hide():
         colours = scene_object(viewer, path)["geometries"][0]["data"]["attributes"]["color"]
         assert colours["itemSize"] == 3  # vertex-coloured RGB lines
     c = np.cos(0.3)
-    np.testing.assert_allclose(transform(viewer, "frames/joints/joint2")[:3, 3], [0.5 * c, 0.5 * np.sin(0.3), 0], atol=1e-12)
+    np.testing.assert_allclose(transform(viewer, "frames/joints/joint2")[:3, 3], [0.5 * c, 0.5 * np.sin(0.3), 0],
+                               atol=1e-12)
     viewer.show_frames(joints=False, ee=False)
-    assert (visible(viewer, "frames/world"), visible(viewer, "frames/joints"), visible(viewer, "frames/ee")) == (True, False, False)
+    assert (visible(viewer, "frames/world"), visible(viewer, "frames/joints"),
+            visible(viewer, "frames/ee")) == (True, False, False)
     viewer.show_frames(ee=True)
     assert (visible(viewer, "frames/joints"), visible(viewer, "frames/ee")) == (False, True)
 
@@ -216,7 +225,7 @@ def listening(port: int) -> set[str]:
     found = set()
     for table in ("/proc/net/tcp", "/proc/net/tcp6"):
         if os.path.exists(table):
-            for line in open(table).read().splitlines()[1:]:
+            for line in Path(table).read_text().splitlines()[1:]:
                 local, state = line.split()[1], line.split()[3]
                 address, hex_port = local.split(":")
                 if state == "0A" and int(hex_port, 16) == port:
@@ -237,7 +246,7 @@ def group_members(pgid: int) -> list[int]:
     for entry in os.listdir("/proc"):
         if entry.isdigit():
             try:
-                fields = open(f"/proc/{entry}/stat").read().rsplit(")", 1)[1].split()
+                fields = Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()
             except (FileNotFoundError, ProcessLookupError):
                 continue
             if int(fields[2]) == pgid and fields[0] != "Z":

@@ -5,12 +5,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-import kinematics as kin  # noqa: E402
-from kinematics.workspace import dexterity_map, dexterous_workspace, plot_workspace, sample_workspace  # noqa: E402
+import kinematics as kin
+from kinematics.workspace import dexterity_map, dexterous_workspace, plot_workspace, sample_workspace
 
 
 def planar_2r(l1, l2):
@@ -37,7 +37,8 @@ def test_samples_are_fk_of_configurations_within_the_limits():
 
 def test_2r_dexterous_workspace_is_the_base_when_l1_equals_l2_and_empty_otherwise():
     # with l1 = l2 only the base is reached in every orientation φ; otherwise no point is (§3.8.1)
-    np.testing.assert_array_equal(dexterous_workspace(planar_2r(0.5, 0.5), 20000, voxel=0.05, rng=22), [[0.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(dexterous_workspace(planar_2r(0.5, 0.5), 20000, voxel=0.05, rng=22),
+                                  [[0.0, 0.0, 0.0]])
     assert dexterous_workspace(planar_2r(0.5, 0.3), 20000, voxel=0.05, rng=22).shape == (0, 3)
 
 

@@ -11,13 +11,16 @@ import math
 import os
 import signal
 import sys
+from collections.abc import Callable, Iterable
+from typing import Any, NoReturn
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from ..descriptions import load_description
 from ..errors import KinematicsError
-from ..robot import load
+from ..robot import Robot, load
 from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_matrix
 from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
@@ -46,7 +49,7 @@ CHECK_CHUNK = 20
 class Parser(argparse.ArgumentParser):
     """argparse with usage errors as one line on stderr and exit status 2."""
 
-    def error(self, message: str):
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see `{self.prog} --help`)\n")
 
 
@@ -121,8 +124,8 @@ def shield_negative_numbers(argv: list[str]) -> list[str]:
 
 
 # -- output -----------------------------------------------------------------------------------
-def _json(payload: dict) -> None:
-    def clean(value):
+def _json(payload: dict[str, Any]) -> None:
+    def clean(value: Any) -> Any:
         if isinstance(value, np.ndarray):
             value = value.tolist()
         if isinstance(value, (list, tuple)):
@@ -138,15 +141,15 @@ def _json(payload: dict) -> None:
     print(json.dumps({key: clean(value) for key, value in payload.items()}, allow_nan=False))
 
 
-def _vector(v) -> str:
+def _vector(v: Iterable[float]) -> str:
     return "[" + ", ".join(f"{float(x):.6g}" for x in v) + "]"
 
 
-def _load(source: str):
+def _load(source: str) -> Robot:
     return load(source)
 
 
-def _q(robot, q, name: str = "--q") -> np.ndarray:
+def _q(robot: Robot, q: ArrayLike, name: str = "--q") -> NDArray[np.float64]:
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.dof,):
         raise KinematicsError(
@@ -166,7 +169,8 @@ def info(args: argparse.Namespace) -> int:
     print(f"robot     {robot.name}")
     print(f"dof       {robot.dof}")
     print(f"ee frame  {robot.ee_frame}")
-    rows = [[name, number(lo), number(hi)] for name, lo, hi in zip(robot.joint_names, robot.lower, robot.upper)]
+    limits = zip(robot.joint_names, robot.lower, robot.upper, strict=True)
+    rows = [[name, number(lo), number(hi)] for name, lo, hi in limits]
     print("joints (limits in rad or m)")
     print(format_table(rows, ["joint", "lower", "upper"]))
     print(f"frames ({len(robot.frame_names)}): {' '.join(robot.frame_names)}")
@@ -187,7 +191,8 @@ def fk(args: argparse.Namespace) -> int:
     H = robot.fk(q, frame)
     quaternion = matrix_to_quat(H[:3, :3])
     if args.json:
-        _json({"robot": args.robot, "frame": frame, "q": q, "transform": H, "position": H[:3, 3], "quaternion_wxyz": quaternion})
+        _json({"robot": args.robot, "frame": frame, "q": q, "transform": H, "position": H[:3, 3],
+               "quaternion_wxyz": quaternion})
         return 0
     print(f"{robot.name}: pose of {frame} in the world at q = {_vector(q)}")
     print("  H =")
@@ -239,7 +244,8 @@ def ik(args: argparse.Namespace) -> int:
             ["position error [m]", f"{result.position_error:.3e}"],
             ["orientation error [rad]", f"{result.orientation_error:.3e}"],
         ]))
-        print(format_table([[name, number(v, 6)] for name, v in zip(robot.joint_names, result.q)], ["joint", "q"]))
+        solution = zip(robot.joint_names, result.q, strict=True)
+        print(format_table([[name, number(v, 6)] for name, v in solution], ["joint", "q"]))
         if not result.success:
             print(f"  {result.message}")
     return 0 if result.success else 1
@@ -294,10 +300,10 @@ def check(args: argparse.Namespace) -> int:
                 rows[row.name] = row if old is None else CheckRow(
                     row.name, old.samples + n, max(old.deviation, row.deviation), row.tolerance)
             bar.update(n)
-    rows = list(rows.values())
+    results = list(rows.values())
     print(f"{robot.name}: {robot.dof} degrees of freedom, frame {args.frame or robot.ee_frame}")
-    print(format_rows(rows))
-    return 0 if all(row.ok for row in rows) else 1
+    print(format_rows(results))
+    return 0 if all(row.ok for row in results) else 1
 
 
 # -- parser -----------------------------------------------------------------------------------
@@ -306,54 +312,67 @@ def build_parser() -> Parser:
                     formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    def command(name: str, run, help: str, examples: str):
+    def command(
+        name: str, run: Callable[[argparse.Namespace], int], help: str, examples: str
+    ) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help, description=help, epilog="examples:\n" + examples,
                                   formatter_class=argparse.RawDescriptionHelpFormatter)
         sub.set_defaults(run=run)
         return sub
 
-    def robot_argument(sub):
-        sub.add_argument("robot", metavar="ROBOT", help="an example-robot-data name, a URDF file or a robots/*.toml description")
+    def robot_argument(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("robot", metavar="ROBOT",
+                         help="an example-robot-data name, a URDF file or a robots/*.toml description")
 
-    def frame_argument(sub):
+    def frame_argument(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("--frame", metavar="F", help="frame name (default: the end effector)")
 
     sub = command("demo", demo, "the main job: FK, Jacobian, IK and the browser preview on the Panda",
                   "  kinematics demo\n  kinematics demo --rotations\n")
     sub.add_argument("--rotations", action="store_true", help="print the chapter's Examples 3.4 and 3.5 instead")
-    sub.add_argument("--port", type=port_number, metavar="P", help="viewer HTTP port (default: the first free one from 7000)")
+    sub.add_argument("--port", type=port_number, metavar="P",
+                     help="viewer HTTP port (default: the first free one from 7000)")
 
-    sub = command("info", info, "joints, limits, frames (and the DH table) of a robot", "  kinematics info panda\n  kinematics info robots/puma560.toml\n")
+    sub = command("info", info, "joints, limits, frames (and the DH table) of a robot",
+                  "  kinematics info panda\n  kinematics info robots/puma560.toml\n")
     robot_argument(sub)
 
     sub = command("fk", fk, "forward kinematics: the pose of a frame at q",
-                  "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --frame wrist_1_link --json\n")
+                  "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n"
+                  "  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --frame wrist_1_link --json\n")
     robot_argument(sub)
-    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q", help="joint coordinates [rad or m], one per degree of freedom")
+    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q",
+                     help="joint coordinates [rad or m], one per degree of freedom")
     frame_argument(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object")
 
     sub = command("jacobian", jacobian, "the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q",
-                  "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n  kinematics jacobian panda --q 0 0 0 -1.5 0 1.5 0 0 0 --reference local --json\n")
+                  "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n"
+                  "  kinematics jacobian panda --q 0 0 0 -1.5 0 1.5 0 0 0 --reference local --json\n")
     robot_argument(sub)
-    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q", help="joint coordinates [rad or m]")
+    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q",
+                     help="joint coordinates [rad or m]")
     frame_argument(sub)
     sub.add_argument("--reference", choices=("world", "local"), default="world",
                      help="world: origin velocity and ω in world axes (default); local: both in the frame's axes")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
 
-    sub = command("ik", ik, "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
+    sub = command("ik", ik,
+                  "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
                   "  kinematics ik robots/planar_2r.toml --position 0.6 0.4 0\n"
                   "  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0\n"
                   "  kinematics ik panda --position 0.4 0 0.5 --quat 0 1 0 0 --json\n")
     robot_argument(sub)
-    sub.add_argument("--position", nargs=3, type=finite_number, required=True, metavar=("X", "Y", "Z"), help="target position [m] in the world")
+    sub.add_argument("--position", nargs=3, type=finite_number, required=True, metavar=("X", "Y", "Z"),
+                     help="target position [m] in the world")
     orientation = sub.add_mutually_exclusive_group()
     orientation.add_argument("--rpy", nargs=3, type=finite_number, metavar=("R", "P", "Y"),
                              help="target roll, pitch, yaw [rad] about the fixed x, y, z axes (R = Rz Ry Rx)")
-    orientation.add_argument("--quat", nargs=4, type=finite_number, metavar=("W", "X", "Y", "Z"), help="target orientation, unit quaternion [w x y z]")
+    orientation.add_argument("--quat", nargs=4, type=finite_number, metavar=("W", "X", "Y", "Z"),
+                             help="target orientation, unit quaternion [w x y z]")
     frame_argument(sub)
-    sub.add_argument("--q0", nargs="+", type=finite_number, metavar="Q", help="initial guess (default: the nearest of a table of samples)")
+    sub.add_argument("--q0", nargs="+", type=finite_number, metavar="Q",
+                     help="initial guess (default: the nearest of a table of samples)")
     sub.add_argument("--seed", type=seed_number, default=0, help="random seed for restarts (default 0)")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -365,13 +384,15 @@ def build_parser() -> Parser:
     sub = command("view", view, "show a robot at q in the browser (meshcat, bound to 127.0.0.1)",
                   "  kinematics view panda\n  kinematics view robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
     robot_argument(sub)
-    sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q", help="joint coordinates (default: the neutral configuration)")
+    sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
+                     help="joint coordinates (default: the neutral configuration)")
     sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
 
     sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",
                   "  kinematics check panda\n  kinematics check robots/scara.toml --samples 1000\n")
     robot_argument(sub)
-    sub.add_argument("--samples", type=sample_count, default=200, help=f"random configurations to compare (default 200, at most {MAX_SAMPLES})")
+    sub.add_argument("--samples", type=sample_count, default=200,
+                     help=f"random configurations to compare (default 200, at most {MAX_SAMPLES})")
     sub.add_argument("--seed", type=seed_number, default=0, help="random seed (default 0)")
     frame_argument(sub)
     return parser

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -39,7 +40,8 @@ def robot_demo(port: int | None = None, interactive: bool | None = None) -> int:
     print("Forward kinematics: link poses in the world (position [m], quaternion [w x y z])")
     poses = robot.fk_frames(q)
     links = [name for name in robot.frame_names if name.startswith("panda_link") or name == robot.ee_frame]
-    rows = [[name, *map(number, poses[name][:3, 3]), *map(number, matrix_to_quat(poses[name][:3, :3]))] for name in links]
+    rows = [[name, *map(number, poses[name][:3, 3]), *map(number, matrix_to_quat(poses[name][:3, :3]))]
+            for name in links]
     print(format_table(rows, ["frame", "x", "y", "z", "w", "qx", "qy", "qz"]) + "\n")
 
     J = robot.jacobian(q)
@@ -69,7 +71,7 @@ def robot_demo(port: int | None = None, interactive: bool | None = None) -> int:
     return 0 if result.success else 1
 
 
-def _vector(v) -> str:
+def _vector(v: Iterable[float]) -> str:
     return "[" + ", ".join(number(x) for x in v) + "]"
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def number(value: float, digits: int = 4) -> str:
@@ -20,12 +21,16 @@ def format_table(rows: list[list[str]], headers: list[str] | None = None, indent
     lines = []
     for row in cells:
         first, *rest = row
-        lines.append(indent + "  ".join([first.ljust(widths[0]), *(c.rjust(w) for c, w in zip(rest, widths[1:]))]).rstrip())
+        padded = [first.ljust(widths[0]), *(c.rjust(w) for c, w in zip(rest, widths[1:], strict=True))]
+        lines.append(indent + "  ".join(padded).rstrip())
     return "\n".join(lines)
 
 
-def format_matrix(M, row_labels: list[str] | None = None, column_labels: list[str] | None = None, digits: int = 4) -> str:
+def format_matrix(
+    M: ArrayLike, row_labels: list[str] | None = None, column_labels: list[str] | None = None, digits: int = 4
+) -> str:
     """A matrix as a table; without labels, just the aligned numbers."""
     M = np.atleast_2d(np.asarray(M, dtype=float))
-    rows = [[label, *(number(v, digits) for v in row)] for label, row in zip(row_labels or [""] * len(M), M)]
+    labels = row_labels or [""] * len(M)
+    rows = [[label, *(number(v, digits) for v in row)] for label, row in zip(labels, M, strict=True)]
     return format_table(rows, ["", *column_labels] if column_labels else None, indent="    ")

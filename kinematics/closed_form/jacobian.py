@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array
 
-def geometric_jacobian(axes, origins, kinds, p_end) -> np.ndarray:
+if TYPE_CHECKING:
+    from ..dh import DHTable
+
+
+def geometric_jacobian(
+    axes: ArrayLike, origins: ArrayLike, kinds: Iterable[str], p_end: ArrayLike
+) -> NDArray[np.float64]:
     """The column-by-column manipulator Jacobian ``(6, n)`` of Eqs. 3.213–3.217, rows linear first.
 
     ``axes (n, 3)`` are the unit joint axes ``ẑ_{i−1}`` in world axes, ``origins (n, 3)``
@@ -20,14 +30,16 @@ def geometric_jacobian(axes, origins, kinds, p_end) -> np.ndarray:
     p_end = check_array(p_end, "p_end", (3,), batch=False)
     kinds = list(kinds)
     if len(kinds) != len(axes) or any(k not in ("revolute", "prismatic") for k in kinds):
-        raise KinematicsError(f"kinds must give 'revolute' or 'prismatic' for each of the {len(axes)} joints; got {kinds}")
+        raise KinematicsError(
+            f"kinds must give 'revolute' or 'prismatic' for each of the {len(axes)} joints; got {kinds}"
+        )
     revolute = np.array([k == "revolute" for k in kinds])[:, None]
     linear = np.where(revolute, np.cross(axes, p_end - origins), axes)
     angular = np.where(revolute, axes, 0.0)
     return np.concatenate([linear, angular], axis=1).T
 
 
-def dh_geometric_jacobian(table, q) -> np.ndarray:
+def dh_geometric_jacobian(table: DHTable, q: ArrayLike) -> NDArray[np.float64]:
     """Eqs. 3.213–3.217 applied to the DH frames of ``table`` at ``q``: ``(6, dof)`` at the end frame.
 
     Joint i moves about (or along) ``ẑ_{i−1}`` through the origin of DH frame {i−1}

@@ -7,25 +7,30 @@ of angles, IK returns every solution.
 from __future__ import annotations
 
 import math
+from typing import overload
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import UnreachableError
 from ..spatial.angles import wrap
 from ..validation import check_array, check_scalar
 
 
-def _lengths(l1, l2) -> tuple[float, float]:
+def _lengths(l1: float, l2: float) -> tuple[float, float]:
     return check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
 
 
-def _angles(theta1, theta2) -> tuple[np.ndarray, np.ndarray]:
+def _angles(theta1: ArrayLike, theta2: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     t1 = check_array(theta1, "theta1", (), batch=True)
     t2 = check_array(theta2, "theta2", (), batch=True)
-    return np.broadcast_arrays(t1, t2)
+    b1, b2 = np.broadcast_arrays(t1, t2)
+    return b1, b2
 
 
-def planar_2r_fk(l1, l2, theta1, theta2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def planar_2r_fk(
+    l1: float, l2: float, theta1: ArrayLike, theta2: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """End-effector ``(x, y, φ)``: Eq. 3.198 for the position [m], Eq. 3.209 ``φ = θ1 + θ2`` [rad]."""
     l1, l2 = _lengths(l1, l2)
     t1, t2 = _angles(theta1, theta2)
@@ -34,13 +39,13 @@ def planar_2r_fk(l1, l2, theta1, theta2) -> tuple[np.ndarray, np.ndarray, np.nda
     return x, y, t1 + t2
 
 
-def planar_2r_jacobian(l1, l2, theta1, theta2) -> np.ndarray:
+def planar_2r_jacobian(l1: float, l2: float, theta1: ArrayLike, theta2: ArrayLike) -> NDArray[np.float64]:
     """Manipulator Jacobian ``(3, 2)`` of ``(x, y, φ)`` (Eq. 3.212: J_V of Eq. 3.208 over J_Ω of Eq. 3.210)."""
     l1, l2 = _lengths(l1, l2)
     t1, t2 = _angles(theta1, theta2)
     s1, c1 = np.sin(t1), np.cos(t1)
     s12, c12 = np.sin(t1 + t2), np.cos(t1 + t2)
-    J = np.empty(t1.shape + (3, 2))
+    J = np.empty((*t1.shape, 3, 2))
     J[..., 0, 0] = -l1 * s1 - l2 * s12
     J[..., 0, 1] = -l2 * s12
     J[..., 1, 0] = l1 * c1 + l2 * c12
@@ -57,16 +62,25 @@ SINGULAR_TOL = 1e-9
 """|sin θ2| below this marks the planar 2R singular set θ2 ∈ {0, π}."""
 
 
-def elbow_factors(l1, l2, r):
+@overload
+def elbow_factors(l1: float, l2: float, r: float) -> tuple[float, float]: ...
+@overload
+def elbow_factors(
+    l1: float, l2: float, r: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def elbow_factors(
+    l1: float, l2: float, r: float | NDArray[np.float64]
+) -> tuple[float | NDArray[np.float64], float | NDArray[np.float64]]:
     """``(1 + cos θ2, 1 − cos θ2)`` of a planar 2R arm (links l1, l2 > 0 [m]) whose tip is at distance r
     from its base (Eq. 3.170), as products of the distances to the two circles of its workspace annulus,
-    ``1 + c2 = (r − |l1 − l2|)(r + |l1 − l2|) / (2 l1 l2)`` and ``1 − c2 = (l1 + l2 − r)(l1 + l2 + r) / (2 l1 l2)``:
-    Eq. 3.170 without its cancellation near the boundary. Floats or arrays; negative outside the annulus."""
+    ``1 + c2 = (r − |l1 − l2|)(r + |l1 − l2|) / (2 l1 l2)`` and
+    ``1 − c2 = (l1 + l2 − r)(l1 + l2 + r) / (2 l1 l2)``: Eq. 3.170 without its cancellation near the
+    boundary. Floats or arrays; negative outside the annulus."""
     inner, outer, twice = abs(l1 - l2), l1 + l2, 2 * l1 * l2
     return (r - inner) * (r + inner) / twice, (outer - r) * (outer + r) / twice
 
 
-def elbow_cosine(one_plus, one_minus):
+def elbow_cosine(one_plus: float, one_minus: float) -> float:
     """cos θ2 from :func:`elbow_factors`, taken from the smaller factor (the accurate one)."""
     return one_plus - 1.0 if one_plus < one_minus else 1.0 - one_minus
 
@@ -90,12 +104,12 @@ def _elbow(l1: float, l2: float, x: float, y: float, tol: float) -> tuple[float,
     return elbow_cosine(one_plus, one_minus), math.sqrt(one_plus * one_minus), one_plus
 
 
-def _target(l1, l2, x, y, tol) -> tuple[float, float, float, float, float]:
+def _target(l1: float, l2: float, x: float, y: float, tol: float) -> tuple[float, float, float, float, float]:
     l1, l2 = _lengths(l1, l2)
     return l1, l2, check_scalar(x, "x"), check_scalar(y, "y"), check_scalar(tol, "tol", nonnegative=True)
 
 
-def planar_2r_ik(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tuple[float, float]]:
+def planar_2r_ik(l1: float, l2: float, x: float, y: float, tol: float = BOUNDARY_TOL) -> list[tuple[float, float]]:
     """Every ``(θ1, θ2)`` [rad] that puts the 2R tip at ``(x, y)`` [m], algebraically (Eqs. 3.170–3.184).
 
     ``c2`` from Eq. 3.170, ``s2 = ±sqrt(1 − c2²)`` (3.171), ``θ2 = atan2(s2, c2)`` (3.172) and
@@ -107,14 +121,16 @@ def planar_2r_ik(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tuple[float, f
     l1, l2, x, y, tol = _target(l1, l2, x, y, tol)
     c2, s2, one_plus = _elbow(l1, l2, x, y, tol)
     solutions = []
-    for s2 in (0.0,) if s2 == 0.0 else (-s2, s2):
-        k1, k2 = (l1 - l2) + l2 * one_plus, l2 * s2  # k1 = l1 + l2 c2, without cancellation
+    for sine in (0.0,) if s2 == 0.0 else (-s2, s2):
+        k1, k2 = (l1 - l2) + l2 * one_plus, l2 * sine  # k1 = l1 + l2 c2, without cancellation
         theta1 = math.atan2(y, x) - math.atan2(k2, k1)
-        solutions.append((wrap(theta1), math.atan2(s2, c2)))
+        solutions.append((wrap(theta1), math.atan2(sine, c2)))
     return solutions
 
 
-def planar_2r_ik_geometric(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tuple[float, float]]:
+def planar_2r_ik_geometric(
+    l1: float, l2: float, x: float, y: float, tol: float = BOUNDARY_TOL
+) -> list[tuple[float, float]]:
     """The same solutions as :func:`planar_2r_ik`, from the triangle base–elbow–tip (Eqs. 3.185–3.189).
 
     The law of cosines gives ``cos θ2`` (3.186), solved for ``θ2 ∈ [−π, 0]``, the mirror solution
@@ -134,7 +150,7 @@ def planar_2r_ik_geometric(l1, l2, x, y, tol: float = BOUNDARY_TOL) -> list[tupl
     return [(wrap(beta + psi), theta2), (wrap(beta - psi), -theta2)]
 
 
-def planar_2r_singular(theta2, tol: float = SINGULAR_TOL) -> np.ndarray:
+def planar_2r_singular(theta2: ArrayLike, tol: float = SINGULAR_TOL) -> NDArray[np.bool_]:
     """True where the 2R arm is singular: ``det J_V = l1 l2 sin θ2 = 0`` (Eq. 3.224), i.e. θ2 ∈ {0, π}.
 
     The arm is stretched out (θ2 = 0, outer boundary) or folded back (θ2 = π, inner boundary), and
@@ -144,7 +160,9 @@ def planar_2r_singular(theta2, tol: float = SINGULAR_TOL) -> np.ndarray:
     return np.abs(np.sin(theta2)) <= check_scalar(tol, "tol", nonnegative=True)
 
 
-def planar_3r_ik(l1, l2, l3, x, y, phi, tol: float = BOUNDARY_TOL) -> list[tuple[float, float, float]]:
+def planar_3r_ik(
+    l1: float, l2: float, l3: float, x: float, y: float, phi: float, tol: float = BOUNDARY_TOL
+) -> list[tuple[float, float, float]]:
     """Every ``(θ1, θ2, θ3)`` [rad] that puts the 3R tip at ``(x, y)`` [m] with orientation ``φ`` [rad].
 
     The wrist (the start of link 3) must be at ``(x − l3 cos φ, y − l3 sin φ)``, a 2R problem

@@ -5,13 +5,15 @@ from __future__ import annotations
 import math
 from math import cos, sin
 from operator import sub
+from typing import TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .._layout import CHUNK, chunks
 from ..errors import KinematicsError
-from ..validation import ROTATION_TOL, check_array, check_scalar, check_transform
 from ..spatial.angles import wrap, wrap_array
+from ..validation import ROTATION_TOL, check_array, check_scalar, check_transform
 from .planar import elbow_cosine, elbow_factors
 
 # Derived for the standard DH table of a UR arm (α = π/2, 0, 0, π/2, −π/2, 0; a = 0, a2, a3, 0, 0, 0;
@@ -31,11 +33,18 @@ UR_PARAMETERS = {
 UR_RESIDUAL_TOL = 1e-9
 """A UR solution is kept only if its forward kinematics reproduces the target to this (max |ΔH| entry)."""
 
+_Trig = TypeVar("_Trig", float, NDArray[np.float64])
+"""The cosines and sines :func:`_fk_entries` multiplies out: floats (one solution) or arrays (many)."""
+_Limits = tuple[list[float], list[float], list[int]]
+"""``lower``, ``upper`` and the joints to check, as :func:`_limits` returns them."""
 
-def _ur_parameters(arm) -> tuple[float, ...]:
+
+def _ur_parameters(arm: str | ArrayLike) -> tuple[float, ...]:
     if isinstance(arm, str):
         if arm not in UR_PARAMETERS:
-            raise KinematicsError(f"arm must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {arm!r}")
+            raise KinematicsError(
+                f"arm must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {arm!r}"
+            )
         return UR_PARAMETERS[arm]
     values = check_array(arm, "arm", (6,), batch=False)
     if values[4] == 0.0 or values[1] == 0.0 or values[2] == 0.0:
@@ -43,15 +52,20 @@ def _ur_parameters(arm) -> tuple[float, ...]:
     return tuple(values.tolist())
 
 
-def ur_fk(q, arm="ur5") -> np.ndarray:
+def ur_fk(q: ArrayLike, arm: str | ArrayLike = "ur5") -> NDArray[np.float64]:
     """Pose (4, 4) of DH frame {6} in frame {0} of a UR arm at ``q`` (6,) [rad]: the product of its six
     standard DH transforms multiplied out by hand (see :func:`_fk_entries`)."""
     q = check_array(q, "q", (6,), batch=False)
-    trig = [f(angle) for angle in q.tolist() for f in (cos, sin)]
-    return np.array(_fk_entries(*trig, _ur_parameters(arm)) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
+    q1, q2, q3, q4, q5, q6 = q.tolist()
+    H = _fk_entries(cos(q1), sin(q1), cos(q2), sin(q2), cos(q3), sin(q3),
+                    cos(q4), sin(q4), cos(q5), sin(q5), cos(q6), sin(q6), _ur_parameters(arm))
+    return np.array((*H, 0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
 
 
-def _fk_entries(c1, s1, c2, s2, c3, s3, c4, s4, c5, s5, c6, s6, params) -> tuple:
+def _fk_entries(
+    c1: _Trig, s1: _Trig, c2: _Trig, s2: _Trig, c3: _Trig, s3: _Trig,
+    c4: _Trig, s4: _Trig, c5: _Trig, s5: _Trig, c6: _Trig, s6: _Trig, params: tuple[float, ...],
+) -> tuple[_Trig, ...]:
     """The top three rows of :func:`ur_fk`, flattened row by row (12 entries), from the cosines and sines of
     the six joint angles: floats, or arrays that broadcast (then products of the coarser arrays come first).
 
@@ -73,9 +87,10 @@ def _fk_entries(c1, s1, c2, s2, c3, s3, c4, s4, c5, s5, c6, s6, params) -> tuple
             S * c5c6 + C * s6, C * c6 - S * c5s6, -(S * s5), u1 + d1)
 
 
-def _pose_entries(target) -> tuple[float, ...]:
+def _pose_entries(target: ArrayLike) -> tuple[float, ...]:
     """The top three rows of a 4×4 pose, flattened (12 floats)."""
-    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = check_transform(target, "target", ROTATION_TOL).tolist()
+    rows = check_transform(target, "target", ROTATION_TOL).tolist()
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = rows
     return (r00, r01, r02, px, r10, r11, r12, py, r20, r21, r22, pz)
 
 
@@ -95,7 +110,7 @@ def _into_limits(q: list[float], lower: list[float], upper: list[float], joints:
     return True
 
 
-def _limit(value, name: str, default: float) -> list[float]:
+def _limit(value: ArrayLike | None, name: str, default: float) -> list[float]:
     """Six joint limits [rad] as floats (±inf allowed for unbounded joints); None gives ``default``."""
     if value is None:
         return [default] * 6
@@ -113,18 +128,22 @@ def _limit(value, name: str, default: float) -> list[float]:
     return limit.tolist()
 
 
-def _limits(lower, upper) -> tuple[list[float], list[float], list[int]]:
+def _limits(lower: ArrayLike | None, upper: ArrayLike | None) -> _Limits:
     """``lower`` and ``upper`` (see :func:`_limit`), with ``lower <= upper`` joint by joint, and the joints
-    whose limits leave out part of [−π, π], the range of every angle the solvers find (the others need no check)."""
+    whose limits leave out part of [−π, π], the range of every angle the solvers find (the others need
+    no check)."""
     lower, upper = _limit(lower, "lower", -math.inf), _limit(upper, "upper", math.inf)
-    inverted = [i for i, (lo, hi) in enumerate(zip(lower, upper)) if lo > hi]
+    inverted = [i for i, (lo, hi) in enumerate(zip(lower, upper, strict=True)) if lo > hi]
     if inverted:
         i = inverted[0]
-        raise KinematicsError(f"lower must be <= upper for every joint; got lower={lower[i]} > upper={upper[i]} for joint {i + 1}")
-    return lower, upper, [i for i, (lo, hi) in enumerate(zip(lower, upper)) if lo > -math.pi or hi < math.pi]
+        raise KinematicsError(
+            f"lower must be <= upper for every joint; got lower={lower[i]} > upper={upper[i]} for joint {i + 1}"
+        )
+    checked = [i for i, (lo, hi) in enumerate(zip(lower, upper, strict=True)) if lo > -math.pi or hi < math.pi]
+    return lower, upper, checked
 
 
-def _tol(tol) -> float:
+def _tol(tol: float) -> float:
     """The residual tolerance [m, rad]: a finite number > 0."""
     return tol if type(tol) is float and 0.0 < tol < math.inf else check_scalar(tol, "tol", positive=True)
 
@@ -134,7 +153,13 @@ def _pair(angle: float) -> tuple[float, ...]:
     return (angle,) if angle == 0.0 or angle == math.pi else (angle, -angle)
 
 
-def ur_ik(target, arm="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
+def ur_ik(
+    target: ArrayLike,
+    arm: str | ArrayLike = "ur5",
+    lower: ArrayLike | None = None,
+    upper: ArrayLike | None = None,
+    tol: float = UR_RESIDUAL_TOL,
+) -> NDArray[np.float64]:
     """Every joint vector (k, 6) [rad], k <= 8, that puts DH frame {6} of a UR arm at ``target`` (4, 4).
 
     ``target`` is the pose of frame {6} in DH frame {0} (for example-robot-data's ``ur5``: of
@@ -202,7 +227,13 @@ def ur_ik(target, arm="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TO
     return np.fromiter(solutions, np.float64, len(solutions)).reshape(-1, 6)
 
 
-def ur_ik_batch(targets, arm="ur5", lower=None, upper=None, tol: float = UR_RESIDUAL_TOL) -> np.ndarray:
+def ur_ik_batch(
+    targets: ArrayLike,
+    arm: str | ArrayLike = "ur5",
+    lower: ArrayLike | None = None,
+    upper: ArrayLike | None = None,
+    tol: float = UR_RESIDUAL_TOL,
+) -> NDArray[np.float64]:
     """:func:`ur_ik` for many targets at once, vectorised: ``targets`` (N, 4, 4) → (N, 8, 6) [rad].
 
     Row ``8·n + b`` of the flattened result is branch b (shoulder θ1, wrist ±θ5, elbow ±θ3, in the
@@ -220,7 +251,9 @@ def ur_ik_batch(targets, arm="ur5", lower=None, upper=None, tol: float = UR_RESI
     return result
 
 
-def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarray:
+def _ur_ik_arrays(
+    T: NDArray[np.float64], params: tuple[float, ...], tol: float, limits: _Limits | None
+) -> NDArray[np.float64]:
     """The body of :func:`ur_ik_batch` for targets ``T`` (n, 4, 4), already checked: (n, 8, 6)."""
     d1, a2, a3, d4, d5, d6 = params
     n = len(T)
@@ -261,10 +294,10 @@ def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarra
         t4 = wrap_array(t234 - t2 - t3)
         H = _fk_entries(c1, s1, *_cos_sin(t2), c3, s3, *_cos_sin(t4), c5, s5, c6, s6, params)
     residual = np.abs(H[0] - nx)
-    for entry, value in zip(H[1:], E[1:]):
+    for entry, value in zip(H[1:], E[1:], strict=True):
         np.maximum(residual, np.abs(entry - value), out=residual)
     valid = (residual <= tol).reshape(8, n)  # False where NaN
-    result = np.empty((n, 2, 2, 2, 6))
+    result: NDArray[np.float64] = np.empty((n, 2, 2, 2, 6))
     for i, angle in enumerate((t1, t2, t3, t4, t5, t6)):
         result[..., i] = np.moveaxis(angle, -1, 0)  # angle i of branch (θ1, ±θ5, ±θ3) of target k
     result = result.reshape(n, 8, 6)
@@ -280,7 +313,7 @@ def _ur_ik_arrays(T: np.ndarray, params: tuple, tol: float, limits) -> np.ndarra
     return result
 
 
-def _cos_sin(angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cos_sin(angle: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """cos and sin of ``angle`` [rad] from the tangent of its half, τ: ((1 − τ²), 2τ) / (1 + τ²).
 
     Accurate to a few 1e-16 everywhere (near ±π, τ is large and the quotients tend to −1 and 2/τ);

@@ -12,8 +12,10 @@ Each has ``to_urdf()``, which is how a description becomes a Pinocchio model. Ev
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
+from ..dh import DHTable
 from ..errors import KinematicsError
 from .dh import table_from_description
 from .fields import read_toml, string
@@ -22,7 +24,7 @@ from .mobile import MobileBase, MobileManipulator, base_from_description, manipu
 KINDS = ("dh", "mobile_base", "mobile_manipulator")
 
 
-def load_description(path):
+def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | MobileManipulator:
     """The description in the file at ``path``: a DHTable, a MobileBase or a MobileManipulator (by its ``kind``).
 
     Files a description refers to (a manipulator's base and arm) are read relative to its folder.

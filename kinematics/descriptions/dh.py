@@ -6,9 +6,12 @@ offset and limits of revolute links, base/tool rpy) in the file's ``angle_unit``
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 from ..dh import DHLink, DHTable
 from ..errors import KinematicsError
-from .fields import angle_unit, check_keys, describe, number, pose, string
+from .fields import ToRadians, angle_unit, check_keys, describe, number, pose, string
 
 TOP_REQUIRED = ("kind", "name", "convention", "links")
 TOP_OPTIONAL = ("description", "angle_unit", "base", "tool")
@@ -16,7 +19,7 @@ LINK_REQUIRED = ("a", "alpha", "d", "theta")
 LINK_OPTIONAL = ("joint", "offset", "lower", "upper", "name")
 
 
-def table_from_description(data: dict) -> DHTable:
+def table_from_description(data: dict[str, Any]) -> DHTable:
     """The :class:`~kinematics.dh.DHTable` of a parsed description (a dict as TOML gives it)."""
     check_keys(data, TOP_REQUIRED, TOP_OPTIONAL, "the top level")
     string(data.get("description", ""), "description")
@@ -34,19 +37,19 @@ def table_from_description(data: dict) -> DHTable:
     )
 
 
-def _link(row: dict, where: str, to_rad) -> DHLink:
+def _link(row: dict[str, Any], where: str, to_rad: ToRadians) -> DHLink:
     check_keys(row, LINK_REQUIRED, LINK_OPTIONAL, where)
     values = {key: number(row[key], f"{where}.{key}") for key in ("a", "d")}
     values.update({key: to_rad(number(row[key], f"{where}.{key}")) for key in ("alpha", "theta")})
     joint = string(row.get("joint", "revolute"), f"{where}.joint")
-    angular = to_rad if joint == "revolute" else float  # prismatic offsets and limits are lengths
+    # prismatic offsets and limits are lengths
+    angular: Callable[[float], float] = to_rad if joint == "revolute" else float
     for key in ("offset", "lower", "upper"):
         if key in row:
             values[key] = angular(number(row[key], f"{where}.{key}"))
-    if "name" in row:
-        values["name"] = string(row["name"], f"{where}.name")
+    name = string(row["name"], f"{where}.name") if "name" in row else None
     try:
-        return DHLink(joint=joint, **values)
+        return DHLink(joint=joint, name=name, **values)
     except KinematicsError as error:
         raise KinematicsError(f"{where}: {error}") from None
 

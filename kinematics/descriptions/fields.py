@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any, TypeAlias, overload
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import KinematicsError
 from ..spatial.euler import euler_to_matrix
@@ -18,13 +21,16 @@ from ..spatial.transforms import make_transform
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
-    import tomli as tomllib
+    import tomli as tomllib  # type: ignore[import-not-found]  # installed only on Python < 3.11 (mypy checks as 3.10)
 
 ANGLE_UNITS = ("rad", "deg")
 POSE_KEYS = ("xyz", "rpy")
 
+ToRadians: TypeAlias = Callable[[float], float]
+"""An angle in the file's ``angle_unit`` to radians (see :func:`angle_unit`)."""
 
-def read_toml(path: Path, what: str = "description file") -> dict:
+
+def read_toml(path: Path, what: str = "description file") -> dict[str, Any]:
     """The parsed TOML of the file at ``path``; ``what`` names it in messages."""
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -38,7 +44,7 @@ def read_toml(path: Path, what: str = "description file") -> dict:
         raise KinematicsError(f"{path}: not valid TOML: {error}") from None
 
 
-def angle_unit(data: dict):
+def angle_unit(data: dict[str, Any]) -> ToRadians:
     """The converter to radians for the file's ``angle_unit`` (``"rad"``, the default, or ``"deg"``)."""
     unit = string(data.get("angle_unit", "rad"), "angle_unit")
     if unit not in ANGLE_UNITS:
@@ -46,7 +52,13 @@ def angle_unit(data: dict):
     return math.radians if unit == "deg" else float
 
 
-def pose(section, where: str, to_rad) -> np.ndarray | None:
+@overload
+def pose(section: None, where: str, to_rad: ToRadians) -> None: ...
+@overload
+def pose(section: dict[str, Any], where: str, to_rad: ToRadians) -> NDArray[np.float64]: ...
+@overload
+def pose(section: object, where: str, to_rad: ToRadians) -> NDArray[np.float64] | None: ...
+def pose(section: object, where: str, to_rad: ToRadians) -> NDArray[np.float64] | None:
     """``[base]``/``[tool]``: ``xyz`` [m] and ``rpy`` (URDF roll-pitch-yaw, R = Rz(y) Ry(p) Rx(r))."""
     if section is None:
         return None
@@ -58,7 +70,7 @@ def pose(section, where: str, to_rad) -> np.ndarray | None:
     return make_transform(euler_to_matrix([yaw, pitch, roll], "ZYX", "current"), xyz)
 
 
-def check_keys(table: dict, required, optional, where: str) -> None:
+def check_keys(table: dict[str, Any], required: Sequence[str], optional: Sequence[str], where: str) -> None:
     """No unknown keys and every required one in the TOML table ``table`` (named ``where``)."""
     unknown = sorted(set(table) - set(required) - set(optional))
     if unknown:
@@ -69,12 +81,12 @@ def check_keys(table: dict, required, optional, where: str) -> None:
         raise KinematicsError(f"missing key(s) {', '.join(missing)} in {where}")
 
 
-def describe(value) -> str:
+def describe(value: object) -> str:
     """The type and value of ``value``, for messages."""
     return f"{type(value).__name__} {value!r}"
 
 
-def number(value, where: str) -> float:
+def number(value: object, where: str) -> float:
     """``value`` as a float: a finite TOML integer or float (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise KinematicsError(f"{where} must be a number; got {describe(value)}")
@@ -83,14 +95,14 @@ def number(value, where: str) -> float:
     return float(value)
 
 
-def string(value, where: str) -> str:
+def string(value: object, where: str) -> str:
     """``value`` if it is a string."""
     if not isinstance(value, str):
         raise KinematicsError(f"{where} must be a string; got {describe(value)}")
     return value
 
 
-def vector(value, where: str) -> list[float]:
+def vector(value: object, where: str) -> list[float]:
     """``value`` as 3 floats."""
     if not isinstance(value, list) or len(value) != 3:
         raise KinematicsError(f"{where} must be an array of 3 numbers; got {describe(value)}")

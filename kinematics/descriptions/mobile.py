@@ -5,26 +5,29 @@ and its wheels (contact point, rolling direction, radius, fixed/steered/caster/o
 names its drive; the loader checks that the wheels make that drive and finds its parameter b
 (:attr:`MobileBase.drive_length`: the track of a differential drive, the wheelbase of an
 Ackermann one), from which :func:`kinematics.mobile.drive_model` makes the kinematic model. Its
-URDF puts the whole base on one planar joint ``base`` (user coordinates ``base_x, base_y, base_theta`` in world axes); wheels are
-fixed links, drawn for the eye, whose frames are the chapter's wheel frames (x rolling, y
-along the axle). A mobile manipulator mounts an arm — a DH description in ``robots/`` or a
-URDF file — on such a base.
+URDF puts the whole base on one planar joint ``base`` (user coordinates ``base_x, base_y, base_theta``
+in world axes); wheels are fixed links, drawn for the eye, whose frames are the chapter's wheel
+frames (x rolling, y along the axle). A mobile manipulator mounts an arm — a DH description in
+``robots/`` or a URDF file — on such a base.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Literal, TypeVar, overload
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..dh import DHTable
 from ..errors import KinematicsError
 from ..urdf import parse_urdf, read_urdf
 from ..validation import check_name
 from .dh import table_from_description
-from .fields import angle_unit, check_keys, describe, number, pose, read_toml, string
+from .fields import ToRadians, angle_unit, check_keys, describe, number, pose, read_toml, string
 from .mobile_urdf import BASE_JOINT, BASE_LINK, WORLD_LINK, base_to_urdf, manipulator_to_urdf
 
 WHEEL_TYPES = ("fixed", "steered", "caster", "omni")
@@ -45,10 +48,13 @@ MANIPULATOR_OPTIONAL = ("description", "angle_unit")
 ARM_REQUIRED = ("description",)
 ARM_OPTIONAL = ("prefix", "xyz", "rpy")
 
+_Description = TypeVar("_Description")
+
 
 @dataclass(frozen=True)
 class Wheel:
-    """One wheel: ``position`` (x, y) [m] of its ground contact and ``yaw`` [rad] of its rolling direction, in the base frame."""
+    """One wheel: ``position`` (x, y) [m] of its ground contact and ``yaw`` [rad] of its rolling direction,
+    in the base frame."""
 
     name: str
     type: str
@@ -58,19 +64,20 @@ class Wheel:
     width: float
 
     @property
-    def x_axis(self) -> np.ndarray:
+    def x_axis(self) -> NDArray[np.float64]:
         """Rolling direction in the base frame ``(2,)``."""
         return np.array([math.cos(self.yaw), math.sin(self.yaw)])
 
     @property
-    def y_axis(self) -> np.ndarray:
+    def y_axis(self) -> NDArray[np.float64]:
         """Axle direction in the base frame ``(2,)``: the line of possible rotation centres (Fig. 3.6a)."""
         return np.array([-math.sin(self.yaw), math.cos(self.yaw)])
 
 
 @dataclass(frozen=True)
 class MobileBase:
-    """A wheeled base: ``drive`` is one of ``DRIVES``; ``footprint_size`` (l, w, h) [m] of the chassis box centred at ``footprint_xyz``."""
+    """A wheeled base: ``drive`` is one of ``DRIVES``; ``footprint_size`` (l, w, h) [m] of the chassis box
+    centred at ``footprint_xyz``."""
 
     name: str
     drive: str
@@ -81,7 +88,7 @@ class MobileBase:
 
     ee_frame = BASE_LINK
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _ = self.drive_length  # the wheels must make the drive
 
     def wheels_of(self, *types: str) -> tuple[Wheel, ...]:
@@ -111,8 +118,11 @@ class MobileBase:
                                   f"got {len(fixed)} fixed and {len(steered)} steered")
         _on_rear_axle(fixed, "ackermann drive")
         b = steered[0].position[0]
-        if b <= GEOMETRY_TOL or any(abs(w.position[0] - b) > GEOMETRY_TOL or abs(math.sin(w.yaw)) > GEOMETRY_TOL for w in steered) \
-                or abs(sum(w.position[1] for w in steered)) > GEOMETRY_TOL:
+        if (
+            b <= GEOMETRY_TOL
+            or any(abs(w.position[0] - b) > GEOMETRY_TOL or abs(math.sin(w.yaw)) > GEOMETRY_TOL for w in steered)
+            or abs(sum(w.position[1] for w in steered)) > GEOMETRY_TOL
+        ):
             raise KinematicsError("the steered wheels of an ackermann drive stand straight (yaw 0) on one front axle "
                                   "x = b > 0, symmetric about the base x-axis")
         return b
@@ -124,12 +134,13 @@ class MobileBase:
 
 @dataclass(frozen=True)
 class MobileManipulator:
-    """An arm (URDF text ``arm_urdf``, from a DH table ``arm_table`` or a URDF file) mounted at ``mount`` (4×4) on ``base``."""
+    """An arm (URDF text ``arm_urdf``, from a DH table ``arm_table`` or a URDF file) mounted at ``mount`` (4×4)
+    on ``base``."""
 
     name: str
     base: MobileBase
     arm_urdf: str
-    mount: np.ndarray
+    mount: NDArray[np.float64]
     prefix: str = ""
     arm_table: DHTable | None = None
     description: str = ""
@@ -150,11 +161,12 @@ class MobileManipulator:
         return self.base.drive_length
 
     def to_urdf(self) -> str:
-        """URDF text: the base's tree, a fixed joint ``<prefix>mount`` from ``base_footprint`` to the arm's root, the arm."""
+        """URDF text: the base's tree, a fixed joint ``<prefix>mount`` from ``base_footprint`` to the arm's root,
+        the arm."""
         return manipulator_to_urdf(self)
 
 
-def _on_rear_axle(wheels, what: str) -> None:
+def _on_rear_axle(wheels: Sequence[Wheel], what: str) -> None:
     """Fixed wheels rolling along ±x with their contacts on the y-axis, symmetric about the origin (Fig. 3.8)."""
     for w in wheels:
         if abs(w.position[0]) > GEOMETRY_TOL or abs(math.sin(w.yaw)) > GEOMETRY_TOL:
@@ -166,7 +178,7 @@ def _on_rear_axle(wheels, what: str) -> None:
                               f"got y = {[w.position[1] for w in wheels]}")
 
 
-def base_from_description(data: dict) -> MobileBase:
+def base_from_description(data: dict[str, Any]) -> MobileBase:
     """The :class:`MobileBase` of a parsed ``kind = "mobile_base"`` description."""
     check_keys(data, BASE_REQUIRED, BASE_OPTIONAL, "the top level")
     to_rad = angle_unit(data)
@@ -181,17 +193,21 @@ def base_from_description(data: dict) -> MobileBase:
     xyz = _numbers(footprint.get("xyz", [0.0, 0.0, size[2] / 2]), 3, "footprint.xyz")
     rows = data["wheels"]
     if not isinstance(rows, list) or not rows or not all(isinstance(row, dict) for row in rows):
-        raise KinematicsError(f"wheels must be a non-empty array of tables ([[wheels]] sections); got {describe(rows)}")
+        raise KinematicsError(
+            f"wheels must be a non-empty array of tables ([[wheels]] sections); got {describe(rows)}"
+        )
     wheels = tuple(_wheel(row, f"wheels[{i}]", to_rad) for i, row in enumerate(rows))
     names = [w.name for w in wheels]
     clashes = sorted({n for n in names if names.count(n) > 1 or n in RESERVED})
     if clashes:
-        raise KinematicsError(f"wheel names must be unique and not one of {', '.join(RESERVED)}; got {', '.join(clashes)}")
+        raise KinematicsError(
+            f"wheel names must be unique and not one of {', '.join(RESERVED)}; got {', '.join(clashes)}"
+        )
     return MobileBase(check_name(string(data["name"], "name"), "name"), drive, wheels, size, xyz,
                       string(data.get("description", ""), "description"))
 
 
-def _wheel(row: dict, where: str, to_rad) -> Wheel:
+def _wheel(row: dict[str, Any], where: str, to_rad: ToRadians) -> Wheel:
     check_keys(row, WHEEL_REQUIRED, WHEEL_OPTIONAL, where)
     kind = string(row["type"], f"{where}.type")
     if kind not in WHEEL_TYPES:
@@ -208,7 +224,7 @@ def _wheel(row: dict, where: str, to_rad) -> Wheel:
     )
 
 
-def manipulator_from_description(data: dict, folder: Path) -> MobileManipulator:
+def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileManipulator:
     """The :class:`MobileManipulator` of a parsed ``kind = "mobile_manipulator"`` description; the files of its
     base and arm are read relative to ``folder``."""
     check_keys(data, MANIPULATOR_REQUIRED, MANIPULATOR_OPTIONAL, "the top level")
@@ -217,7 +233,9 @@ def manipulator_from_description(data: dict, folder: Path) -> MobileManipulator:
     base = _referenced(base_path, "base", "mobile_base", base_from_description)
     arm = data["arm"]
     if not isinstance(arm, dict):
-        raise KinematicsError(f"arm must be a table with keys {', '.join(ARM_REQUIRED + ARM_OPTIONAL)}; got {describe(arm)}")
+        raise KinematicsError(
+            f"arm must be a table with keys {', '.join(ARM_REQUIRED + ARM_OPTIONAL)}; got {describe(arm)}"
+        )
     check_keys(arm, ARM_REQUIRED, ARM_OPTIONAL, "arm")
     arm_path = folder / string(arm["description"], "arm.description")
     prefix = string(arm.get("prefix", ""), "arm.prefix")
@@ -232,28 +250,38 @@ def manipulator_from_description(data: dict, folder: Path) -> MobileManipulator:
         table = _referenced(arm_path, "arm.description", "dh", table_from_description)
         text = table.to_urdf()
     else:
-        raise KinematicsError(f"arm.description must be a .toml (kind = \"dh\") description or a .urdf file; got {arm_path.name!r}")
+        raise KinematicsError(
+            f"arm.description must be a .toml (kind = \"dh\") description or a .urdf file; got {arm_path.name!r}"
+        )
     manipulator = MobileManipulator(check_name(string(data["name"], "name"), "name"), base, text, mount, prefix, table,
                                     string(data.get("description", ""), "description"))
     manipulator.to_urdf()  # name clashes between base and arm surface here, at load time
     return manipulator
 
 
-def _referenced(path: Path, key: str, kind: str, build):
+def _referenced(path: Path, key: str, kind: str, build: Callable[[dict[str, Any]], _Description]) -> _Description:
     """The description at ``path`` (named by ``key``), which must be of ``kind``, built by ``build(data)``."""
     try:
         data = read_toml(path)
     except KinematicsError as error:
         raise KinematicsError(f"{key}: {error}") from None
     if data.get("kind") != kind:
-        raise KinematicsError(f"{key} must name a kind = \"{kind}\" description; {path} has kind {data.get('kind')!r}")
+        raise KinematicsError(
+            f"{key} must name a kind = \"{kind}\" description; {path} has kind {data.get('kind')!r}"
+        )
     try:
         return build(data)
     except KinematicsError as error:
         raise KinematicsError(f"{path}: {error}") from None
 
 
-def _numbers(value, n: int, where: str, positive: bool = False) -> tuple[float, ...]:
+@overload
+def _numbers(value: object, n: Literal[1], where: str, positive: bool = False) -> tuple[float]: ...
+@overload
+def _numbers(value: object, n: Literal[2], where: str, positive: bool = False) -> tuple[float, float]: ...
+@overload
+def _numbers(value: object, n: Literal[3], where: str, positive: bool = False) -> tuple[float, float, float]: ...
+def _numbers(value: object, n: int, where: str, positive: bool = False) -> tuple[float, ...]:
     """``value``: a TOML array of ``n`` numbers (each > 0 if ``positive``)."""
     if not isinstance(value, list) or len(value) != n:
         raise KinematicsError(f"{where} must be an array of {n} numbers; got {describe(value)}")

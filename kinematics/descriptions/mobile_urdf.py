@@ -9,15 +9,19 @@ Base tree::
 Fixed and steered wheels are drawn as cylinders, omni wheels as cylinders of another
 colour, casters as spheres. A manipulator adds ``base_footprint —<prefix>mount (fixed,
 origin = mount)→`` the arm's root link, then the arm's links and joints with ``prefix``
-prepended to their names (only ``<link>``, ``<joint>`` and ``<material>`` elements are kept; materials keep their names).
+prepended to their names (only ``<link>``, ``<joint>`` and ``<material>`` elements are kept;
+materials keep their names).
 """
 
 from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Sequence
+from typing import Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import KinematicsError
 from ..urdf import write
@@ -32,15 +36,62 @@ COLOURS = {"chassis": "0.3 0.3 0.35 1", "fixed": "0.1 0.1 0.1 1", "steered": "0.
            "caster": "0.6 0.6 0.6 1", "omni": "0.1 0.3 0.6 1"}
 
 
-def _placement(xyz, rpy) -> str:
+class _Wheel(Protocol):
+    """What the layout reads of a :class:`~kinematics.descriptions.mobile.Wheel` (whose module imports this one)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def type(self) -> str: ...
+    @property
+    def position(self) -> tuple[float, float]: ...
+    @property
+    def yaw(self) -> float: ...
+    @property
+    def radius(self) -> float: ...
+    @property
+    def width(self) -> float: ...
+
+
+class _Base(Protocol):
+    """What the layout reads of a :class:`~kinematics.descriptions.mobile.MobileBase`."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def drive(self) -> str: ...
+    @property
+    def wheels(self) -> Sequence[_Wheel]: ...
+    @property
+    def footprint_size(self) -> tuple[float, float, float]: ...
+    @property
+    def footprint_xyz(self) -> tuple[float, float, float]: ...
+
+
+class _Manipulator(Protocol):
+    """What the layout reads of a :class:`~kinematics.descriptions.mobile.MobileManipulator`."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def base(self) -> _Base: ...
+    @property
+    def arm_urdf(self) -> str: ...
+    @property
+    def mount(self) -> NDArray[np.float64]: ...
+    @property
+    def prefix(self) -> str: ...
+
+
+def _placement(xyz: Iterable[float], rpy: Iterable[float]) -> str:
     return f'<origin xyz="{write.numbers(xyz)}" rpy="{write.numbers(rpy)}"/>'
 
 
-def _visual(geometry: str, xyz, rpy, colour: str) -> str:
+def _visual(geometry: str, xyz: Iterable[float], rpy: Iterable[float], colour: str) -> str:
     return write.visual(geometry, _placement(xyz, rpy), f"mobile_{colour}", COLOURS[colour])
 
 
-def _base_body(base) -> list[str]:
+def _base_body(base: _Base) -> list[str]:
     body = [
         *write.link(WORLD_LINK, []),
         *write.joint(BASE_JOINT, "planar", WORLD_LINK, BASE_LINK, _placement((0, 0, 0), (0, 0, 0)), axis=(0, 0, 1)),
@@ -64,33 +115,38 @@ def _header(kind: str, name: str, detail: str) -> list[str]:
             "regenerate it from the description rather than editing it."]
 
 
-def base_to_urdf(base) -> str:
+def base_to_urdf(base: _Base) -> str:
     """URDF text of a :class:`~kinematics.descriptions.mobile.MobileBase`."""
     return write.document(base.name, _header("mobile-base", base.name, f"{base.drive} drive"), _base_body(base))
 
 
-def manipulator_to_urdf(manipulator) -> str:
+def manipulator_to_urdf(manipulator: _Manipulator) -> str:
     """URDF text of a :class:`~kinematics.descriptions.mobile.MobileManipulator`."""
     arm = ET.fromstring(manipulator.arm_urdf.encode("utf-8"))
     prefix = manipulator.prefix
     kept = [e for e in arm if e.tag in ("link", "joint", "material")]
     children = {c.get("link") for j in arm.iter("joint") for c in j.findall("child")}
-    roots = [link.get("name") for link in arm.findall("link") if link.get("name") not in children]
+    roots = [link.attrib["name"] for link in arm.findall("link") if link.attrib["name"] not in children]
     for element in kept:
         if element.tag != "material":
-            element.set("name", prefix + element.get("name"))
+            element.set("name", prefix + element.attrib["name"])
         for ref in element.findall("parent") + element.findall("child"):
-            ref.set("link", prefix + ref.get("link"))
+            ref.set("link", prefix + ref.attrib["link"])
         for mimic in element.findall("mimic"):
-            mimic.set("joint", prefix + mimic.get("joint"))
+            mimic.set("joint", prefix + mimic.attrib["joint"])
         element.tail = None
     base, mount = manipulator.base, f"{prefix}mount"
-    taken = {WORLD_LINK, BASE_JOINT, BASE_LINK} | {w.name for w in base.wheels} | {f"{w.name}_joint" for w in base.wheels}
-    names = {e.get("name") for e in kept if e.tag != "material"}
+    taken = (
+        {WORLD_LINK, BASE_JOINT, BASE_LINK} | {w.name for w in base.wheels} | {f"{w.name}_joint" for w in base.wheels}
+    )
+    names = {e.attrib["name"] for e in kept if e.tag != "material"}
     clashes = sorted((names & taken) | ({mount} & (names | taken)))
     if clashes:
         raise KinematicsError(f"arm names clash with the base's: {', '.join(clashes)}; set arm.prefix (e.g. \"arm_\")")
-    body = [*_base_body(base), *write.joint(mount, "fixed", BASE_LINK, prefix + roots[0], write.origin(np.asarray(manipulator.mount)))]
+    body = [
+        *_base_body(base),
+        *write.joint(mount, "fixed", BASE_LINK, prefix + roots[0], write.origin(np.asarray(manipulator.mount))),
+    ]
     body += ["  " + ET.tostring(element, encoding="unicode") for element in kept]  # the arm's own layout inside
     header = _header("mobile-manipulator", manipulator.name, f"{base.drive} drive, base {base.name!r}")
     return write.document(manipulator.name, header, body)

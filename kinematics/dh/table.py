@@ -14,9 +14,11 @@ radians. Forward kinematics is ``H = base · H_1(q_1) ⋯ H_n(q_n) · tool`` (Eq
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array, check_choice, check_name, check_scalar, check_transform
@@ -26,7 +28,7 @@ from .urdf import table_to_urdf
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
 
 
-def _number(value, field: str) -> float:
+def _number(value: object, field: str) -> float:
     if isinstance(value, (bool, str, bytes)):
         raise KinematicsError(f"DHLink {field} must be a real number, got {type(value).__name__} {value!r}")
     return check_scalar(value, f"DHLink {field}")
@@ -51,7 +53,7 @@ class DHLink:
     upper: float | None = None
     name: str | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for field in ("a", "alpha", "d", "theta", "offset"):
             object.__setattr__(self, field, _number(getattr(self, field), field))
         check_choice(self.joint, "DHLink joint", JOINT_TYPES)
@@ -86,7 +88,14 @@ class DHTable:
     array([0., 1.])
     """
 
-    def __init__(self, links, convention: str = "standard", name: str = "dh_robot", base=None, tool=None):
+    def __init__(
+        self,
+        links: Iterable[DHLink],
+        convention: str = "standard",
+        name: str = "dh_robot",
+        base: ArrayLike | None = None,
+        tool: ArrayLike | None = None,
+    ) -> None:
         try:
             links = tuple(links)
         except TypeError:
@@ -118,12 +127,12 @@ class DHTable:
         return self._name
 
     @property
-    def base(self) -> np.ndarray:
+    def base(self) -> NDArray[np.float64]:
         """World ← frame {0}, (4, 4)."""
         return self._base.copy()
 
     @property
-    def tool(self) -> np.ndarray | None:
+    def tool(self) -> NDArray[np.float64] | None:
         """Frame {n} ← tool, (4, 4), or None when the table has no tool."""
         return None if self._tool is None else self._tool.copy()
 
@@ -138,12 +147,12 @@ class DHTable:
         return self._joint_names
 
     @property
-    def lower(self) -> np.ndarray:
+    def lower(self) -> NDArray[np.float64]:
         """Lower joint limits (dof,) [rad or m], −inf where unbounded."""
         return np.array([-np.inf if l.lower is None else l.lower for l in self._links if l.movable])
 
     @property
-    def upper(self) -> np.ndarray:
+    def upper(self) -> NDArray[np.float64]:
         """Upper joint limits (dof,) [rad or m], +inf where unbounded."""
         return np.array([np.inf if l.upper is None else l.upper for l in self._links if l.movable])
 
@@ -152,7 +161,7 @@ class DHTable:
         """Name of the end-effector link in ``to_urdf()``: ``"tool"`` if a tool is given, else ``frame_<n>``."""
         return "tool" if self._tool is not None else f"frame_{len(self._links)}"
 
-    def link_transforms(self, q) -> list[np.ndarray]:
+    def link_transforms(self, q: ArrayLike) -> list[NDArray[np.float64]]:
         """``H_i(q_i)`` of every link, frame {i−1} ← frame {i}: n arrays (4, 4), or (N, 4, 4) for Q (N, dof)."""
         q = self._check_q(q)
         batch = q.shape[:-1]
@@ -164,10 +173,12 @@ class DHTable:
             elif link.joint == "prismatic":
                 d = d + link.offset + q[..., k]
             k += link.movable
-            out.append(dh_rows_transform(np.full(batch, link.a), np.full(batch, link.alpha), d, theta, self._convention))
+            out.append(
+                dh_rows_transform(np.full(batch, link.a), np.full(batch, link.alpha), d, theta, self._convention)
+            )
         return out
 
-    def frames(self, q) -> list[np.ndarray]:
+    def frames(self, q: ArrayLike) -> list[NDArray[np.float64]]:
         """The n+1 DH frames {0}..{n} in world coordinates (base applied, tool not)."""
         transforms = self.link_transforms(q)
         current = np.broadcast_to(self._base, transforms[0].shape).copy()
@@ -177,7 +188,7 @@ class DHTable:
             out.append(current)
         return out
 
-    def fk(self, q) -> np.ndarray:
+    def fk(self, q: ArrayLike) -> NDArray[np.float64]:
         """``base · H_1(q_1) ⋯ H_n(q_n) · tool`` (Eq. 3.159): q (dof,) → (4, 4); Q (N, dof) → (N, 4, 4)."""
         H = self.frames(q)[-1]
         return H if self._tool is None else H @ self._tool
@@ -186,7 +197,7 @@ class DHTable:
         """URDF text with one link per DH frame (``frame_0``..``frame_n``, ``tool``); see :mod:`kinematics.dh.urdf`."""
         return table_to_urdf(self)
 
-    def _check_q(self, q) -> np.ndarray:
+    def _check_q(self, q: ArrayLike) -> NDArray[np.float64]:
         try:
             shape = np.shape(q)
         except ValueError:  # a ragged list
@@ -199,10 +210,14 @@ class DHTable:
         return check_array(q, "q", (self.dof,))
 
     def __repr__(self) -> str:
-        return f"DHTable(name={self._name!r}, convention={self._convention!r}, dof={self.dof}, links={len(self._links)})"
+        return (
+            f"DHTable(name={self._name!r}, convention={self._convention!r}, dof={self.dof}, "
+            f"links={len(self._links)})"
+        )
 
 
-def _single_transform(value, name: str) -> np.ndarray:
+def _single_transform(value: ArrayLike, name: str) -> NDArray[np.float64]:
+    shape: tuple[int, ...] | str
     try:
         shape = np.shape(value)
     except ValueError:  # a ragged list
@@ -223,7 +238,7 @@ def reserved_names(n_links: int) -> set[str]:
 def _check_unique_names(table: DHTable) -> None:
     """Joint names (movable and fixed links) must be unique and distinct from the generated names."""
     reserved = reserved_names(len(table.links))
-    seen = set()
+    seen: set[str] = set()
     for i, link in enumerate(table.links):
         if link.name is None:
             continue

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array, check_choice
@@ -14,7 +15,9 @@ from ..validation import check_array, check_choice
 CONVENTIONS = ("standard", "modified")
 
 
-def dh_transform(a, alpha, d, theta, convention: str = "standard") -> np.ndarray:
+def dh_transform(
+    a: ArrayLike, alpha: ArrayLike, d: ArrayLike, theta: ArrayLike, convention: str = "standard"
+) -> NDArray[np.float64]:
     """The 4×4 transform of one DH row; a, d [m], alpha, theta [rad].
 
     ``standard`` is Eq. 3.162, ``Rz(θ) Tz(d) Tx(a) Rx(α)``; ``modified`` is Craig's
@@ -35,11 +38,17 @@ def dh_transform(a, alpha, d, theta, convention: str = "standard") -> np.ndarray
     return dh_rows_transform(a, alpha, d, theta, convention)
 
 
-def dh_rows_transform(a, alpha, d, theta, convention: str) -> np.ndarray:
+def dh_rows_transform(
+    a: NDArray[np.float64],
+    alpha: NDArray[np.float64],
+    d: NDArray[np.float64],
+    theta: NDArray[np.float64],
+    convention: str,
+) -> NDArray[np.float64]:
     """:func:`dh_transform` of parameters already validated and broadcast together (arrays of one shape)."""
     ct, st = np.cos(theta), np.sin(theta)
     ca, sa = np.cos(alpha), np.sin(alpha)
-    H = np.zeros(np.shape(theta) + (4, 4))
+    H = np.zeros((*np.shape(theta), 4, 4))
     if convention == "standard":
         H[..., 0, :] = np.stack([ct, -st * ca, st * sa, a * ct], axis=-1)
         H[..., 1, :] = np.stack([st, ct * ca, -ct * sa, a * st], axis=-1)

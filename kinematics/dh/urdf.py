@@ -26,15 +26,65 @@ scale with the arm.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+from typing import Protocol, TypeAlias
+
 import numpy as np
+from numpy.typing import NDArray
 
 from ..urdf import write
+from ..urdf.write import RPY
 from .transform import dh_transform
 
 MATERIALS = {"dh_link": "0.75 0.75 0.75 1", "dh_joint": "0.15 0.45 0.85 1", "dh_tool": "0.95 0.55 0.1 1"}
 
+Segment: TypeAlias = tuple[NDArray[np.float64], NDArray[np.float64]]
+"""A rod from one point (3,) [m] to another."""
 
-def table_to_urdf(table) -> str:
+
+class _Link(Protocol):
+    """What the layout reads of a :class:`~kinematics.dh.DHLink` (which imports this module)."""
+
+    @property
+    def a(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def d(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def joint(self) -> str: ...
+    @property
+    def offset(self) -> float: ...
+    @property
+    def lower(self) -> float | None: ...
+    @property
+    def upper(self) -> float | None: ...
+    @property
+    def name(self) -> str | None: ...
+    @property
+    def movable(self) -> bool: ...
+
+
+class _Table(Protocol):
+    """What the layout reads of a :class:`~kinematics.dh.DHTable` (which imports this module)."""
+
+    @property
+    def links(self) -> Sequence[_Link]: ...
+    @property
+    def convention(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def base(self) -> NDArray[np.float64]: ...
+    @property
+    def tool(self) -> NDArray[np.float64] | None: ...
+    @property
+    def joint_names(self) -> tuple[str, ...]: ...
+
+
+def table_to_urdf(table: _Table) -> str:
     """URDF text of a :class:`~kinematics.dh.DHTable`; link ``frame_k`` is DH frame {k}."""
     n = len(table.links)
     scale = _scale(table)
@@ -68,14 +118,17 @@ def table_to_urdf(table) -> str:
         visuals[f"frame_{n}"] += _rods([(np.zeros(3), tool[:3, 3])], scale)
         visuals["tool"] = [_visual(f'<sphere radius="{write.number(_size(0.03 * scale))}"/>', np.eye(4), "dh_tool")]
         tree += [_joint("tool_joint", "fixed", f"frame_{n}", "tool", tool), "tool"]
-    body: list[str] = []
+    lines: list[str] = []
     for item in tree:
-        body += write.link(item, visuals[item]) if isinstance(item, str) else item
-    return write.document(table.name, header, body)
+        lines += write.link(item, visuals[item]) if isinstance(item, str) else item
+    return write.document(table.name, header, lines)
 
 
-def _table_comment(table) -> list[str]:
-    head = f"{'joint':>16} {'type':>9} {'a':>10} {'alpha':>10} {'d':>10} {'theta':>10} {'offset':>8} {'lower':>9} {'upper':>9}"
+def _table_comment(table: _Table) -> list[str]:
+    head = (
+        f"{'joint':>16} {'type':>9} {'a':>10} {'alpha':>10} {'d':>10} {'theta':>10}"
+        f" {'offset':>8} {'lower':>9} {'upper':>9}"
+    )
     rows, names = [head], iter(table.joint_names)
     if table.convention == "modified":
         rows.insert(0, "(modified convention: row i holds a_{i-1}, alpha_{i-1}, d_i, theta_i)")
@@ -89,7 +142,7 @@ def _table_comment(table) -> list[str]:
     return rows
 
 
-def _scale(table) -> float:
+def _scale(table: _Table) -> float:
     """A length for the visuals: the sum of all |a| and |d| and the tool offset, or 1 m."""
     total = sum(abs(link.a) + abs(link.d + (link.offset if link.joint == "prismatic" else 0.0)) for link in table.links)
     if table.tool is not None:
@@ -97,13 +150,14 @@ def _scale(table) -> float:
     return total if total > 0 else 1.0
 
 
-def _constant_part(link, convention: str):
+def _constant_part(link: _Link, convention: str) -> tuple[NDArray[np.float64], RPY | None, list[Segment]]:
     """``C_i`` (4, 4), its exact URDF rpy where the row gives it directly (else None), and the rod
     segments of the link in the coordinates where they are drawn."""
     theta = link.theta + (link.offset if link.joint == "revolute" else 0.0)
     d = link.d + (link.offset if link.joint == "prismatic" else 0.0)
     C = dh_transform(link.a, link.alpha, d, theta, convention)
     o = np.zeros(3)
+    rpy: RPY | None
     if convention == "standard":  # along z_{i-1} by d, then along the common normal x_i by a
         bend = np.array([0.0, 0.0, d])
         rpy = (link.alpha, 0.0, theta)  # Rz(θ) Rx(α) is already in URDF's Rz Ry Rx form
@@ -113,18 +167,29 @@ def _constant_part(link, convention: str):
     return C, rpy, [(o, bend), (bend, C[:3, 3])]
 
 
-def _urdf_type(link) -> str:
+def _urdf_type(link: _Link) -> str:
     if link.joint == "prismatic":
         return "prismatic"
     return "continuous" if link.lower is None and link.upper is None else "revolute"
 
 
-def _joint(name: str, kind: str, parent: str, child: str, H: np.ndarray, link=None, rpy=None) -> list[str]:
-    limit = (link.lower, link.upper) if kind in ("revolute", "prismatic") else None
+def _joint(
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    H: NDArray[np.float64],
+    link: _Link | None = None,
+    rpy: RPY | None = None,
+) -> list[str]:
+    limit = None
+    if kind in ("revolute", "prismatic"):
+        assert link is not None, "a revolute or prismatic joint is written with its link"
+        limit = (link.lower, link.upper)
     return write.joint(name, kind, parent, child, write.origin(H, rpy), None if kind == "fixed" else (0, 0, 1), limit)
 
 
-def _visual(geometry: str, H: np.ndarray, material: str, rpy=None) -> str:
+def _visual(geometry: str, H: NDArray[np.float64], material: str, rpy: RPY | None = None) -> str:
     return write.visual(geometry, write.origin(H, rpy), material, MATERIALS[material])
 
 
@@ -133,7 +198,7 @@ def _size(value: float) -> float:
     return float(f"{value:.3g}")
 
 
-def _stroke(link) -> list:
+def _stroke(link: _Link) -> list[Segment]:
     """A prismatic link's sliding rod: from ``max(|lower|, |upper|)`` behind its origin (0.2 m unbounded)."""
     if link.joint != "prismatic":
         return []
@@ -142,7 +207,7 @@ def _stroke(link) -> list:
     return [(np.array([0.0, 0.0, -length]), np.zeros(3))]
 
 
-def _joint_marker(joint: str, scale: float, H: np.ndarray) -> list[str]:
+def _joint_marker(joint: str, scale: float, H: NDArray[np.float64]) -> list[str]:
     """A cylinder (revolute) or a box (prismatic, the sleeve) on the joint axis: z of ``H``."""
     radius, length = _size(0.025 * scale), _size(0.08 * scale)
     if joint == "revolute":
@@ -153,10 +218,11 @@ def _joint_marker(joint: str, scale: float, H: np.ndarray) -> list[str]:
     return [_visual(geometry, H, "dh_joint")]
 
 
-def _rods(segments, scale: float) -> list[str]:
+def _rods(segments: Iterable[Segment], scale: float) -> list[str]:
     """Capsule-like rods: a cylinder from p to r and a sphere on every end (zero-length segments skipped)."""
     radius = write.number(_size(0.01 * scale))
-    out, ends = [], []
+    out: list[str] = []
+    ends: list[NDArray[np.float64]] = []
     for p, r in segments:
         p, r = np.asarray(p, float), np.asarray(r, float)
         length = float(np.linalg.norm(r - p))
@@ -166,7 +232,8 @@ def _rods(segments, scale: float) -> list[str]:
         pitch, yaw = np.arctan2(np.hypot(u[0], u[1]), u[2]), np.arctan2(u[1], u[0])
         H = np.eye(4)  # the cylinder's z axis along u: R = Rz(yaw) Ry(pitch)
         H[:3, 3] = 0.5 * (p + r)
-        out.append(_visual(f'<cylinder radius="{radius}" length="{write.number(length)}"/>', H, "dh_link", (0.0, pitch, yaw)))
+        cylinder = f'<cylinder radius="{radius}" length="{write.number(length)}"/>'
+        out.append(_visual(cylinder, H, "dh_link", (0.0, pitch, yaw)))
         ends += [e for e in (p, r) if not any(np.allclose(e, f, rtol=0, atol=1e-12) for f in ends)]
     for end in ends:
         E = np.eye(4)

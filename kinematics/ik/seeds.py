@@ -27,19 +27,69 @@ on Python floats: for a dozen numbers it is cheaper than numpy.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from math import atan2, cos, inf, sin
+from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
 
 RANK_BINS = 4096
 """Resolution of the lookup from a target's first feature to its rank among the sorted entries."""
+
+_BaseAxis = tuple[NDArray[np.float64], NDArray[np.float64], int]
+"""(basis [u, v, a] (3, 3), point c (3,), user index) of a base joint: see :func:`_base_axis`."""
+_ToolAxis = tuple[NDArray[np.float64], int]
+"""(axis b in the frame's own axes (3,), user index) of a tool-roll joint: see :func:`_tool_axis`."""
+
+
+class JointLike(Protocol):
+    """How a joint appears among a robot's coordinates (:class:`kinematics.robot.coordinates.JointCoordinates`)."""
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def idx_q(self) -> int: ...
+
+    @property
+    def idx_v(self) -> int: ...
+
+    @property
+    def idx_user(self) -> int: ...
+
+    @property
+    def size(self) -> int: ...
+
+
+class SeedCoordinates(Protocol):
+    """What the seed table reads of a robot's coordinates (:class:`kinematics.robot.coordinates.Coordinates`)."""
+
+    @property
+    def joints(self) -> Sequence[JointLike]: ...
+
+
+class SeedRobot(Protocol):
+    """What the seed table uses of a :class:`~kinematics.robot.Robot` (a protocol: the algorithms never import
+    the robot package)."""
+
+    @property
+    def model(self) -> pin.Model: ...
+
+    @property
+    def coordinates(self) -> SeedCoordinates: ...
+
+    def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
+
+    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
 
 
 class SeedTable:
     """Configurations ``Q`` (K, dof) in user coordinates and the normalised poses of frame ``fid``."""
 
-    def __init__(self, robot, fid: int, Q: np.ndarray, length: float, window: int, conditioning: float):
+    def __init__(self, robot: SeedRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
+                 conditioning: float) -> None:
         self.length, self.window = length, window
         H = robot.fk_batch(Q, robot.model.frames[fid].name)
         self.base = _base_axis(robot, fid)
@@ -70,18 +120,20 @@ class SeedTable:
         self.Q, self.features = Q[order], features[order]
         self._penalty = -conditioning * _log_manipulability(robot, fid, self.Q)
         # per entry, in one row (one memory read): q, its azimuth, then d and c when there is a roll axis
-        parts = [self.Q, azimuth[order, None]] + ([vectors[order, 1:3].reshape(len(Q), 6)] if self.roll is not None else [])
+        parts = [self.Q, azimuth[order, None]] + (
+            [vectors[order, 1:3].reshape(len(Q), 6)] if self.roll is not None else []
+        )
         self._rows = np.ascontiguousarray(np.concatenate(parts, axis=1))
         self._dof = Q.shape[1]
         keys = self.features[:, 0]  # sorted; a coarse table of ranks finds a key's place in O(1)
         self._key0, self._key_scale = float(keys[0]), (RANK_BINS - 1) / max(float(keys[-1] - keys[0]), 1e-12)
         ranks = np.searchsorted(keys, keys[0] + np.arange(RANK_BINS) / self._key_scale)
         self._starts = np.clip(ranks - window // 2, 0, max(len(Q) - window, 0)).tolist()  # of the window centred there
-        self._scorers: dict[tuple[bool, bool], np.ndarray] = {}
+        self._scorers: dict[tuple[bool, bool], NDArray[np.float32]] = {}
         self._pose_scorer = self._scorer(True, True)
         self._features = np.empty(self.features.shape[1] + 1, dtype=np.float32)  # a target's, reused
 
-    def _scorer(self, position: bool, rotation: bool) -> np.ndarray:
+    def _scorer(self, position: bool, rotation: bool) -> NDArray[np.float32]:
         """S with S[k] @ [f, 1] = ‖f_k − f‖²_W − ‖f‖²_W for every entry k (for a target's features f), in
         single precision (it only ranks the entries): 384 kB for 16000 entries and 6 features, so a search
         reads its ``window`` contiguous rows from cache."""
@@ -95,7 +147,9 @@ class SeedTable:
             self._scorers[key] = np.ascontiguousarray(S, dtype=np.float32)
         return self._scorers[key]
 
-    def seeds(self, target: np.ndarray, position: bool = True, rotation: bool = True):
+    def seeds(
+        self, target: NDArray[np.float64], position: bool = True, rotation: bool = True
+    ) -> Iterator[NDArray[np.float64]]:
         """User configurations of the entries nearest ``target`` (4×4, or a 3-vector position), nearest first.
 
         ``position`` / ``rotation``: whether the target's position / orientation count.
@@ -107,7 +161,8 @@ class SeedTable:
             r00, r01, r02, r10, r11, r12, r20, r21, r22 = 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
         if self.roll is not None:  # p, d = R b, c = R e
             (b0, b1, b2), (e0, e1, e2) = self._b, self._e
-            vectors = [[px, py, pz], [r00 * b0 + r01 * b1 + r02 * b2, r10 * b0 + r11 * b1 + r12 * b2, r20 * b0 + r21 * b1 + r22 * b2],
+            vectors = [[px, py, pz],
+                       [r00 * b0 + r01 * b1 + r02 * b2, r10 * b0 + r11 * b1 + r12 * b2, r20 * b0 + r21 * b1 + r22 * b2],
                        [r00 * e0 + r01 * e1 + r02 * e2, r10 * e0 + r11 * e1 + r12 * e2, r20 * e0 + r21 * e1 + r22 * e2]]
         else:  # p and R's columns
             vectors = [[px, py, pz], [r00, r10, r20], [r01, r11, r21], [r02, r12, r22]]
@@ -147,19 +202,19 @@ class SeedTable:
             yield np.array(q)
             distances[k] = inf  # the next seed is the next nearest
 
-    def _normalise(self, vectors: list) -> tuple[list, float]:
+    def _normalise(self, vectors: list[list[float]]) -> tuple[list[list[float]], float]:
         """Vectors of a target (its position first) in the base axis basis, turned back to azimuth 0; the azimuth."""
         if not self._world_z:
             Bt, c = self._Bt, self._c
             p = vectors[0]
-            vectors = [[p[0] - c[0], p[1] - c[1], p[2] - c[2]]] + vectors[1:]
+            vectors = [[p[0] - c[0], p[1] - c[1], p[2] - c[2]], *vectors[1:]]
             vectors = [[b[0] * v[0] + b[1] * v[1] + b[2] * v[2] for b in Bt] for v in vectors]
         azimuth = atan2(vectors[0][1], vectors[0][0])
         cs, sn = cos(azimuth), sin(azimuth)
         return [[cs * x + sn * y, cs * y - sn * x, z] for x, y, z in vectors], azimuth
 
 
-def _log_manipulability(robot, fid: int, Q: np.ndarray) -> np.ndarray:
+def _log_manipulability(robot: SeedRobot, fid: int, Q: NDArray[np.float64]) -> NDArray[np.float64]:
     """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's Jacobian
     (√det(JᵀJ) with fewer than six joints); at a singularity, a floor of ln 1e-12."""
     J = robot.jacobian_batch(Q, robot.model.frames[fid].name)
@@ -172,13 +227,13 @@ def _log_manipulability(robot, fid: int, Q: np.ndarray) -> np.ndarray:
     return np.maximum(np.where(sign != 0, log_m, -np.inf), np.log(1e-12))
 
 
-def _normal(b: np.ndarray) -> np.ndarray:
+def _normal(b: NDArray[np.float64]) -> NDArray[np.float64]:
     """A unit vector normal to the unit vector b."""
     e = np.cross(b, np.eye(3)[int(np.argmin(np.abs(b)))])
     return e / np.linalg.norm(e)
 
 
-def _chain_ends(robot, fid: int) -> tuple[int, int]:
+def _chain_ends(robot: SeedRobot, fid: int) -> tuple[int, int]:
     """Pinocchio indices of the first and the last joint on the way from the root to frame ``fid`` (0, 0 if none)."""
     model = robot.model
     last = first = model.frames[fid].parentJoint
@@ -187,7 +242,7 @@ def _chain_ends(robot, fid: int) -> tuple[int, int]:
     return first, last
 
 
-def _base_axis(robot, fid: int):
+def _base_axis(robot: SeedRobot, fid: int) -> _BaseAxis | None:
     """(basis [u, v, a] (3, 3), point c (3,), user index) of the first joint on the way to frame ``fid``
     if it is revolute or continuous (its axis a through c is fixed in the world), else None."""
     first, _ = _chain_ends(robot, fid)
@@ -209,7 +264,7 @@ def _base_axis(robot, fid: int):
     return np.column_stack([u, np.cross(a, u), a]), c, joint.idx_user
 
 
-def _tool_axis(robot, fid: int, base):
+def _tool_axis(robot: SeedRobot, fid: int, base: _BaseAxis | None) -> _ToolAxis | None:
     """(axis b in the frame's own axes (3,), user index) of the frame's parent joint if it is revolute
     or continuous, is not the base joint, and its axis passes through the frame's origin; else None."""
     first, last = _chain_ends(robot, fid)

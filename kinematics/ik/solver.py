@@ -50,21 +50,22 @@ the short way round and returned within π of ``q0``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass
-from typing import NamedTuple
 from math import ceil, inf, pi, sqrt
 from operator import gt, lt
+from typing import Any, NamedTuple, Protocol, TypeVar
 
 import eigenpy
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
 from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, log6, updateFramePlacement
 
 from ..errors import KinematicsError
 from ..spatial.angles import wrap_array
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
-from .seeds import SeedTable
+from .seeds import SeedCoordinates, SeedRobot, SeedTable
 
 METHODS = ("dls", "pinv", "transpose")
 MAX_ITER = {"dls": 100, "pinv": 100, "transpose": 5000}
@@ -103,6 +104,48 @@ TABLE_STARTS = 2
 _TWO_PI = 2.0 * pi
 _POSE_MASK = (True,) * 6
 _POSITION_MASK = (True, True, True, False, False, False)
+_T = TypeVar("_T")
+
+Callback = Callable[[NDArray[np.float64], float, float], object]
+"""``callback(q, position_error, orientation_error)``: sees every iterate, in user coordinates."""
+
+
+class CoordinatesLike(SeedCoordinates, Protocol):
+    """What the solver uses of a robot's coordinates (:class:`kinematics.robot.coordinates.Coordinates`)."""
+
+    @property
+    def lower(self) -> NDArray[np.float64]: ...
+
+    @property
+    def upper(self) -> NDArray[np.float64]: ...
+
+    def sample(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]: ...
+
+    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+    def from_pinocchio(self, q_pin: ArrayLike) -> NDArray[np.float64]: ...
+
+
+class RobotLike(SeedRobot, Protocol):
+    """What the solver uses of a :class:`~kinematics.robot.Robot` (a protocol: the algorithms never import
+    the robot package)."""
+
+    @property
+    def coordinates(self) -> CoordinatesLike: ...
+
+    @property
+    def dof(self) -> int: ...
+
+    @property
+    def data(self) -> pin.Data: ...
+
+    def frame_id(self, frame: str | None = ..., name: str = ...) -> int: ...
+
+    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
+
+    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+
+    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
 
 
 @dataclass(frozen=True)
@@ -115,7 +158,7 @@ class IKResult:
     went and, on failure, why.
     """
 
-    q: np.ndarray
+    q: NDArray[np.float64]
     success: bool
     iterations: int
     position_error: float
@@ -133,8 +176,8 @@ class MaskedGoal(NamedTuple):
     """A position, or a pose with some axes free: world-axes error [p_G − p, log3(R_G Rᵀ)] on ``rows``
     (indices into [x y z rx ry rz]), with the world Jacobian; ``rows[:split]`` are position rows."""
 
-    position: np.ndarray
-    rotation: np.ndarray | None
+    position: NDArray[np.float64]
+    rotation: NDArray[np.float64] | None
     rows: list[int]
     split: int
 
@@ -150,7 +193,7 @@ class Settings(NamedTuple):
     damping: float
     patience: int
     limits: bool
-    callback: Callable | None
+    callback: Callback | None
     check_below: float
     """‖e‖² below which the exact errors are worth comparing with the tolerances: tol_position² + tol_orientation²."""
     gauss_newton_below: float
@@ -163,7 +206,7 @@ class Chain:
     Built once per robot and frame and kept in the robot's cache (:meth:`~kinematics.robot.Robot.cache`).
     """
 
-    def __init__(self, robot, fid: int):
+    def __init__(self, robot: RobotLike, fid: int) -> None:
         self.robot, self.model, self.fid = robot, robot.model, fid
         coordinates = robot.coordinates
         self.same_q = all(joint.kind in ("revolute", "prismatic") for joint in coordinates.joints)
@@ -192,18 +235,18 @@ class Chain:
         self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
         self._seed_table: SeedTable | None = None
 
-    def to_pin(self, q: np.ndarray) -> np.ndarray:
+    def to_pin(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return q.copy() if self.same_q else self.robot.coordinates.to_pinocchio(q)
 
-    def to_user(self, q: np.ndarray) -> np.ndarray:
+    def to_user(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return q.copy() if self.same_q else self.robot.coordinates.from_pinocchio(q)
 
-    def outside(self, q: np.ndarray) -> bool:
+    def outside(self, q: NDArray[np.float64]) -> bool:
         """Whether Pinocchio configuration ``q`` violates a limit."""
         values = q.tolist()
         return any(map(gt, values, self.upper)) or any(map(lt, values, self.lower))
 
-    def project(self, q: np.ndarray) -> np.ndarray:
+    def project(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Into the limits: whole turns for a revolute angle if they suffice, else clamping."""
         values = q.tolist()
         for k, (value, low, high, angular) in enumerate(zip(values, self.lower, self.upper, self.angular, strict=True)):
@@ -230,7 +273,7 @@ class Workspace:
     """What one thread writes while it solves for a robot: that thread's Pinocchio ``data`` and reusable
     linear solvers (no allocation per step). One per thread and robot (:meth:`Robot.thread_cache`)."""
 
-    def __init__(self, robot):
+    def __init__(self, robot: RobotLike) -> None:
         self.data = robot.data
         nv = robot.model.nv
         self.cod = eigenpy.CompleteOrthogonalDecomposition(6, nv)
@@ -238,16 +281,17 @@ class Workspace:
         self.llt, self.lu = eigenpy.LLT(6), eigenpy.PartialPivLU(6)
 
 
-def chain(robot, fid: int) -> Chain:
+def chain(robot: RobotLike, fid: int) -> Chain:
     """The robot's IK chain of frame ``fid``, from its cache."""
     return robot.cache(("ik", fid), Chain, robot, fid)
 
 
 # -- argument checks: fast paths for the usual types, the package's validators for the rest ---------
-def _check_target(target) -> tuple[np.ndarray, bool]:
+def _check_target(target: ArrayLike) -> tuple[NDArray[np.float64], bool]:
     """(array, is_pose): a 4×4 homogeneous transform or a 3-vector position."""
     if type(target) is np.ndarray and target.shape == (4, 4):
         return check_transform(target, "target"), True
+    shape: tuple[int, ...] | str | None
     try:
         shape = None if isinstance(target, (str, bytes)) else np.shape(target)
     except ValueError:  # a ragged nested list has no shape
@@ -259,17 +303,19 @@ def _check_target(target) -> tuple[np.ndarray, bool]:
     raise KinematicsError(f"target must be a 4×4 homogeneous transform or a 3-vector position; got shape {shape}")
 
 
-def _positive(value, name: str) -> float:
+def _positive(value: float, name: str) -> float:
     if type(value) is float and 0.0 < value < inf:
         return value
     return check_scalar(value, name, positive=True)
 
 
-def _check_mask(mask, pose: bool) -> tuple[bool, ...]:
+def _check_mask(mask: ArrayLike | None, pose: bool) -> tuple[bool, ...]:
     if mask is None:
         return _POSE_MASK if pose else _POSITION_MASK
     values = np.asarray(mask, dtype=object)
-    if values.shape != (6,) or not all(isinstance(v, (bool, np.bool_, int, np.integer)) and v in (0, 1) for v in values):
+    if values.shape != (6,) or not all(
+        isinstance(v, (bool, np.bool_, int, np.integer)) and v in (0, 1) for v in values
+    ):
         raise KinematicsError(f"mask must be 6 booleans [x, y, z, rx, ry, rz]; got {mask!r}")
     mask = tuple(bool(v) for v in values)
     if not any(mask):
@@ -279,9 +325,12 @@ def _check_mask(mask, pose: bool) -> tuple[bool, ...]:
     return mask
 
 
-def solve_ik(robot, target, frame=None, q0=None, method="dls", tol=1e-6, max_iter=None, restarts=None,
-             respect_limits=True, rng=None, *, orientation_tol=None, mask=None, step=1.0, damping=None,
-             patience=None, solutions=1, callback=None) -> IKResult:
+def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+             method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
+             respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
+             orientation_tol: float | None = None, mask: ArrayLike | None = None, step: float = 1.0,
+             damping: float | None = None, patience: int | None = None, solutions: int = 1,
+             callback: Callback | None = None) -> IKResult:
     """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at ``target``.
 
     ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
@@ -328,16 +377,23 @@ def solve_ik(robot, target, frame=None, q0=None, method="dls", tol=1e-6, max_ite
     if pose:
         goal: PoseGoal | MaskedGoal = PoseGoal(pin.SE3(target))
     else:
+        assert mask is not None  # checked above whenever the target is not a full pose
         rows = [k for k in range(6) if mask[k]]
         p = target[:3, 3].copy() if target.shape == (4, 4) else target.copy()
         R = target[:3, :3].copy() if target.shape == (4, 4) else None
         goal = MaskedGoal(p, R, rows, sum(mask[:3]))
-    settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits), callback,
-                        tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
-    return _solve(ik_chain, goal, settings, target, mask, q0, max_iter, restarts, solutions, rng)
+    settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits),
+                        callback, tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
+    return _solve(
+        ik_chain, goal, settings, target, mask,
+        q0,  # type: ignore[arg-type]  # None or check_q's copy (ndarray.copy() is Any to mypy on Python 3.10)
+        max_iter, restarts, solutions, rng,
+    )
 
 
-def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, restarts, solutions, rng) -> IKResult:
+def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target: NDArray[np.float64],
+           mask: tuple[bool, ...] | None, q0: NDArray[np.float64] | None, max_iter: int, restarts: int, solutions: int,
+           rng: np.random.Generator | None) -> IKResult:
     limits, note, seeds = settings.limits, "", None
     robot = chain.robot
     work = robot.thread_cache("ik", Workspace, robot)
@@ -379,21 +435,27 @@ def _solve(chain: Chain, goal, settings: Settings, target, mask, q0, max_iter, r
         if len(found) == 1:
             q, (position_error, orientation_error) = found[0]
             q = _unwrap(q if chain.same_q else chain.to_user(q), q0, chain)  # q is the solver's own array
-            message = f"converged in {total} iteration{'s' if total != 1 else ''} ({starts} start{'s' if starts > 1 else ''})"
+            message = (
+                f"converged in {total} iteration{'s' if total != 1 else ''} ({starts} start{'s' if starts > 1 else ''})"
+            )
         else:
+            assert q0 is not None  # several solutions are collected only when q0 is given (see solve_ik)
             q, (position_error, orientation_error) = _nearest(found, q0, chain)
             message = f"converged in {total} iterations ({starts} starts); the nearest to q0 of {len(found)} solutions"
         return IKResult(q, True, total, position_error, orientation_error, message + note)
+    assert best is not None  # every start failed, and each one set best
     position_error, orientation_error = _errors(chain, work.data, goal, best[1])
     message = (
         f"no solution within tol after {starts} starts ({total} iterations); best position error "
         f"{position_error:.3g} m, orientation error {orientation_error:.3g} rad: the target may be out of reach"
         + (" or beyond the joint limits" if limits else "")
     )
-    return IKResult(_unwrap(chain.to_user(best[1]), q0, chain), False, total, position_error, orientation_error, message + note)
+    return IKResult(
+        _unwrap(chain.to_user(best[1]), q0, chain), False, total, position_error, orientation_error, message + note
+    )
 
 
-def _unwrap(q: np.ndarray, q0: np.ndarray | None, chain: Chain) -> np.ndarray:
+def _unwrap(q: NDArray[np.float64], q0: NDArray[np.float64] | None, chain: Chain) -> NDArray[np.float64]:
     """Continuous angles moved by whole turns to within π of ``q0``."""
     if q0 is not None and chain.has_continuous:
         c = chain.continuous
@@ -401,13 +463,14 @@ def _unwrap(q: np.ndarray, q0: np.ndarray | None, chain: Chain) -> np.ndarray:
     return q
 
 
-def _nearest(found: list, q0: np.ndarray, chain: Chain) -> tuple[np.ndarray, tuple[float, float]]:
+def _nearest(found: list[tuple[NDArray[np.float64], tuple[float, float]]], q0: NDArray[np.float64],
+             chain: Chain) -> tuple[NDArray[np.float64], tuple[float, float]]:
     """The solution (user q, errors) nearest ``q0`` among ``found`` (Pinocchio q, errors)."""
     found = [(_unwrap(chain.to_user(q), q0, chain), errors) for q, errors in found]
     return min(found, key=lambda item: float(np.sum(np.square(item[0] - q0))))
 
 
-def _errors(chain: Chain, data, goal, q: np.ndarray) -> tuple[float, float]:
+def _errors(chain: Chain, data: pin.Data, goal: PoseGoal | MaskedGoal, q: NDArray[np.float64]) -> tuple[float, float]:
     """Exact position [m] and orientation [rad] errors at Pinocchio configuration ``q``."""
     pin.forwardKinematics(chain.model, data, q)
     H = pin.updateFramePlacement(chain.model, data, chain.fid)
@@ -421,7 +484,8 @@ def _errors(chain: Chain, data, goal, q: np.ndarray) -> tuple[float, float]:
     return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
 
 
-def _descend(chain: Chain, work: Workspace, goal, settings: Settings, q: np.ndarray, max_iter: int):
+def _descend(chain: Chain, work: Workspace, goal: PoseGoal | MaskedGoal, settings: Settings, q: NDArray[np.float64],
+             max_iter: int) -> tuple[NDArray[np.float64], tuple[float, float] | None, int, float]:
     """One start from Pinocchio configuration ``q``: steps 5, 2, 1, 3, 4 of the chapter, repeated.
 
     A full pose (:class:`PoseGoal`) and a masked target (:class:`MaskedGoal`) differ only in how the
@@ -429,15 +493,19 @@ def _descend(chain: Chain, work: Workspace, goal, settings: Settings, q: np.ndar
     at q); errors = (position, orientation) if the start converged, else None.
     """
     model, fid, nv, same_q = chain.model, chain.fid, chain.model.nv, chain.same_q
-    tol_p, tol_o, check_below, beta = settings.tol_position, settings.tol_orientation, settings.check_below, settings.step
+    tol_p, tol_o, check_below, beta = (
+        settings.tol_position, settings.tol_orientation, settings.check_below, settings.step
+    )
     patience, callback, gauss_newton = settings.patience, settings.callback, settings.gauss_newton_below
     method, damping = settings.method, settings.damping
     clamp, square, data, lu, cod = settings.limits and chain.clamped, nv == 6, work.data, work.lu, work.cod
     pose = isinstance(goal, PoseGoal)
     if pose:
-        target, LOCAL = goal.target, pin.LOCAL
+        target, LOCAL = goal.target, pin.LOCAL  # type: ignore[union-attr]  # pose: goal is a PoseGoal
     else:
-        p_target, R_target, rows, split = goal.position, goal.rotation, goal.rows, goal.split
+        p_target, R_target, rows, split = (
+            goal.position, goal.rotation, goal.rows, goal.split  # type: ignore[union-attr]  # not pose: a MaskedGoal
+        )
         position_only, all_rows, WORLD = split == len(rows), len(rows) == 6, pin.LOCAL_WORLD_ALIGNED
         world_error = np.empty(6)
     best, stalled = inf, 0
@@ -495,8 +563,9 @@ def _descend(chain: Chain, work: Workspace, goal, settings: Settings, q: np.ndar
     return q, None, steps, e2
 
 
-def _onto_limits(chain: Chain, work: Workspace, settings: Settings, q: np.ndarray, step: np.ndarray, dq: np.ndarray,
-                 J: np.ndarray, e: np.ndarray, e2: float) -> np.ndarray:
+def _onto_limits(chain: Chain, work: Workspace, settings: Settings, q: NDArray[np.float64], step: NDArray[np.float64],
+                 dq: NDArray[np.float64], J: NDArray[np.float64], e: NDArray[np.float64],
+                 e2: float) -> NDArray[np.float64]:
     """The iterate after ``q`` when ``step`` = q ⊕ dq leaves the limits: joints already at a stop that dq
     pushes further out are held there and Δq is solved again without their columns (see the module
     docstring); what still leaves the limits is projected back."""
@@ -514,8 +583,8 @@ def _onto_limits(chain: Chain, work: Workspace, settings: Settings, q: np.ndarra
     return chain.project(step) if chain.outside(step) else step
 
 
-def _increment(work: Workspace, method: str, damping: float, J: np.ndarray, e: np.ndarray, e2: float,
-               gauss_newton: bool) -> np.ndarray:
+def _increment(work: Workspace, method: str, damping: float, J: NDArray[np.float64], e: NDArray[np.float64],
+               e2: float, gauss_newton: bool) -> NDArray[np.float64]:
     """Step 3 of the chapter: Δq from an approximate inverse of J, (nv,): J⁺e when ``gauss_newton``, else
     by ``method`` (damping λ = ``damping``·½‖e‖² for "dls")."""
     m, nv = J.shape
@@ -543,7 +612,8 @@ def _increment(work: Workspace, method: str, damping: float, J: np.ndarray, e: n
     return np.reshape(dq, nv) if nv == 1 else dq  # eigenpy solves give (1, 1)
 
 
-def _show(callback, chain: Chain, data, goal, q: np.ndarray, limits: bool) -> None:
+def _show(callback: Callback, chain: Chain, data: pin.Data, goal: PoseGoal | MaskedGoal, q: NDArray[np.float64],
+          limits: bool) -> None:
     """Hand an iterate to the callback, projected as if every iterate were (whole turns only)."""
     shown = chain.project(q) if limits and chain.outside(q) else q
     callback(chain.to_user(shown), *_errors(chain, data, goal, shown))

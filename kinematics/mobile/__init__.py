@@ -17,7 +17,7 @@ Nothing here imports Pinocchio or matplotlib; the whole-body functions use the R
 
 from .holonomy import lie_algebra_rank, lie_bracket
 from .icr import ICRResult, icr_system, instantaneous_center
-from .models import Bicycle, DifferentialDrive, Omnidirectional, UnsteeredCart, Unicycle, WheeledRobot, drive_model
+from .models import Bicycle, DifferentialDrive, Omnidirectional, Unicycle, UnsteeredCart, WheeledRobot, drive_model
 from .motion import integrate_body_velocity, simulate, wrap_angle
 from .whole_body import whole_body_jacobian, whole_body_names, whole_body_velocity_map
 

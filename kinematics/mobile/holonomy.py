@@ -21,10 +21,11 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..validation import check_array
 
-VectorField = Callable[[np.ndarray], np.ndarray]
+VectorField = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
 DIFFERENCE_STEP = 1e-4
 """Central-difference step along a unit direction [in q's units]; with nested brackets two
@@ -34,10 +35,13 @@ RANK_TOL = 1e-6
 """Vectors shorter than this count as zero; singular values of the normalised span above it count."""
 
 SAMPLE_CONFIGURATIONS = np.array([[0.0, 0.0, 0.0], [0.7, -0.4, 1.1], [-1.3, 2.1, -2.6]])
-"""Configurations (x, y, θ) at which the generic rank of a planar base's fields is taken (the largest rank found)."""
+"""Configurations (x, y, θ) at which the generic rank of a planar base's fields is taken (the largest rank
+found)."""
 
 
-def directional_derivative(f: VectorField, q, direction, step: float = DIFFERENCE_STEP) -> np.ndarray:
+def directional_derivative(
+    f: VectorField, q: ArrayLike, direction: ArrayLike, step: float = DIFFERENCE_STEP
+) -> NDArray[np.float64]:
     """``Df(q) · direction`` by a central difference along ``direction``."""
     q, direction = np.asarray(q, dtype=float), np.asarray(direction, dtype=float)
     size = np.linalg.norm(direction)
@@ -50,15 +54,16 @@ def directional_derivative(f: VectorField, q, direction, step: float = DIFFERENC
 def lie_bracket(f: VectorField, g: VectorField, step: float = DIFFERENCE_STEP) -> VectorField:
     """The vector field ``[f, g](q) = Dg(q) f(q) − Df(q) g(q)``."""
 
-    def bracket(q):
+    def bracket(q: ArrayLike) -> NDArray[np.float64]:
         q = np.asarray(q, dtype=float)
         return directional_derivative(g, q, f(q), step) - directional_derivative(f, q, g(q), step)
 
     return bracket
 
 
-def span_rank(vectors, tol: float = RANK_TOL) -> int:
-    """Rank of the columns of ``vectors`` ``(n, k)``, each normalised first; columns shorter than ``tol`` are zero."""
+def span_rank(vectors: ArrayLike, tol: float = RANK_TOL) -> int:
+    """Rank of the columns of ``vectors`` ``(n, k)``, each normalised first; columns shorter than ``tol``
+    are zero."""
     vectors = np.asarray(vectors, dtype=float)
     if vectors.size == 0:
         return 0
@@ -69,7 +74,9 @@ def span_rank(vectors, tol: float = RANK_TOL) -> int:
     return int(np.sum(np.linalg.svd(kept, compute_uv=False) > tol))
 
 
-def lie_algebra_rank(fields: Sequence[VectorField], q, tol: float = RANK_TOL, step: float = DIFFERENCE_STEP) -> int:
+def lie_algebra_rank(
+    fields: Sequence[VectorField], q: ArrayLike, tol: float = RANK_TOL, step: float = DIFFERENCE_STEP
+) -> int:
     """Dimension at ``q`` of the span of ``fields`` and all their iterated Lie brackets.
 
     Brackets are added level by level, ``[g_i, b]`` for every field g_i and every bracket b of
@@ -91,6 +98,8 @@ def lie_algebra_rank(fields: Sequence[VectorField], q, tol: float = RANK_TOL, st
     return rank
 
 
-def generic_rank(fields: Sequence[VectorField], samples=SAMPLE_CONFIGURATIONS, tol: float = RANK_TOL) -> int:
+def generic_rank(
+    fields: Sequence[VectorField], samples: ArrayLike = SAMPLE_CONFIGURATIONS, tol: float = RANK_TOL
+) -> int:
     """The number of reachable degrees of freedom: the largest :func:`lie_algebra_rank` over ``samples``."""
     return max(lie_algebra_rank(fields, q, tol) for q in np.atleast_2d(samples))

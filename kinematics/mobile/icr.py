@@ -14,8 +14,10 @@ in one point; otherwise the residual A t − b is not zero and the wheels fight 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array, check_scalar
@@ -39,21 +41,24 @@ class ICRResult:
     still translate (a rotation about a point at infinity).
     """
 
-    t: np.ndarray
-    residual: np.ndarray
+    t: NDArray[np.float64]
+    residual: NDArray[np.float64]
     consistent: bool
-    center: np.ndarray | None
+    center: NDArray[np.float64] | None
 
 
-def icr_system(positions, y_axes) -> tuple[np.ndarray, np.ndarray]:
-    """``(A, b)`` of Eqs. 3.19–3.20: A ``(2(n−1), n)``, b ``(2(n−1),)``, from wheel positions and y-axes ``(n, 2)``."""
+def icr_system(positions: ArrayLike, y_axes: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(A, b)`` of Eqs. 3.19–3.20: A ``(2(n−1), n)``, b ``(2(n−1),)``, from wheel positions and y-axes
+    ``(n, 2)``."""
     p = check_array(positions, "positions", (None, 2), batch=False)
     y = check_array(y_axes, "y_axes", (len(p), 2), batch=False)
     if len(p) < 2:
         raise KinematicsError(f"positions must hold at least 2 wheels (an (n, 2) array, n >= 2); got {len(p)}")
     zero = np.linalg.norm(y, axis=1) == 0.0
     if zero.any():
-        raise KinematicsError(f"y_axes must be non-zero directions; got {y[zero][0].tolist()} for wheel {int(np.argmax(zero)) + 1}")
+        raise KinematicsError(
+            f"y_axes must be non-zero directions; got {y[zero][0].tolist()} for wheel {int(np.argmax(zero)) + 1}"
+        )
     n = len(p)
     A = np.zeros((2 * (n - 1), n))
     A[:, 0] = np.tile(y[0], n - 1)
@@ -63,8 +68,9 @@ def icr_system(positions, y_axes) -> tuple[np.ndarray, np.ndarray]:
     return A, b
 
 
-def instantaneous_center(positions, y_axes, tol: float = CONSISTENCY_TOL) -> ICRResult:
-    """The common centre of rotation of ``n`` wheels at ``positions`` ``(n, 2)`` [m] with axle directions ``y_axes`` ``(n, 2)``.
+def instantaneous_center(positions: ArrayLike, y_axes: ArrayLike, tol: float = CONSISTENCY_TOL) -> ICRResult:
+    """The common centre of rotation of ``n`` wheels at ``positions`` ``(n, 2)`` [m] with axle directions
+    ``y_axes`` ``(n, 2)``.
 
     Solves A t = b of Eqs. 3.19–3.24 by the pseudoinverse (``numpy.linalg.lstsq``), with the
     residual ``A t − b`` and the centre ``p_1 − t_1 y_1`` when the residual vanishes.
@@ -72,7 +78,8 @@ def instantaneous_center(positions, y_axes, tol: float = CONSISTENCY_TOL) -> ICR
     """
     A, b = icr_system(positions, y_axes)
     tol = check_scalar(tol, "tol", nonnegative=True)
-    t = np.linalg.lstsq(A, b, rcond=None)[0]
+    # lstsq of float64 A and b is float64; numpy's stubs only promise `floating`
+    t = cast("NDArray[np.float64]", np.linalg.lstsq(A, b, rcond=None)[0])
     residual = A @ t - b
     consistent = bool(np.linalg.norm(residual) <= tol * max(1.0, float(np.linalg.norm(b))))
     p0, y0 = np.asarray(positions, dtype=float)[0], np.asarray(y_axes, dtype=float)[0]

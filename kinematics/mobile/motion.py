@@ -13,14 +13,30 @@ nothing is ever divided by ω. Headings are returned wrapped to (−π, π].
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..spatial.angles import wrap_angle, wrap_array
 from ..validation import check_array, check_scalar
 
+__all__ = ["integrate_body_velocity", "simulate", "wrap_angle"]  # wrap_angle: re-exported for kinematics.mobile
 
-def integrate_body_velocity(q, xi, dt) -> np.ndarray:
-    """Pose ``(x, y, θ)`` after moving from ``q`` with constant body velocity ``xi = (v_x, v_y, ω)`` for ``dt`` [s].
+
+class _Model(Protocol):
+    """What :func:`simulate` needs of a model (a :class:`~kinematics.mobile.models.WheeledRobot`, which
+    imports this module)."""
+
+    @property
+    def m(self) -> int: ...
+
+    def step(self, q: ArrayLike, u: ArrayLike, dt: float) -> NDArray[np.float64]: ...
+
+
+def integrate_body_velocity(q: ArrayLike, xi: ArrayLike, dt: float) -> NDArray[np.float64]:
+    """Pose ``(x, y, θ)`` after moving from ``q`` with constant body velocity ``xi = (v_x, v_y, ω)`` for
+    ``dt`` [s].
 
     ``q`` and ``xi`` are ``(3,)`` or ``(N, 3)`` (broadcast against each other); units m, rad,
     m/s, rad/s. Exact for every ω, including ω = 0 (see the module docstring).
@@ -40,8 +56,9 @@ def integrate_body_velocity(q, xi, dt) -> np.ndarray:
     return out
 
 
-def simulate(model, q0, controls, dt) -> np.ndarray:
-    """Poses ``(N + 1, 3)`` visited by ``model`` from ``q0`` under ``controls`` ``(N, m)``, each held for ``dt`` [s].
+def simulate(model: _Model, q0: ArrayLike, controls: ArrayLike, dt: ArrayLike) -> NDArray[np.float64]:
+    """Poses ``(N + 1, 3)`` visited by ``model`` from ``q0`` under ``controls`` ``(N, m)``, each held for
+    ``dt`` [s].
 
     ``dt`` is a number or one duration per control row ``(N,)``. Row 0 is ``q0`` (heading
     wrapped); every step is exact (``model.step``).
@@ -54,6 +71,6 @@ def simulate(model, q0, controls, dt) -> np.ndarray:
         steps = np.full(len(controls), check_scalar(dt, "dt"))
     path = np.empty((len(controls) + 1, 3))
     path[0] = q[0], q[1], wrap_array(q[2])
-    for k, (u, h) in enumerate(zip(controls, steps)):
+    for k, (u, h) in enumerate(zip(controls, steps, strict=True)):
         path[k + 1] = model.step(path[k], u, float(h))
     return path

@@ -1,4 +1,5 @@
-"""Whole-body velocity kinematics of a mobile manipulator whose base obeys a wheeled model (chapter §3.2, §3.6.4).
+"""Whole-body velocity kinematics of a mobile manipulator whose base obeys a wheeled model (chapter §3.2,
+§3.6.4).
 
 The robot's coordinates hold a planar base joint ``(x, y, θ)`` and the arm's joints; its
 Jacobian ``J(q)`` (6 × dof) takes ``q̇``. The base cannot move along every (ẋ, ẏ, θ̇): only
@@ -13,13 +14,21 @@ base's constraints, the nonholonomic ones of a differential drive included.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array
+from .models import WheeledRobot
+
+if TYPE_CHECKING:  # the robot package imports Pinocchio, which kinematics.mobile does not need
+    from ..robot import Robot
+    from ..robot.coordinates import JointCoordinates
 
 
-def _base_joint(robot):
+def _base_joint(robot: Robot) -> JointCoordinates:
     planar = [joint for joint in robot.coordinates.joints if joint.kind == "planar"]
     if len(planar) != 1:
         raise KinematicsError(
@@ -29,7 +38,7 @@ def _base_joint(robot):
     return planar[0]
 
 
-def whole_body_velocity_map(robot, base, q) -> np.ndarray:
+def whole_body_velocity_map(robot: Robot, base: WheeledRobot, q: ArrayLike) -> NDArray[np.float64]:
     """``T(q)`` ``(dof, dof − 3 + m)``: (base controls u, other joint rates) → q̇ of every coordinate."""
     q = check_array(q, "q", (robot.dof,), batch=False)
     u = _base_joint(robot).idx_user
@@ -42,7 +51,7 @@ def whole_body_velocity_map(robot, base, q) -> np.ndarray:
     return T
 
 
-def whole_body_names(robot, base) -> list[str]:
+def whole_body_names(robot: Robot, base: WheeledRobot) -> list[str]:
     """Names of the columns of :func:`whole_body_jacobian`: the base controls, then the other joints."""
     joint = _base_joint(robot)
     names = robot.joint_names
@@ -50,7 +59,9 @@ def whole_body_names(robot, base) -> list[str]:
     return names[:u] + [f"{joint.name}_{c}" for c in base.controls] + names[u + 3 :]
 
 
-def whole_body_jacobian(robot, base, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+def whole_body_jacobian(
+    robot: Robot, base: WheeledRobot, q: ArrayLike, frame: str | None = None, reference: str = "world"
+) -> NDArray[np.float64]:
     """``J_wb = J(q) T(q)`` ``(6, dof − 3 + m)``, rows ``[vx, vy, vz, ωx, ωy, ωz]`` of ``frame``.
 
     ``reference`` as for ``robot.jacobian`` (``"world"``: frame-origin velocity and angular

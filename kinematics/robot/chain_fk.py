@@ -15,23 +15,41 @@ batched matrix product and no BLAS threads are involved.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import NDArray
 
 from .._layout import CHUNK
 from ..spatial.axis_angle import rotvec_to_matrix
+
+if TYPE_CHECKING:
+    from .coordinates import Coordinates
+
+_Column = tuple[int, NDArray[np.float64], NDArray[np.float64] | None]
+"""A Jacobian column's (user index, world axis (3, n), origin of the turn (3, n) or None for a slide)."""
+
+
+class _Robot(Protocol):
+    """What is read of a :class:`~kinematics.robot.Robot` (a protocol: the robot module imports this one)."""
+
+    @property
+    def model(self) -> pin.Model: ...
+
+    @property
+    def coordinates(self) -> Coordinates: ...
 
 
 @dataclass(frozen=True)
 class _Step:
     kind: str  # "revolute" | "prismatic" | "planar" | "free"
     idx_user: int
-    C: np.ndarray  # (3, 3) constant factor
-    b: np.ndarray  # (3,) joint origin offset, in the previous step's S axes
+    C: NDArray[np.float64]  # (3, 3) constant factor
+    b: NDArray[np.float64]  # (3,) joint origin offset, in the previous step's S axes
 
 
-def _frame_to_z(k: np.ndarray) -> np.ndarray:
+def _frame_to_z(k: NDArray[np.float64]) -> NDArray[np.float64]:
     """A rotation ``A`` with ``A ẑ = k`` (unit k); the identity when k is already ẑ."""
     if np.array_equal(k, [0.0, 0.0, 1.0]):
         return np.eye(3)
@@ -44,7 +62,7 @@ def _frame_to_z(k: np.ndarray) -> np.ndarray:
 class ChainFK:
     """Batched poses of one frame: ``ChainFK(robot, frame_id)(Q)`` → ``(N, 4, 4)`` for user ``Q (N, dof)``."""
 
-    def __init__(self, robot, frame_id: int):
+    def __init__(self, robot: _Robot, frame_id: int) -> None:
         model = robot.model
         data = model.createData()
         pin.computeJointJacobians(model, data, pin.neutral(model))
@@ -60,13 +78,15 @@ class ChainFK:
                 kind = "prismatic" if joint.kind == "prismatic" else "revolute"
                 A = _frame_to_z(S[:3, 0] if kind == "prismatic" else S[3:, 0])
             placement = model.jointPlacements[j]
-            steps.append(_Step(kind, joint.idx_user, A_prev.T @ placement.rotation @ A, A_prev.T @ placement.translation))
+            steps.append(
+                _Step(kind, joint.idx_user, A_prev.T @ placement.rotation @ A, A_prev.T @ placement.translation)
+            )
             A_prev = A
         self._steps = tuple(steps)
         self._R_end = A_prev.T @ frame.placement.rotation
         self._p_end = A_prev.T @ frame.placement.translation
 
-    def __call__(self, Q: np.ndarray, chunk: int = CHUNK) -> np.ndarray:
+    def __call__(self, Q: NDArray[np.float64], chunk: int = CHUNK) -> NDArray[np.float64]:
         H = np.empty((len(Q), 4, 4))
         for start in range(0, len(Q), chunk):
             self._fill(Q[start:start + chunk], H[start:start + chunk])
@@ -77,7 +97,7 @@ class ChainFK:
         """Whether :meth:`jacobians` applies: no free-flying joint on the chain."""
         return all(step.kind != "free" for step in self._steps)
 
-    def jacobians(self, Q: np.ndarray, chunk: int = CHUNK) -> tuple[np.ndarray, np.ndarray]:
+    def jacobians(self, Q: NDArray[np.float64], chunk: int = CHUNK) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """World-axes geometric Jacobians ``(N, 6, dof)`` of the frame (Pinocchio ``LOCAL_WORLD_ALIGNED``,
         columns ∂/∂ user coordinates), and the frame's rotations ``(N, 3, 3)`` from the same pass: a
         joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per
@@ -85,6 +105,7 @@ class ChainFK:
         covered (see :attr:`has_jacobians`)."""
         J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
         R = np.empty((len(Q), 3, 3))
+        columns: list[_Column]
         for start in range(0, len(Q), chunk):
             part = slice(start, start + chunk)
             H, columns = np.empty((len(Q[part]), 4, 4)), []
@@ -102,7 +123,7 @@ class ChainFK:
                 J[3:, index, part] = a
         return np.ascontiguousarray(J.transpose(2, 0, 1)), R
 
-    def _fill(self, Q: np.ndarray, H: np.ndarray, columns: list | None = None) -> None:
+    def _fill(self, Q: NDArray[np.float64], H: NDArray[np.float64], columns: list[_Column] | None = None) -> None:
         """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,
         origin of the turn or None for a slide), for :meth:`jacobians`."""
         # S and p are kept as columns of shape (3, n): S[:, j] over all n configurations
@@ -143,10 +164,10 @@ class ChainFK:
         H[:, 3, 3] = 1.0
 
 
-def _combine(columns: list[np.ndarray], weights: np.ndarray) -> np.ndarray:
+def _combine(columns: list[NDArray[np.float64]], weights: NDArray[np.float64]) -> NDArray[np.float64]:
     """``Σ_k weights[k] · columns[k]``, skipping zero weights and multiplying by ±1 for free."""
     total = None
-    for column, w in zip(columns, weights.tolist()):
+    for column, w in zip(columns, weights.tolist(), strict=True):
         if w == 0.0:
             continue
         term = column if w == 1.0 else -column if w == -1.0 else w * column

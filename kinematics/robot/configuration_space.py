@@ -3,16 +3,31 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
 
 from ..spatial.angles import wrap_array
 from ..spatial.axis_angle import matrix_to_rotvec, rotvec_to_matrix
 from ..validation import check_array
 
+if TYPE_CHECKING:
+    from .coordinates import Coordinates
+
 _SYMBOLS = {"R": "ℝ", "S": "𝕊", "SO3": "SO(3)"}
 _SUPERSCRIPTS = str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+class _Robot(Protocol):
+    """What is read of a :class:`~kinematics.robot.Robot` (a protocol: the robot module imports this one)."""
+
+    @property
+    def model(self) -> pin.Model: ...
+
+    @property
+    def coordinates(self) -> Coordinates: ...
 
 
 @dataclass(frozen=True)
@@ -39,7 +54,7 @@ class ConfigurationSpace:
     def internal(self) -> tuple[str, ...]:
         return tuple(n for n in self.names if n not in self.external)
 
-    def difference(self, q1, q0) -> np.ndarray:
+    def difference(self, q1: ArrayLike, q0: ArrayLike) -> NDArray[np.float64]:
         """``q1 − q0`` with every 𝕊 coordinate wrapped to (−π, π] (the short way round the circle) and,
         for a free-flying base, the orientation part replaced by the rotation vector of ``R(q0)ᵀ R(q1)``."""
         q1, q0 = check_array(q1, "q1", (self.dimension,)), check_array(q0, "q0", (self.dimension,))
@@ -76,7 +91,7 @@ class ConfigurationSpace:
         return " × ".join(text)
 
     @classmethod
-    def of(cls, robot) -> "ConfigurationSpace":
+    def of(cls, robot: _Robot) -> ConfigurationSpace:
         coordinates = robot.coordinates
         factors = tuple(s for joint in coordinates.joints for s in joint.spaces)
         external = tuple(
@@ -87,11 +102,11 @@ class ConfigurationSpace:
         return cls(tuple(coordinates.names), factors, external, _two_joint_topology(robot, factors))
 
 
-def _joint_id(model, name: str) -> int:
+def _joint_id(model: pin.Model, name: str) -> int:
     return list(model.names).index(name)
 
 
-def _two_joint_topology(robot, factors: tuple[str, ...]) -> str | None:
+def _two_joint_topology(robot: _Robot, factors: tuple[str, ...]) -> str | None:
     if len(robot.coordinates.joints) != 2 or len(factors) != 2:
         return None
     count = factors.count("S")
@@ -104,7 +119,7 @@ def _two_joint_topology(robot, factors: tuple[str, ...]) -> str | None:
     return "torus"
 
 
-def _joint_axes(robot) -> list[tuple[np.ndarray, np.ndarray]]:
+def _joint_axes(robot: _Robot) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """Point and unit direction of each joint axis in the world at the neutral configuration."""
     model, data = robot.model, robot.model.createData()
     pin.computeJointJacobians(model, data, pin.neutral(model))

@@ -16,8 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import URDFError
 from ..spatial.quaternions import quat_to_axis_angle
@@ -79,15 +79,17 @@ _KINDS = {
 class Coordinates:
     """The map between user coordinates ``q`` (``dof``) and Pinocchio's ``(nq,)`` / ``(nv,)`` vectors."""
 
-    def __init__(self, model):
-        joints, user = [], 0
+    def __init__(self, model: pin.Model) -> None:
+        joints: list[JointCoordinates] = []
+        user = 0
         for j in range(1, model.njoints):
             shortname = model.joints[j].shortname()
             kind = _KINDS.get(shortname)
             if kind is None:
                 raise URDFError(
                     f"joint {model.names[j]!r} is a Pinocchio {shortname}, which has no one-number-per-"
-                    f"degree-of-freedom coordinates here; supported: revolute, continuous, prismatic, planar, floating, fixed"
+                    "degree-of-freedom coordinates here; supported: revolute, continuous, prismatic, planar, floating, "
+                    "fixed"
                 )
             joint = JointCoordinates(model.names[j], kind, model.joints[j].idx_q, model.joints[j].idx_v, user)
             joints.append(joint)
@@ -103,7 +105,7 @@ class Coordinates:
         self._sample_span = np.where(np.isfinite(self.upper), self.upper, span) - self._sample_lower
         self._free = [joint.idx_user + 3 for joint in joints if joint.kind == "free"]
 
-    def _limits(self, model) -> tuple[np.ndarray, np.ndarray]:
+    def _limits(self, model: pin.Model) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         lower, upper = np.full(self.dof, -np.inf), np.full(self.dof, np.inf)
         for joint in self.joints:
             if joint.kind in ("revolute", "prismatic"):
@@ -117,11 +119,11 @@ class Coordinates:
                     upper[joint.idx_user + k] = hi if abs(hi) < NO_LIMIT_READ else np.inf
         return lower, upper
 
-    def check(self, q, name: str = "q") -> np.ndarray:
+    def check(self, q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
         """Validate user coordinates: ``(dof,)`` or ``(N, dof)``, finite."""
         return check_array(q, name, (self.dof,))
 
-    def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
+    def sample(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
         """``n`` configurations ``(n, dof)`` uniform within the limits (unbounded coordinates within
         :data:`SAMPLE_SPAN`), a free-flying base's orientation uniform over SO(3)."""
         Q = self._sample_lower + self._sample_span * rng.random((n, self.dof))
@@ -131,9 +133,9 @@ class Coordinates:
             Q[:, start:start + 3] = axis * angle[:, None]
         return Q
 
-    def to_pinocchio(self, q: np.ndarray) -> np.ndarray:
+    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         """User coordinates ``(..., dof)`` → Pinocchio configuration ``(..., nq)``."""
-        out = np.empty(q.shape[:-1] + (self.nq,))
+        out = np.empty((*q.shape[:-1], self.nq))
         for joint in self.joints:
             u, i = joint.idx_user, joint.idx_q
             if joint.kind in ("revolute", "prismatic"):
@@ -151,10 +153,10 @@ class Coordinates:
                 out[..., i + 6] = np.cos(0.5 * theta)
         return out
 
-    def from_pinocchio(self, q_pin: np.ndarray) -> np.ndarray:
+    def from_pinocchio(self, q_pin: ArrayLike) -> NDArray[np.float64]:
         """Pinocchio configuration ``(..., nq)`` → user coordinates ``(..., dof)``; angles in (−π, π]."""
         q_pin = np.asarray(q_pin, dtype=float)
-        out = np.empty(q_pin.shape[:-1] + (self.dof,))
+        out = np.empty((*q_pin.shape[:-1], self.dof))
         for joint in self.joints:
             u, i = joint.idx_user, joint.idx_q
             if joint.kind in ("revolute", "prismatic"):
@@ -173,7 +175,7 @@ class Coordinates:
                 out[..., u + 3:u + 6] = v * np.where(s > 0.0, angle / np.where(s > 0.0, s, 1.0), 2.0)[..., None]
         return out
 
-    def jacobian_to_user(self, J: np.ndarray, q: np.ndarray) -> np.ndarray:
+    def jacobian_to_user(self, J: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Columns of a Pinocchio Jacobian ``(6, nv)`` → derivatives w.r.t. user coordinates ``(6, dof)``.
 
         Planar and free joints differ: Pinocchio's velocity is in the joint's own axes, so
@@ -181,7 +183,7 @@ class Coordinates:
         ∂/∂(rx, ry, rz) of a free joint go through the right Jacobian of the exponential map
         (``ω_local = J_r(r) ṙ``, ``pin.Jexp3``).
         """
-        out = np.empty(J.shape[:-1] + (self.dof,))
+        out = np.empty((*J.shape[:-1], self.dof))
         for joint in self.joints:
             u, v = joint.idx_user, joint.idx_v
             if joint.kind == "planar":

@@ -35,13 +35,25 @@ parallel that are not exactly so, where the error is about ``parallel_tol`` × a
 
 from __future__ import annotations
 
+from itertools import pairwise
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pinocchio as pin
+from numpy.typing import NDArray
 
 from ..dh import CONVENTIONS, DHLink, DHTable
 from ..errors import KinematicsError
 from ..spatial.transforms import invert_transform
 from ..validation import NAME_PATTERN, check_choice, check_scalar
+
+if TYPE_CHECKING:
+    from .robot import Robot
+
+_Axis = tuple[NDArray[np.float64], NDArray[np.float64]]
+"""A joint axis line: (point, unit direction) in the base frame."""
+_Normal = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+"""A common normal ``(f, g, x)``: from f on one axis to g on the next, along unit x."""
 
 PARALLEL_TOL = 1e-9
 """Two axes are parallel when the sine of the angle between them is below this."""
@@ -54,7 +66,7 @@ JOINT_KINDS = {"revolute": "revolute", "continuous": "revolute", "prismatic": "p
 
 
 def robot_to_dh(
-    robot,
+    robot: Robot,
     tip: str | None = None,
     base: str | None = None,
     convention: str = "standard",
@@ -88,7 +100,7 @@ def robot_to_dh(
     pin.framesForwardKinematics(model, data, robot.pinocchio_q(np.zeros(robot.dof)))
     world_base = np.eye(4) if base_id is None else data.oMf[base_id].homogeneous
     base_world = invert_transform(world_base)
-    axes = [_axis(data, j, kind, base_world) for j, kind in zip(chain, kinds)]
+    axes = [_axis(data, j, kind, base_world) for j, kind in zip(chain, kinds, strict=True)]
     tip_pose = base_world @ data.oMf[tip_id].homogeneous
 
     origin0 = _foot(*axes[0], np.zeros(3))
@@ -97,13 +109,15 @@ def robot_to_dh(
     directions = [u for _, u in axes]
     frames = [_make_frame(origin0, x0, directions[0])]
     if convention == "standard":  # {k} on axis k+1, {n} on axis n
-        frames += [_make_frame(g, x, z) for (f, g, x), z in zip(normals, directions[1:] + directions[-1:])]
-        rows = [_standard_row(invert_transform(A) @ B) for A, B in zip(frames, frames[1:])]
+        frames += [
+            _make_frame(g, x, z) for (_f, g, x), z in zip(normals, directions[1:] + directions[-1:], strict=True)
+        ]
+        rows = [_standard_row(invert_transform(A) @ B) for A, B in pairwise(frames)]
     else:  # {k} on axis k
-        frames += [_make_frame(f, x, z) for (f, g, x), z in zip(normals, directions)]
-        rows = [_modified_row(invert_transform(A) @ B) for A, B in zip(frames, frames[1:])]
+        frames += [_make_frame(f, x, z) for (f, _g, x), z in zip(normals, directions, strict=True)]
+        rows = [_modified_row(invert_transform(A) @ B) for A, B in pairwise(frames)]
 
-    links = [_link(robot, j, kind, row) for j, kind, row in zip(chain, kinds, rows)]
+    links = [_link(robot, j, kind, row) for j, kind, row in zip(chain, kinds, rows, strict=True)]
     name = robot.name if NAME_PATTERN.fullmatch(robot.name) else "dh_robot"
     tool = invert_transform(frames[-1]) @ tip_pose
     return DHTable(links, convention=convention, name=name, base=frames[0], tool=tool)
@@ -113,7 +127,7 @@ dh_from_robot = robot_to_dh
 """The contract's older name of :func:`robot_to_dh`."""
 
 
-def _chain(model, base_id, tip_id, base, tip) -> list[int]:
+def _chain(model: pin.Model, base_id: int | None, tip_id: int, base: str | None, tip: str) -> list[int]:
     """Pinocchio joint ids from just after ``base``'s joint down to ``tip``'s joint."""
     path = list(model.supports[model.frames[tip_id].parentJoint])  # root (0) … tip joint
     base_joint = 0 if base_id is None else model.frames[base_id].parentJoint
@@ -125,7 +139,7 @@ def _chain(model, base_id, tip_id, base, tip) -> list[int]:
     return chain
 
 
-def _kind(robot, j: int) -> str:
+def _kind(robot: Robot, j: int) -> str:
     joint = robot.coordinates.joints[j - 1]
     if joint.kind not in JOINT_KINDS:
         raise KinematicsError(
@@ -134,7 +148,7 @@ def _kind(robot, j: int) -> str:
     return JOINT_KINDS[joint.kind]
 
 
-def _axis(data, j: int, kind: str, base_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _axis(data: pin.Data, j: int, kind: str, base_world: NDArray[np.float64]) -> _Axis:
     """Point and unit direction of joint j's axis line in the base frame.
 
     From the joint's motion subspace S = (v, ω) in its own frame: a revolute axis has
@@ -151,12 +165,12 @@ def _axis(data, j: int, kind: str, base_world: np.ndarray) -> tuple[np.ndarray, 
     return H[:3, :3] @ point + H[:3, 3], direction / np.linalg.norm(direction)
 
 
-def _foot(point: np.ndarray, direction: np.ndarray, p: np.ndarray) -> np.ndarray:
+def _foot(point: NDArray[np.float64], direction: NDArray[np.float64], p: NDArray[np.float64]) -> NDArray[np.float64]:
     """The point of the line (point, unit direction) nearest p."""
     return point + ((p - point) @ direction) * direction
 
 
-def _unit_normal_to(v: np.ndarray, z: np.ndarray) -> np.ndarray:
+def _unit_normal_to(v: NDArray[np.float64], z: NDArray[np.float64]) -> NDArray[np.float64]:
     """v with its component along unit z removed (twice, for rounding), normalised."""
     for _ in range(2):
         v = v - (v @ z) * z
@@ -164,16 +178,23 @@ def _unit_normal_to(v: np.ndarray, z: np.ndarray) -> np.ndarray:
     return v
 
 
-def _base_x(z0: np.ndarray, parallel_tol: float) -> np.ndarray:
+def _base_x(z0: NDArray[np.float64], parallel_tol: float) -> NDArray[np.float64]:
     ex, ey = np.eye(3)[0], np.eye(3)[1]
     return _unit_normal_to(ex if np.linalg.norm(np.cross(ex, z0)) > parallel_tol else ey, z0)
 
 
-def _common_normals(axes, origin0, x0, tip, parallel_tol, intersect_tol) -> list[tuple]:
+def _common_normals(
+    axes: list[_Axis],
+    origin0: NDArray[np.float64],
+    x0: NDArray[np.float64],
+    tip: NDArray[np.float64],
+    parallel_tol: float,
+    intersect_tol: float,
+) -> list[_Normal]:
     """``(f_k, g_k, x_k)`` for k = 1 … n: the common normal of axes k and k+1 runs from f_k on
     axis k to g_k on axis k+1 along x_k; for k = n, from axis n to the tip point."""
     out, prev, prev_x = [], origin0, x0
-    for (p, u), (r, w) in zip(axes, axes[1:]):
+    for (p, u), (r, w) in pairwise(axes):
         c = np.cross(u, w)
         s = np.linalg.norm(c)
         if s > parallel_tol:  # skew or intersecting: x along ±c, exactly normal to both axes
@@ -199,14 +220,14 @@ def _common_normals(axes, origin0, x0, tip, parallel_tol, intersect_tol) -> list
     return out
 
 
-def _make_frame(origin: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+def _make_frame(origin: NDArray[np.float64], x: NDArray[np.float64], z: NDArray[np.float64]) -> NDArray[np.float64]:
     """The 4×4 pose with axes x̂, ẑ × x̂, ẑ at ``origin``."""
     H = np.eye(4)
     H[:3, 0], H[:3, 1], H[:3, 2], H[:3, 3] = x, np.cross(z, x), z, origin
     return H
 
 
-def _standard_row(T: np.ndarray) -> tuple[float, float, float, float]:
+def _standard_row(T: NDArray[np.float64]) -> tuple[float, float, float, float]:
     """(a, α, d, θ) with T = Rz(θ) Tz(d) Tx(a) Rx(α) (Eq. 3.162)."""
     theta = np.arctan2(T[1, 0], T[0, 0])
     alpha = np.arctan2(T[2, 1], T[2, 2])
@@ -214,7 +235,7 @@ def _standard_row(T: np.ndarray) -> tuple[float, float, float, float]:
     return float(a), float(alpha), float(T[2, 3]), float(theta)
 
 
-def _modified_row(T: np.ndarray) -> tuple[float, float, float, float]:
+def _modified_row(T: NDArray[np.float64]) -> tuple[float, float, float, float]:
     """(a, α, d, θ) with T = Rx(α) Tx(a) Rz(θ) Tz(d) (Craig)."""
     alpha = np.arctan2(-T[1, 2], T[2, 2])
     theta = np.arctan2(-T[0, 1], T[0, 0])
@@ -222,7 +243,7 @@ def _modified_row(T: np.ndarray) -> tuple[float, float, float, float]:
     return float(T[0, 3]), float(alpha), float(d), float(theta)
 
 
-def _link(robot, j: int, kind: str, row) -> DHLink:
+def _link(robot: Robot, j: int, kind: str, row: tuple[float, float, float, float]) -> DHLink:
     a, alpha, d, theta = row
     joint = robot.coordinates.joints[j - 1]
     bounds = robot.lower[joint.idx_user], robot.upper[joint.idx_user]

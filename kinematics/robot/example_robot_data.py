@@ -87,5 +87,7 @@ def share_dir() -> Path:
 def urdf_path(name: str) -> Path:
     """Path of the URDF of example-robot-data robot ``name``; unknown names list the valid ones."""
     if name not in ROBOTS:
-        raise KinematicsError(f"robot name must be one of the example-robot-data robots {', '.join(sorted(ROBOTS))}; got {name!r}")
+        raise KinematicsError(
+            f"robot name must be one of the example-robot-data robots {', '.join(sorted(ROBOTS))}; got {name!r}"
+        )
     return share_dir() / "example-robot-data" / "robots" / ROBOTS[name]

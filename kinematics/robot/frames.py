@@ -11,7 +11,7 @@ GRIPPER_DEPTH = 2
 """A branch whose sub-chains have at most this many joints is a gripper, not a new limb."""
 
 
-def frame_ids(model) -> dict[str, int]:
+def frame_ids(model: pin.Model) -> dict[str, int]:
     """Frame name → Pinocchio frame id; a link (BODY) wins over a joint of the same name."""
     ids: dict[str, int] = {}
     for fid, frame in enumerate(model.frames):
@@ -22,7 +22,7 @@ def frame_ids(model) -> dict[str, int]:
     return ids
 
 
-def default_ee_frame(model) -> str:
+def default_ee_frame(model: pin.Model) -> str:
     """The tip of the longest serial chain.
 
     Follow the deepest joint path from the root. If it ends in a gripper-like branch
@@ -57,7 +57,7 @@ def default_ee_frame(model) -> str:
             f, n = model.frames[f].parentFrame, n + 1
         return n
 
-    def preference(f: int) -> tuple:
+    def preference(f: int) -> tuple[int, int, int]:
         name = model.frames[f].name.lower()
         rank = next((len(EE_WORDS) - i for i, word in enumerate(EE_WORDS) if word in name), 0)
         return rank, fixed_depth(f), f

@@ -6,6 +6,7 @@ Sources, tried in this order: an example-robot-data name (``"panda"``); a descri
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from ..descriptions import load_description
@@ -17,7 +18,7 @@ from .robot import Robot
 DESCRIPTION_SUFFIXES = (".toml",)
 
 
-def load(source) -> Robot:
+def load(source: str | os.PathLike[str] | bytes) -> Robot:
     """A Robot from an example-robot-data name, a URDF path or text, or a ``robots/`` description file."""
     if isinstance(source, str) and source in ROBOTS:
         return Robot.from_urdf(urdf_path(source), package_dirs=[share_dir()])

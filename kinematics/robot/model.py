@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from typing import Literal
 
 import pinocchio as pin
 
@@ -15,7 +16,7 @@ from ..errors import URDFError
 from ..urdf import parse_urdf
 
 
-def build_model(text: str):
+def build_model(text: str) -> pin.Model:
     """Pinocchio model of validated URDF ``text``; urdfdom's stderr becomes the URDFError message."""
     parse_urdf(text)
     with _captured_stderr() as captured:
@@ -32,7 +33,7 @@ def build_model(text: str):
 class _captured_stderr:
     """Redirect the process's file descriptor 2 (where urdfdom writes) into a temporary file."""
 
-    def __enter__(self):
+    def __enter__(self) -> _captured_stderr:
         self._file = tempfile.TemporaryFile()
         self._saved = os.dup(2)
         os.dup2(self._file.fileno(), 2)
@@ -43,7 +44,7 @@ class _captured_stderr:
         self._file.seek(0)
         return self._file.read(64 * 1024).decode("utf-8", errors="replace")
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         os.dup2(self._saved, 2)
         os.close(self._saved)
         self._file.close()

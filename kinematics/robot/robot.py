@@ -8,21 +8,22 @@ never import this module; the methods here bind them.
 Threads. ``robot.model`` is shared and never written after construction. Everything a computation
 writes lives per thread (a ``threading.local``): each thread that uses the robot gets its own
 ``pinocchio.Data`` on its first call (``robot.data`` is the calling thread's) and its own scratch objects
-(:meth:`Robot.thread_cache`), so one Robot may be used from several threads at once. What is read-only once built — batch-FK chains, IK seed tables —
-is built once per robot and shared (:meth:`Robot.cache`).
+(:meth:`Robot.thread_cache`), so one Robot may be used from several threads at once. What is read-only once
+built — batch-FK chains, IK seed tables — is built once per robot and shared (:meth:`Robot.cache`).
 """
 
 from __future__ import annotations
 
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Hashable, Iterable, Sequence
 from math import isfinite
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
 from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacement
 
 from ..errors import KinematicsError, URDFError
@@ -36,8 +37,15 @@ from .coordinates import Coordinates
 from .frames import default_ee_frame, frame_ids
 from .model import build_model
 
+if TYPE_CHECKING:
+    from ..dh import DHTable
+
 REFERENCE_FRAMES = {"world": pin.LOCAL_WORLD_ALIGNED, "local": pin.LOCAL}
 _FLOAT64 = np.dtype(np.float64)
+_T = TypeVar("_T")
+
+PackageDirs = str | os.PathLike[str] | Iterable[str | os.PathLike[str]] | None
+"""Folders searched for ``package://`` meshes: None, one folder, or an iterable of folders."""
 
 
 class Robot:
@@ -49,8 +57,8 @@ class Robot:
     takes effect at once.
     """
 
-    def __init__(self, urdf: str, ee_frame: str | None = None, package_dirs=None, urdf_path: Path | None = None,
-                 dh=None):
+    def __init__(self, urdf: str, ee_frame: str | None = None, package_dirs: PackageDirs = None,
+                 urdf_path: Path | None = None, dh: DHTable | None = None) -> None:
         self.model = build_model(urdf)
         self.dh = dh
         """The :class:`~kinematics.dh.DHTable` this robot was made from, or None."""
@@ -60,20 +68,22 @@ class Robot:
         self._urdf_path = urdf_path
         self._frame_ids = frame_ids(self.model)
         self._thread = threading.local()  # .data and .scratch: what the calling thread writes (see _thread_data)
-        self._cache: dict = {}
+        self._cache: dict[Hashable, Any] = {}
         self._cache_lock = threading.Lock()
-        self._same_q = {joint.kind for joint in self.coordinates.joints} <= {"revolute", "prismatic"}  # user q is Pinocchio's
+        # True when user q is Pinocchio's q (revolute and prismatic joints only)
+        self._same_q = {joint.kind for joint in self.coordinates.joints} <= {"revolute", "prismatic"}
         self._q_shape = (self.coordinates.dof,)
         self.ee_frame = default_ee_frame(self.model) if ee_frame is None else ee_frame
 
     @classmethod
-    def from_urdf(cls, path_or_xml, package_dirs=None, ee_frame: str | None = None) -> Robot:
+    def from_urdf(cls, path_or_xml: str | os.PathLike[str] | bytes, package_dirs: PackageDirs = None,
+                  ee_frame: str | None = None) -> Robot:
         """Load a URDF file or URDF XML text; ``package_dirs`` are searched first for ``package://`` meshes."""
         text, path = read_urdf(path_or_xml)
         return cls(text, ee_frame=ee_frame, package_dirs=package_dirs, urdf_path=path)
 
     @classmethod
-    def from_dh(cls, table) -> Robot:
+    def from_dh(cls, table: DHTable) -> Robot:
         """The robot of a :class:`~kinematics.dh.DHTable`, through its generated URDF."""
         return cls(table.to_urdf(), ee_frame=table.ee_frame, dh=table)
 
@@ -106,24 +116,24 @@ class Robot:
         self._ee_frame, self._ee_id = frame, fid
 
     @property
-    def lower(self) -> np.ndarray:
+    def lower(self) -> NDArray[np.float64]:
         """Lower joint limits ``(dof,)`` [rad or m]; ``-inf`` where unbounded."""
         return self.coordinates.lower.copy()
 
     @property
-    def upper(self) -> np.ndarray:
+    def upper(self) -> NDArray[np.float64]:
         """Upper joint limits ``(dof,)`` [rad or m]; ``+inf`` where unbounded."""
         return self.coordinates.upper.copy()
 
     @property
-    def data(self):
+    def data(self) -> pin.Data:
         """The calling thread's ``pinocchio.Data`` of ``model`` (each thread has its own)."""
         try:
             return self._thread.data
         except AttributeError:
             return self._thread_data()
 
-    def _thread_data(self):
+    def _thread_data(self) -> pin.Data:
         """The calling thread's first use: its own Data and scratch."""
         self._thread.scratch = {}
         self._thread.data = self.model.createData()
@@ -153,17 +163,19 @@ class Robot:
             return self._ee_id
         fid = self._frame_ids.get(frame) if isinstance(frame, str) else None
         if fid is None:
-            raise KinematicsError(f"{name} must be one of the robot's frames {', '.join(self._frame_ids)}; got {frame!r:.80}")
+            raise KinematicsError(
+                f"{name} must be one of the robot's frames {', '.join(self._frame_ids)}; got {frame!r:.80}"
+            )
         return fid
 
-    def check_q(self, q, name: str = "q") -> np.ndarray:
+    def check_q(self, q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
         """``q`` validated as one configuration: finite float64 ``(dof,)`` (``q`` itself when it already is one)."""
         if type(q) is np.ndarray and q.dtype is _FLOAT64 and q.shape == self._q_shape and isfinite(sum(q.tolist())):
             return q
         return check_array(q, name, self._q_shape, batch=False)
 
     # -- caches ------------------------------------------------------------------------------
-    def cache(self, key, build: Callable[..., Any], *args):
+    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T:
         """The robot's shared, read-only object under ``key``, built once by ``build(*args)`` (from any thread)."""
         value = self._cache.get(key)
         if value is None:
@@ -173,8 +185,9 @@ class Robot:
                     value = self._cache[key] = build(*args)
         return value
 
-    def thread_cache(self, key, build: Callable[..., Any], *args):
-        """The calling thread's own object under ``key`` (scratch that a computation writes), built by ``build(*args)``."""
+    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T:
+        """The calling thread's own object under ``key`` (scratch that a computation writes), built by
+        ``build(*args)``."""
         try:
             scratch = self._thread.scratch
         except AttributeError:
@@ -186,20 +199,20 @@ class Robot:
         return value
 
     # -- configurations ----------------------------------------------------------------------
-    def neutral(self) -> np.ndarray:
+    def neutral(self) -> NDArray[np.float64]:
         """Pinocchio's neutral configuration in user coordinates (may lie outside the limits)."""
         return self.coordinates.from_pinocchio(pin.neutral(self.model))
 
-    def random_q(self, rng=None) -> np.ndarray:
+    def random_q(self, rng: int | np.random.Generator | None = None) -> NDArray[np.float64]:
         """A uniformly random configuration within the limits; unbounded angles in [−π, π], unbounded
         lengths in [−1, 1] m, and a free-flying base's orientation uniform over SO(3)."""
         return self.coordinates.sample(check_rng(rng), 1)[0]
 
-    def random_q_batch(self, n: int, rng=None) -> np.ndarray:
+    def random_q_batch(self, n: int, rng: int | np.random.Generator | None = None) -> NDArray[np.float64]:
         """``n`` configurations ``(n, dof)`` drawn as :meth:`random_q` draws one."""
         return self.coordinates.sample(check_rng(rng), check_count(n, "n"))
 
-    def pinocchio_q(self, q) -> np.ndarray:
+    def pinocchio_q(self, q: ArrayLike) -> NDArray[np.float64]:
         """Pinocchio's configuration vector ``(nq,)`` for user coordinates ``q`` (validated)."""
         return self.coordinates.to_pinocchio(self.check_q(q))
 
@@ -208,11 +221,14 @@ class Robot:
     # whose coordinates Pinocchio shares, a known frame — and hand anything else to the
     # checked path, which validates every argument and says what is wrong.
 
-    def fk(self, q, frame: str | None = None) -> np.ndarray:
+    def fk(self, q: ArrayLike, frame: str | None = None) -> NDArray[np.float64]:
         """Pose ``H`` (4×4) of ``frame`` (default ``ee_frame``) in the world at configuration ``q``."""
         if self._same_q:
             try:  # q.tolist() fails for lists, nests for 2-D arrays; the sum is NaN or inf if an entry is
-                if type(total := sum(q.tolist())) is float and isfinite(total):  # not for bools or integers
+                if (
+                    type(total := sum(q.tolist())) is float  # type: ignore[union-attr]  # ArrayLike may lack .tolist()
+                    and isfinite(total)
+                ):  # not for bools or integers
                     fid = self._ee_id if frame is None else self._frame_ids[frame]
                     data = self._thread.data  # AttributeError on a thread's first call: the checked path
                     forwardKinematics(self.model, data, q)
@@ -223,13 +239,13 @@ class Robot:
         forwardKinematics(self.model, data, q_pin)
         return updateFramePlacement(self.model, data, fid).homogeneous
 
-    def fk_frames(self, q) -> dict[str, np.ndarray]:
+    def fk_frames(self, q: ArrayLike) -> dict[str, NDArray[np.float64]]:
         """Poses (4×4) of every frame in ``frame_names`` at configuration ``q``."""
         data = self.data
         pin.framesForwardKinematics(self.model, data, self.pinocchio_q(q))
         return {name: data.oMf[fid].homogeneous for name, fid in self._frame_ids.items()}
 
-    def fk_batch(self, Q, frame: str | None = None) -> np.ndarray:
+    def fk_batch(self, Q: ArrayLike, frame: str | None = None) -> NDArray[np.float64]:
         """Poses ``(N, 4, 4)`` of ``frame`` for configurations ``Q`` of shape ``(N, dof)``, vectorised over N."""
         Q = check_array(Q, "Q", (None, self.dof), batch=False)
         return self.chain_fk(frame)(Q)
@@ -239,7 +255,7 @@ class Robot:
         fid = self.frame_id(frame)
         return self.cache(("chain_fk", fid), ChainFK, self, fid)
 
-    def jacobian(self, q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+    def jacobian(self, q: ArrayLike, frame: str | None = None, reference: str = "world") -> NDArray[np.float64]:
         """Geometric Jacobian ``(6, dof)`` of ``frame``, rows ``[vx, vy, vz, ωx, ωy, ωz]``.
 
         ``reference="world"``: velocity of the frame origin and angular velocity in world axes
@@ -248,8 +264,11 @@ class Robot:
         coordinates.
         """
         if self._same_q:
-            try:
-                if type(total := sum(q.tolist())) is float and isfinite(total):  # not for bools or integers
+            try:  # as in fk
+                if (
+                    type(total := sum(q.tolist())) is float  # type: ignore[union-attr]  # ArrayLike may lack .tolist()
+                    and isfinite(total)
+                ):  # not for bools or integers
                     fid = self._ee_id if frame is None else self._frame_ids[frame]
                     J = computeFrameJacobian(self.model, self._thread.data, q, fid, REFERENCE_FRAMES[reference])
                     return J if J.ndim == 2 else J.reshape(6, -1)  # Pinocchio gives a 6 × 1 Jacobian as (6,)
@@ -260,7 +279,7 @@ class Robot:
         J = computeFrameJacobian(self.model, self.data, self.coordinates.to_pinocchio(q), fid, rf)
         return self.coordinates.jacobian_to_user(J.reshape(6, -1), q)
 
-    def jacobian_batch(self, Q, frame: str | None = None, reference: str = "world") -> np.ndarray:
+    def jacobian_batch(self, Q: ArrayLike, frame: str | None = None, reference: str = "world") -> NDArray[np.float64]:
         """Jacobians ``(N, 6, dof)`` of ``frame`` at configurations ``Q`` ``(N, dof)``, as :meth:`jacobian`
         gives them one by one; vectorised over N (a chain with a free-flying joint loops)."""
         Q = check_array(Q, "Q", (None, self.dof), batch=False)
@@ -274,7 +293,7 @@ class Robot:
         return J
 
     # -- velocity kinematics (§3.9) ----------------------------------------------------------
-    def manipulability(self, q, frame: str | None = None, rows=None) -> float:
+    def manipulability(self, q: ArrayLike, frame: str | None = None, rows: Sequence[int] | None = None) -> float:
         """Yoshikawa's manipulability ``sqrt(det(J Jᵀ))`` of the world Jacobian of ``frame`` at ``q``.
 
         ``rows`` picks task rows of ``[vx, vy, vz, ωx, ωy, ωz]`` (e.g. ``(0, 1)`` for the planar
@@ -282,7 +301,8 @@ class Robot:
         """
         return float(manipulability(task_rows(self.jacobian(q, frame), rows)))
 
-    def is_singular(self, q, frame: str | None = None, tol: float | None = None, rows=None) -> bool:
+    def is_singular(self, q: ArrayLike, frame: str | None = None, tol: float | None = None,
+                    rows: Sequence[int] | None = None) -> bool:
         """True if the smallest singular value of the (row-selected) world Jacobian is below ``tol``.
 
         ``tol`` defaults to :data:`kinematics.velocity.SINGULARITY_TOL`; ``rows`` as in :meth:`manipulability`.
@@ -296,7 +316,7 @@ class Robot:
     with the robot first (the method itself, so a solve pays for no extra call)."""
 
 
-def _folders(package_dirs) -> tuple[Path, ...]:
+def _folders(package_dirs: PackageDirs) -> tuple[Path, ...]:
     """``package_dirs`` as a tuple of paths: None, one folder, or an iterable of folders."""
     if package_dirs is None:
         return ()

@@ -12,13 +12,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..validation import check_array
 
 TWO_PI = 2.0 * math.pi
 
 
-def wrap_angle(theta):
+def wrap_angle(theta: ArrayLike) -> float | NDArray[np.float64]:
     """Angle(s) ``theta`` [rad], a number or an array of any shape, wrapped into (−π, π].
 
     >>> wrap_angle(3 * np.pi / 2) == -np.pi / 2, wrap_angle(-np.pi) == np.pi
@@ -44,7 +45,7 @@ def wrap(theta: float) -> float:
     return r + 0.0  # −0.0 becomes 0.0
 
 
-def wrap_array(theta: np.ndarray) -> np.ndarray:
+def wrap_array(theta: NDArray[np.float64]) -> NDArray[np.float64]:
     """Finite angles [rad] into (−π, π], element by element: a new array."""
     r = np.fmod(theta, TWO_PI)
     r -= np.where(r > math.pi, TWO_PI, 0.0)

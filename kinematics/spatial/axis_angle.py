@@ -8,30 +8,33 @@ whose length is the angle and whose direction is the axis. Batch inputs:
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from .._layout import chunks, vector_norm
-from .quaternions import unit_quat_to_axis_angle, rotation_to_quat
+from .._layout import Entry, chunks, vector_norm
 from ..validation import check_array, check_axis_angle, check_rotation
+from .quaternions import rotation_to_quat, unit_quat_to_axis_angle
 
 
-def axis_angle_to_matrix(axis, angle) -> np.ndarray:
+def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike) -> NDArray[np.float64]:
     """Rotation by ``angle`` [rad] about ``axis`` (normalised; zero is an error), by Rodrigues' formula (Eq. 3.86)."""
     k, theta = check_axis_angle(axis, angle)
     return _rodrigues(k, theta)
 
 
-def _rodrigues(k: np.ndarray, theta: np.ndarray) -> np.ndarray:
+def _rodrigues(k: NDArray[np.float64], theta: NDArray[np.float64]) -> NDArray[np.float64]:
     """Eq. 3.86 for unit axes ``(3,)`` or ``(N, 3)`` and angles ``()`` or ``(N,)``."""
     if k.ndim == 1:
-        return _rodrigues_entries(*k, np.cos(theta), np.sin(theta))
+        kx, ky, kz = k
+        return _rodrigues_entries(kx, ky, kz, np.cos(theta), np.sin(theta))
     R = np.empty((len(k), 3, 3))
     for part in chunks(len(k)):
         c, s = np.cos(theta[part]), np.sin(theta[part])
-        R[part] = _rodrigues_entries(*k[part].T, c, s).transpose(2, 0, 1)
+        kx, ky, kz = k[part].T
+        R[part] = _rodrigues_entries(kx, ky, kz, c, s).transpose(2, 0, 1)
     return R
 
 
-def _rodrigues_entries(kx, ky, kz, c, s) -> np.ndarray:
+def _rodrigues_entries(kx: Entry, ky: Entry, kz: Entry, c: Entry, s: Entry) -> NDArray[np.float64]:
     """``cos θ I + sin θ [k]× + (1 − cos θ) k kᵀ`` on numbers or arrays of length M: ``(3, 3)`` or ``(3, 3, M)``."""
     v = 1.0 - c
     # adding c · 0 (the off-diagonal of cos θ I) gives zero entries the sign of the three-term sum
@@ -47,7 +50,7 @@ def _rodrigues_entries(kx, ky, kz, c, s) -> np.ndarray:
     )
 
 
-def matrix_to_axis_angle(R) -> tuple[np.ndarray, np.ndarray]:
+def matrix_to_axis_angle(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Axis ``(3,)`` and angle in ``[0, π]`` of rotation ``R``; angle 0 gives axis ``[0, 0, 1]``.
 
     Eqs. 3.88–3.89 lose accuracy near 0 and divide by zero at 0 and π; going through the
@@ -57,7 +60,7 @@ def matrix_to_axis_angle(R) -> tuple[np.ndarray, np.ndarray]:
     return unit_quat_to_axis_angle(rotation_to_quat(check_rotation(R)))
 
 
-def rotvec_to_matrix(rotvec) -> np.ndarray:
+def rotvec_to_matrix(rotvec: ArrayLike) -> NDArray[np.float64]:
     """Rotation of the rotation vector ``v = θ k`` [rad]; ``v = 0`` is the identity."""
     v = check_array(rotvec, "rotvec", (3,))
     theta = vector_norm(v)
@@ -65,7 +68,7 @@ def rotvec_to_matrix(rotvec) -> np.ndarray:
     return _rodrigues(k, theta)
 
 
-def matrix_to_rotvec(R) -> np.ndarray:
+def matrix_to_rotvec(R: ArrayLike) -> NDArray[np.float64]:
     """Rotation vector ``θ k`` of ``R``, with ``θ`` in ``[0, π]``."""
     axis, angle = matrix_to_axis_angle(R)
     return axis * angle[..., None]

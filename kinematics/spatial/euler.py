@@ -16,11 +16,12 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import GimbalLockWarning
+from ..validation import check_array, check_choice, check_rotation, check_scalar
 from .angles import wrap_array
 from .quaternions import hamilton, unit_quat_to_matrix
-from ..validation import check_array, check_choice, check_rotation, check_scalar
 
 ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
 FRAMES = ("current", "fixed")
@@ -30,17 +31,18 @@ LOCK_TOL = 1e-10
 
 def _axes(order: str) -> tuple[int, int, int]:
     check_choice(order, "order", ORDERS)
-    return tuple("XYZ".index(c) for c in order)
+    i, j, k = map("XYZ".index, order)
+    return i, j, k
 
 
-def _elementary_quat(axis: int, angle: np.ndarray) -> np.ndarray:
-    q = np.zeros(angle.shape + (4,))
+def _elementary_quat(axis: int, angle: NDArray[np.float64]) -> NDArray[np.float64]:
+    q = np.zeros((*angle.shape, 4))
     q[..., 0] = np.cos(0.5 * angle)
     q[..., 1 + axis] = np.sin(0.5 * angle)
     return q
 
 
-def euler_to_matrix(angles, order: str = "ZYX", frame: str = "current") -> np.ndarray:
+def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
     """Rotation matrix of Euler angles ``(α, β, γ)`` [rad]: ``(3,)`` → ``(3, 3)``, ``(N, 3)`` → ``(N, 3, 3)``."""
     angles = check_array(angles, "angles", (3,))
     a, b, c = _axes(order)
@@ -52,7 +54,9 @@ def euler_to_matrix(angles, order: str = "ZYX", frame: str = "current") -> np.nd
     return unit_quat_to_matrix(q)
 
 
-def matrix_to_euler(R, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL) -> np.ndarray:
+def matrix_to_euler(
+    R: ArrayLike, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL
+) -> NDArray[np.float64]:
     """Euler angles ``(α, β, γ)`` [rad] of rotation(s) ``R``: ``(3, 3)`` → ``(3,)``, ``(N, 3, 3)`` → ``(N, 3)``.
 
     At gimbal lock (within ``lock_tol``) only a combination of α and γ is defined: this
@@ -87,7 +91,9 @@ def matrix_to_euler(R, order: str = "ZYX", frame: str = "current", lock_tol: flo
     return wrap_array(angles)
 
 
-def _intrinsic(R: np.ndarray, axes: tuple[int, int, int], lock_tol: float) -> tuple[np.ndarray, np.ndarray]:
+def _intrinsic(
+    R: NDArray[np.float64], axes: tuple[int, int, int], lock_tol: float
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Angles with ``R = R_i(α) R_j(β) R_k(γ)`` and the gimbal-lock mask."""
     i, j, k = axes
     s = 1.0 if (j - i) % 3 == 1 else -1.0  # +1 when (i, j, third axis) is a cyclic permutation
@@ -111,7 +117,9 @@ def _intrinsic(R: np.ndarray, axes: tuple[int, int, int], lock_tol: float) -> tu
     return np.stack([alpha, beta, gamma], axis=-1), locked
 
 
-def _residual_angle(R: np.ndarray, i: int, alpha: np.ndarray, j: int, beta: np.ndarray, k: int) -> np.ndarray:
+def _residual_angle(
+    R: NDArray[np.float64], i: int, alpha: NDArray[np.float64], j: int, beta: NDArray[np.float64], k: int
+) -> NDArray[np.float64]:
     """γ of the rotation ``R_j(β)ᵀ R_i(α)ᵀ R``, taken to be ``R_k(γ)``.
 
     Solving γ from what α and β leave over keeps the three angles consistent, so the
@@ -124,7 +132,7 @@ def _residual_angle(R: np.ndarray, i: int, alpha: np.ndarray, j: int, beta: np.n
     return np.arctan2(v[..., b], v[..., a])
 
 
-def _rotate_about(v: np.ndarray, axis: int, angle: np.ndarray) -> np.ndarray:
+def _rotate_about(v: NDArray[np.float64], axis: int, angle: NDArray[np.float64]) -> NDArray[np.float64]:
     c, s = np.cos(angle), np.sin(angle)
     m, n = (axis + 1) % 3, (axis + 2) % 3
     out = v.copy()

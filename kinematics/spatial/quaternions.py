@@ -5,15 +5,16 @@ quaternions and returns the exact algebraic result. Conversions and interpolatio
 unit quaternions (norm within 1e-6 of 1, renormalised) and return canonical ones, ``w >= 0``
 (for ``w == 0``, the first non-zero component is made positive). A half turn is canonical under
 rounding: ``|w| <= HALF_TURN_W`` (an angle within ~2e-15 rad of π, e.g. ``rot_x(-np.pi)``, whose
-entries carry sin(−π) ≈ −1.2e-16) counts as ``w = 0``, so ``rot_x(π)`` and ``rot_x(−π)`` give one answer. Every function accepts
-a leading batch dimension: ``(4,)`` or ``(N, 4)``.
+entries carry sin(−π) ≈ −1.2e-16) counts as ``w = 0``, so ``rot_x(π)`` and ``rot_x(−π)`` give one answer.
+Every function accepts a leading batch dimension: ``(4,)`` or ``(N, 4)``.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from .._layout import chunks, entries, vector_norm
+from .._layout import Entry, chunks, entries, vector_norm
 from ..errors import KinematicsError
 from ..validation import check_array, check_axis_angle, check_batch, check_rotation, check_unit_quaternion
 
@@ -21,18 +22,18 @@ HALF_TURN_W = 4.0 * np.finfo(float).eps
 """A canonical quaternion whose scalar part is at most this in magnitude is a half turn: its w is set to 0."""
 
 
-def _quat(q, name: str) -> np.ndarray:
+def _quat(q: ArrayLike, name: str) -> NDArray[np.float64]:
     return check_array(q, name, (4,))
 
 
-def quat_multiply(q, n) -> np.ndarray:
+def quat_multiply(q: ArrayLike, n: ArrayLike) -> NDArray[np.float64]:
     """Hamilton product ``q · n`` (Eq. 3.98); ``q_2^0 = q_1^0 · q_2^1`` composes rotations (Eq. 3.99)."""
     q, n = _quat(q, "q"), _quat(n, "n")
     check_batch(("q", q.shape[:-1]), ("n", n.shape[:-1]))
     return hamilton(*np.broadcast_arrays(q, n))
 
 
-def hamilton(q: np.ndarray, n: np.ndarray) -> np.ndarray:
+def hamilton(q: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float64]:
     """Eq. 3.98 on arrays of shape ``(..., 4)`` that are already validated."""
     q0, q1, q2, q3 = np.moveaxis(q, -1, 0)
     n0, n1, n2, n3 = np.moveaxis(n, -1, 0)
@@ -47,12 +48,12 @@ def hamilton(q: np.ndarray, n: np.ndarray) -> np.ndarray:
     )
 
 
-def quat_conjugate(q) -> np.ndarray:
+def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
     """``q* = (q0, −q⃗)``; ``q · q* = ‖q‖²`` (Eq. 3.100)."""
     return _quat(q, "q") * np.array([1.0, -1.0, -1.0, -1.0])
 
 
-def quat_inverse(q) -> np.ndarray:
+def quat_inverse(q: ArrayLike) -> NDArray[np.float64]:
     """``q⁻¹ = q* / ‖q‖²`` (Eq. 3.101); the zero quaternion has no inverse."""
     q = _quat(q, "q")
     norm2 = np.einsum("...i,...i->...", q, q)
@@ -61,13 +62,13 @@ def quat_inverse(q) -> np.ndarray:
     return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2[..., None]
 
 
-def quat_canonical(q) -> np.ndarray:
+def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
     """The unit quaternion ``±q`` with ``w > 0`` (or, when ``w == 0``, first non-zero component > 0)."""
     q = check_unit_quaternion(q)
     return _canonical(q)
 
 
-def _canonical(q: np.ndarray) -> np.ndarray:
+def _canonical(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """``±q`` (..., 4) with w > 0, or w = 0 (half turns, see HALF_TURN_W) and the first non-zero entry > 0."""
     q = q.copy()
     w = q[..., 0]
@@ -76,12 +77,14 @@ def _canonical(q: np.ndarray) -> np.ndarray:
     return np.where(flip[..., None], -q, q)
 
 
-def _lead_negative(w, x, y, z) -> np.ndarray:
+def _lead_negative(
+    w: NDArray[np.float64], x: NDArray[np.float64], y: NDArray[np.float64], z: NDArray[np.float64]
+) -> NDArray[np.bool_]:
     """Where the first non-zero of the components ``w, x, y, z`` is negative."""
     return (w < 0.0) | ((w == 0.0) & ((x < 0.0) | ((x == 0.0) & ((y < 0.0) | ((y == 0.0) & (z < 0.0))))))
 
 
-def quat_rotate(q, p) -> np.ndarray:
+def quat_rotate(q: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
     """Rotate point(s) ``p`` by unit quaternion(s) ``q``: the vector part of ``q · (0, p) · q⁻¹`` (Eq. 3.102).
 
     Eq. 3.102 as printed writes ``[x, y, z, 1]``, which in the scalar-first order of Eq. 3.92
@@ -96,12 +99,12 @@ def quat_rotate(q, p) -> np.ndarray:
     return p + w * t + np.cross(v, t)
 
 
-def quat_to_matrix(q) -> np.ndarray:
+def quat_to_matrix(q: ArrayLike) -> NDArray[np.float64]:
     """Rotation matrix of unit quaternion(s) ``q`` (Eq. 3.97): ``(3, 3)`` or ``(N, 3, 3)``."""
     return unit_quat_to_matrix(check_unit_quaternion(q))
 
 
-def unit_quat_to_matrix(q: np.ndarray) -> np.ndarray:
+def unit_quat_to_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
     """Eq. 3.97 for validated unit quaternions ``(4,)`` or ``(N, 4)``."""
     if q.ndim == 1:
         return _matrix(*q)
@@ -111,7 +114,7 @@ def unit_quat_to_matrix(q: np.ndarray) -> np.ndarray:
     return R
 
 
-def _matrix(w, x, y, z) -> np.ndarray:
+def _matrix(w: Entry, x: Entry, y: Entry, z: Entry) -> NDArray[np.float64]:
     """Eq. 3.97 on components that are numbers or arrays of length M: ``(3, 3)`` or ``(3, 3, M)``."""
     ww, xx, yy, zz = w * w, x * x, y * y, z * z
     xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
@@ -122,7 +125,7 @@ def _matrix(w, x, y, z) -> np.ndarray:
     return R
 
 
-def matrix_to_quat(R) -> np.ndarray:
+def matrix_to_quat(R: ArrayLike) -> NDArray[np.float64]:
     """Canonical unit quaternion of rotation matrix ``R``, exact for every rotation.
 
     Eqs. 3.95–3.96 divide by ``4 q0``, which vanishes for half turns. Here the matrix
@@ -133,16 +136,16 @@ def matrix_to_quat(R) -> np.ndarray:
     return rotation_to_quat(check_rotation(R))
 
 
-def rotation_to_quat(R: np.ndarray) -> np.ndarray:
+def rotation_to_quat(R: NDArray[np.float64]) -> NDArray[np.float64]:
     """:func:`matrix_to_quat` for validated rotations ``(3, 3)`` or ``(N, 3, 3)``."""
     flat = R.reshape(-1, 3, 3)
     out = np.empty((len(flat), 4))
     for part in chunks(len(flat)):
         out[part] = _shepperd(entries(flat[part])).T
-    return out.reshape(R.shape[:-2] + (4,))
+    return out.reshape((*R.shape[:-2], 4))
 
 
-def _shepperd(e: np.ndarray) -> np.ndarray:
+def _shepperd(e: NDArray[np.float64]) -> NDArray[np.float64]:
     """Canonical quaternions ``(4, M)`` of the rotations with entries ``e`` ``(3, 3, M)``."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = e
     trace = r00 + r11 + r22
@@ -170,14 +173,14 @@ def _shepperd(e: np.ndarray) -> np.ndarray:
     return q
 
 
-def axis_angle_to_quat(axis, angle) -> np.ndarray:
+def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike) -> NDArray[np.float64]:
     """Canonical quaternion of a rotation by ``angle`` [rad] about ``axis`` (Eq. 3.93)."""
     k, theta = check_axis_angle(axis, angle)
     half = 0.5 * theta[..., None]
     return _canonical(np.concatenate([np.cos(half), np.sin(half) * k], axis=-1))
 
 
-def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
+def quat_to_axis_angle(q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Axis and angle in ``[0, π]`` of unit quaternion(s) ``q`` (Eq. 3.94).
 
     Uses ``θ = 2 atan2(‖q⃗‖, |q0|)``, which stays accurate near 0 and π where the
@@ -186,7 +189,7 @@ def quat_to_axis_angle(q) -> tuple[np.ndarray, np.ndarray]:
     return unit_quat_to_axis_angle(_canonical(check_unit_quaternion(q)))
 
 
-def unit_quat_to_axis_angle(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def unit_quat_to_axis_angle(q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     v = q[..., 1:]
     # scaled by the largest component first: |v|² underflows for angles below ~1e-154 rad
     scale = np.max(np.abs(v), axis=-1)
@@ -198,7 +201,7 @@ def unit_quat_to_axis_angle(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return axis, angle
 
 
-def quat_slerp(q0, q1, t) -> np.ndarray:
+def quat_slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
     """Spherical linear interpolation from ``q0`` (t = 0) to ``q1`` (t = 1) along the shortest arc.
 
     ``t`` in ``[0, 1]`` is a number or an array; ``q0``, ``q1`` and ``t`` broadcast

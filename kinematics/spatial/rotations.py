@@ -8,20 +8,21 @@ returns ``(3, 3)`` or ``(N, 3, 3)`` accordingly.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..validation import check_array, check_scalar, rotation_errors
 
 AXES = "XYZ"
 
 
-def _angles(theta, name: str = "theta") -> np.ndarray:
+def _angles(theta: ArrayLike, name: str = "theta") -> NDArray[np.float64]:
     return check_array(theta, name, (), batch=True)
 
 
-def axis_rotation(axis: int, theta: np.ndarray) -> np.ndarray:
+def axis_rotation(axis: int, theta: NDArray[np.float64]) -> NDArray[np.float64]:
     """Rotation by ``theta`` [rad] about coordinate axis 0 (x), 1 (y) or 2 (z); no validation."""
     c, s = np.cos(theta), np.sin(theta)
-    R = np.zeros(np.shape(theta) + (3, 3))
+    R = np.zeros((*np.shape(theta), 3, 3))
     i, j = (axis + 1) % 3, (axis + 2) % 3
     R[..., axis, axis] = 1.0
     R[..., i, i] = c
@@ -31,27 +32,27 @@ def axis_rotation(axis: int, theta: np.ndarray) -> np.ndarray:
     return R
 
 
-def rot_x(theta) -> np.ndarray:
+def rot_x(theta: ArrayLike) -> NDArray[np.float64]:
     """Rotation about x by ``theta`` [rad] (Eq. 3.57)."""
     return axis_rotation(0, _angles(theta))
 
 
-def rot_y(theta) -> np.ndarray:
+def rot_y(theta: ArrayLike) -> NDArray[np.float64]:
     """Rotation about y by ``theta`` [rad] (Eq. 3.56)."""
     return axis_rotation(1, _angles(theta))
 
 
-def rot_z(theta) -> np.ndarray:
+def rot_z(theta: ArrayLike) -> NDArray[np.float64]:
     """Rotation about z by ``theta`` [rad] (Eq. 3.55)."""
     return axis_rotation(2, _angles(theta))
 
 
-def rot_2d(theta) -> np.ndarray:
+def rot_2d(theta: ArrayLike) -> NDArray[np.float64]:
     """Planar rotation by ``theta`` [rad]: ``(2, 2)`` or ``(N, 2, 2)`` (Eq. 3.103)."""
     return axis_rotation(2, _angles(theta))[..., :2, :2]
 
 
-def is_rotation_matrix(R, tol: float = 1e-9):
+def is_rotation_matrix(R: ArrayLike, tol: float = 1e-9) -> bool | NDArray[np.bool_]:
     """True where ``R`` is orthonormal (``|RᵀR − I| <= tol``) with ``det R = +1`` within ``tol``.
 
     ``R`` is ``(3, 3)`` (returns a bool) or ``(N, 3, 3)`` (returns an ``(N,)`` bool array).
@@ -61,13 +62,13 @@ def is_rotation_matrix(R, tol: float = 1e-9):
     tol = check_scalar(tol, "tol", positive=True)
     ortho, det = rotation_errors(R)
     result = (ortho <= tol) & (det <= tol)
-    return bool(result) if result.ndim == 0 else result
+    return bool(result) if isinstance(result, np.bool_) else result  # one matrix gives a numpy bool
 
 
-def skew(v) -> np.ndarray:
+def skew(v: ArrayLike) -> NDArray[np.float64]:
     """The cross-product matrix ``[v]×`` with ``[v]× w = v × w``: ``(3, 3)`` or ``(N, 3, 3)``."""
     v = check_array(v, "v", (3,))
-    S = np.zeros(v.shape[:-1] + (3, 3))
+    S = np.zeros((*v.shape[:-1], 3, 3))
     S[..., 0, 1], S[..., 0, 2] = -v[..., 2], v[..., 1]
     S[..., 1, 0], S[..., 1, 2] = v[..., 2], -v[..., 0]
     S[..., 2, 0], S[..., 2, 1] = -v[..., 1], v[..., 0]

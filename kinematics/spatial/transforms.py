@@ -8,6 +8,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_array, check_batch, check_choice, check_rotation, check_transform
@@ -15,19 +16,19 @@ from ..validation import check_array, check_batch, check_choice, check_rotation,
 FRAMES = ("current", "fixed")
 
 
-def make_transform(R=None, p=None) -> np.ndarray:
+def make_transform(R: ArrayLike | None = None, p: ArrayLike | None = None) -> NDArray[np.float64]:
     """``[[R, p], [0, 1]]`` from rotation ``R`` (default identity) and translation ``p`` [m] (default 0)."""
     R = np.eye(3) if R is None else check_rotation(R)
     p = np.zeros(3) if p is None else check_array(p, "p", (3,))
     batch = check_batch(("R", R.shape[:-2]), ("p", p.shape[:-1]))
-    H = np.zeros(batch + (4, 4))
+    H = np.zeros((*batch, 4, 4))
     H[..., :3, :3] = R
     H[..., :3, 3] = p
     H[..., 3, 3] = 1.0
     return H
 
 
-def invert_transform(H) -> np.ndarray:
+def invert_transform(H: ArrayLike) -> NDArray[np.float64]:
     """``H⁻¹ = [[Rᵀ, −Rᵀ p], [0, 1]]`` (Eq. 3.136), exact rather than a general matrix inverse."""
     H = check_transform(H)
     Rt = np.swapaxes(H[..., :3, :3], -1, -2)
@@ -38,7 +39,7 @@ def invert_transform(H) -> np.ndarray:
     return out
 
 
-def compose(H, motion, frame: str = "current") -> np.ndarray:
+def compose(H: ArrayLike, motion: ArrayLike, frame: str = "current") -> NDArray[np.float64]:
     """Apply ``motion`` to pose ``H`` in the current frame (``H · motion``, Eqs. 3.72, 3.137)
     or in the fixed frame (``motion · H``, Eqs. 3.73, 3.138).
 
@@ -50,7 +51,7 @@ def compose(H, motion, frame: str = "current") -> np.ndarray:
     return H @ motion if frame == "current" else motion @ H
 
 
-def _same_kind(H, motion) -> tuple[np.ndarray, np.ndarray]:
+def _same_kind(H: ArrayLike, motion: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     shape = check_array(H, "H", (None, None)).shape[-2:]
     if shape == (3, 3):
         return check_rotation(H, "H"), check_rotation(motion, "motion")
@@ -59,7 +60,7 @@ def _same_kind(H, motion) -> tuple[np.ndarray, np.ndarray]:
     raise KinematicsError(f"H must be a (3, 3) rotation or a (4, 4) transform; got shape {np.shape(H)}")
 
 
-def transform_points(H, points) -> np.ndarray:
+def transform_points(H: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
     """``R p + t`` for point(s) [m], i.e. homogeneous coordinates with ``w = 1`` (Eq. 3.135)."""
     H = check_transform(H)
     points = check_array(points, "points", (3,))
@@ -67,7 +68,7 @@ def transform_points(H, points) -> np.ndarray:
     return np.einsum("...ij,...j->...i", H[..., :3, :3], points) + H[..., :3, 3]
 
 
-def transform_directions(H, directions) -> np.ndarray:
+def transform_directions(H: ArrayLike, directions: ArrayLike) -> NDArray[np.float64]:
     """``R d`` for direction(s): homogeneous coordinates with ``w = 0``, untouched by translation."""
     H = check_transform(H)
     directions = check_array(directions, "directions", (3,))

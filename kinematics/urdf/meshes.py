@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Iterable
 from pathlib import Path
 
 from ..errors import URDFError
@@ -23,8 +24,11 @@ from ..errors import URDFError
 _SCHEME = re.compile(r"[A-Za-z][A-Za-z0-9+.\-]*:")
 
 
-def resolve_mesh(filename: str, package_dirs=(), urdf_path: Path | None = None) -> Path:
-    """Absolute path of mesh ``filename``; URDFError if it escapes its package or is not found (listing the paths tried)."""
+def resolve_mesh(
+    filename: str, package_dirs: Iterable[str | os.PathLike[str]] | None = (), urdf_path: Path | None = None
+) -> Path:
+    """Absolute path of mesh ``filename``; URDFError if it escapes its package or is not found (listing the
+    paths tried)."""
     if not isinstance(filename, str):
         raise URDFError(f"mesh filename must be a string; got {type(filename).__name__} {filename!r:.60}")
     if "\x00" in filename:
@@ -32,18 +36,26 @@ def resolve_mesh(filename: str, package_dirs=(), urdf_path: Path | None = None) 
     if filename.startswith("package://"):
         package, _, relative = filename[len("package://"):].partition("/")
         if package in ("", ".", "..") or "\\" in package:
-            raise URDFError(f"mesh {filename!r:.80}: package:// must be followed by a package name; got {package!r:.40}")
-        roots = [root for base, trusted in _package_bases(package_dirs, urdf_path) for root in _roots(base, package, trusted)]
+            raise URDFError(
+                f"mesh {filename!r:.80}: package:// must be followed by a package name; got {package!r:.40}"
+            )
+        bases = _package_bases(package_dirs, urdf_path)
+        roots = [root for base, trusted in bases for root in _roots(base, package, trusted)]
     elif _SCHEME.match(filename) or os.path.isabs(filename):
-        raise URDFError(f"mesh {filename!r:.80}: absolute paths and URLs are not allowed; use package:// or a path relative to the URDF")
+        raise URDFError(
+            f"mesh {filename!r:.80}: absolute paths and URLs are not allowed; "
+            "use package:// or a path relative to the URDF"
+        )
     else:
         if urdf_path is None:
-            raise URDFError(f"mesh {filename!r:.80} is relative, but the URDF was given as text: pass package_dirs or a file")
+            raise URDFError(
+                f"mesh {filename!r:.80} is relative, but the URDF was given as text: pass package_dirs or a file"
+            )
         relative = os.path.relpath(urdf_path.parent / filename, _package_root(urdf_path))
         roots = [_package_root(urdf_path)]
     if not relative or os.path.isabs(relative):
         raise URDFError(f"mesh {filename!r:.80} has no path inside its package")
-    tried = []
+    tried: list[str] = []
     for root in roots:
         try:
             root = root.resolve()
@@ -54,11 +66,15 @@ def resolve_mesh(filename: str, package_dirs=(), urdf_path: Path | None = None) 
             if candidate.is_file():
                 return candidate
         except OSError as error:  # a name too long, a symlink loop
-            raise URDFError(f"mesh {filename!r:.80}: cannot look it up in {str(root)!r}: {error.strerror or error}") from None
+            raise URDFError(
+                f"mesh {filename!r:.80}: cannot look it up in {str(root)!r}: {error.strerror or error}"
+            ) from None
     raise URDFError(f"mesh {filename!r:.80} not found; tried: {', '.join(tried) or 'no package folders'}")
 
 
-def _package_bases(package_dirs, urdf_path: Path | None) -> list[tuple[Path, bool]]:
+def _package_bases(
+    package_dirs: Iterable[str | os.PathLike[str]] | None, urdf_path: Path | None
+) -> list[tuple[Path, bool]]:
     """Folders to search, each with whether the user chose it (True) or it merely lies above the URDF (False)."""
     bases = [(Path(d), True) for d in package_dirs or ()]
     if urdf_path is not None:

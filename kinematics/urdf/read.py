@@ -2,10 +2,11 @@
 
 Pinocchio's parser (urdfdom) prints errors to stderr and accepts some broken files; here
 every problem becomes a :class:`~kinematics.errors.URDFError` before Pinocchio sees the text
-(:func:`kinematics.robot.model.build_model` then builds the model): DOCTYPE/ENTITY declarations (so no entity expansion and no external
-entity is ever read), unexpanded xacro and XInclude elements, malformed XML, documents
-beyond the size limits below, missing/duplicate links and joints, unknown joint types,
-several roots, cycles, zero axes, non-finite or absurdly large numbers and inverted limits.
+(:func:`kinematics.robot.model.build_model` then builds the model): DOCTYPE/ENTITY declarations
+(so no entity expansion and no external entity is ever read), unexpanded xacro and XInclude
+elements, malformed XML, documents beyond the size limits below, missing/duplicate links and
+joints, unknown joint types, several roots, cycles, zero axes, non-finite or absurdly large
+numbers and inverted limits.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ import math
 import os
 import re
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Iterator
 from pathlib import Path
+from typing import cast
 
 from ..errors import URDFError
 
@@ -43,7 +46,7 @@ _NUMBERS = {
     "axis": {"xyz": 3},
     "limit": {"lower": 1, "upper": 1, "effort": 1, "velocity": 1},
     "mass": {"value": 1},
-    "inertia": {name: 1 for name in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")},
+    "inertia": dict.fromkeys(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), 1),
     "box": {"size": 3},
     "cylinder": {"radius": 1, "length": 1},
     "capsule": {"radius": 1, "length": 1},
@@ -61,7 +64,7 @@ _INCLUDE_NAMESPACES = {"http://www.w3.org/2001/XInclude": "an XInclude"}
 _CHUNK = 1 << 16
 
 
-def read_urdf(source) -> tuple[str, Path | None]:
+def read_urdf(source: str | os.PathLike[str] | bytes) -> tuple[str, Path | None]:
     """URDF text and its file path (None for text) from a path, from XML text or from UTF-8 bytes."""
     if isinstance(source, bytes):
         source = _decoded(_checked_size(source, "URDF bytes"), "URDF bytes")
@@ -104,7 +107,7 @@ def _encoded(text: str) -> bytes:
         raise URDFError(f"URDF text is not valid Unicode (it cannot be written as UTF-8): {error}") from None
 
 
-def _short(name, limit: int = 80) -> str:
+def _short(name: object, limit: int = 80) -> str:
     """``repr(name)``, cut to ``limit`` characters so that hostile names keep messages short."""
     text = repr(name)
     return text if len(text) <= limit else text[: limit - 4] + "...'"
@@ -129,7 +132,7 @@ def parse_urdf(text: str) -> ET.Element:
     parent_of: dict[str, tuple[str, str]] = {}
     for joint in joints:
         _check_joint(joint, link_set, joint_set, parent_of)
-    dof = sum(JOINT_DOF[joint.get("type")] for joint in joints)
+    dof = sum(JOINT_DOF[joint.attrib["type"]] for joint in joints)  # _check_joint has checked every type
     if dof > MAX_DOF:
         raise URDFError(f"URDF has {dof} degrees of freedom; at most {MAX_DOF} are accepted")
     roots = [name for name in links if name not in parent_of]
@@ -144,7 +147,7 @@ def parse_urdf(text: str) -> ET.Element:
 
 def _parse_xml(data: bytes) -> ET.Element:
     """Parse ``data`` incrementally, stopping at the first element beyond the limits on count, depth and attributes."""
-    parser = ET.XMLPullParser(events=("start", "end"))
+    parser: ET.XMLPullParser[ET.Element] = ET.XMLPullParser(events=("start", "end"))
     root, depth, count = None, 0, 0
     try:
         for start in range(0, len(data) + _CHUNK, _CHUNK):
@@ -152,7 +155,8 @@ def _parse_xml(data: bytes) -> ET.Element:
                 parser.feed(data[start : start + _CHUNK])
             else:
                 parser.close()  # raises on a truncated document
-            for event, element in parser.read_events():
+            # "start" and "end" events (the only ones asked for) carry the element
+            for event, element in cast("Iterator[tuple[str, ET.Element]]", parser.read_events()):
                 if event == "end":
                     depth -= 1
                     continue
@@ -161,6 +165,7 @@ def _parse_xml(data: bytes) -> ET.Element:
                 _check_element(element, depth, count)
     except ET.ParseError as error:
         raise URDFError(f"URDF is not well-formed XML: {error}") from None
+    assert root is not None, "close() raises on a document without elements"
     return root
 
 
@@ -170,7 +175,10 @@ def _check_element(element: ET.Element, depth: int, count: int) -> None:
     if depth > MAX_DEPTH:
         raise URDFError(f"URDF elements nest more than {MAX_DEPTH} deep")
     if len(element.attrib) > MAX_ATTRIBUTES:
-        raise URDFError(f"URDF element <{_short(element.tag)[1:-1]}> has {len(element.attrib)} attributes; at most {MAX_ATTRIBUTES} are accepted")
+        raise URDFError(
+            f"URDF element <{_short(element.tag)[1:-1]}> has {len(element.attrib)} attributes; "
+            f"at most {MAX_ATTRIBUTES} are accepted"
+        )
     namespace = element.tag[1:].partition("}")[0] if element.tag.startswith("{") else ""
     if namespace in _INCLUDE_NAMESPACES or "xacro" in namespace:
         kind = _INCLUDE_NAMESPACES.get(namespace, "a xacro")
@@ -180,8 +188,9 @@ def _check_element(element: ET.Element, depth: int, count: int) -> None:
         )
 
 
-def _unique_names(elements, kind: str) -> list[str]:
-    names, seen = [], set()
+def _unique_names(elements: Iterable[ET.Element], kind: str) -> list[str]:
+    names: list[str] = []
+    seen: set[str] = set()
     for element in elements:
         name = element.get("name")
         if not name:
@@ -189,7 +198,9 @@ def _unique_names(elements, kind: str) -> list[str]:
         if name in seen:
             raise URDFError(f"URDF has two {kind}s named {_short(name)}")
         if name == RESERVED_NAME:
-            raise URDFError(f"URDF {kind} name {name!r} is reserved (Pinocchio names its root frame so); rename the {kind}")
+            raise URDFError(
+                f"URDF {kind} name {name!r} is reserved (Pinocchio names its root frame so); rename the {kind}"
+            )
         names.append(name)
         seen.add(name)
     return names
@@ -219,11 +230,11 @@ def _check_numbers(root: ET.Element) -> None:
                 )
 
 
-def _check_joint(joint: ET.Element, links: set[str], joints: set[str], parent_of: dict) -> None:
-    name, kind = joint.get("name"), joint.get("type")
+def _check_joint(joint: ET.Element, links: set[str], joints: set[str], parent_of: dict[str, tuple[str, str]]) -> None:
+    name, kind = joint.attrib["name"], joint.get("type")  # _unique_names has checked every joint's name
     if kind not in JOINT_TYPES:
         raise URDFError(f"joint {_short(name)} has type {_short(kind)}; valid types: {', '.join(JOINT_TYPES)}")
-    ends = {}
+    ends: dict[str, str] = {}
     for end in ("parent", "child"):
         element = joint.find(end)
         link = None if element is None else element.get("link")
@@ -237,10 +248,11 @@ def _check_joint(joint: ET.Element, links: set[str], joints: set[str], parent_of
         raise URDFError(f"link {_short(ends['child'])} is the child of two joints ({_short(first)} and {_short(name)})")
     parent_of[ends["child"]] = (ends["parent"], name)
     axis = joint.find("axis")
-    if axis is not None and kind not in ("fixed", "floating") and axis.get("xyz") is not None:
-        x, y, z = (float(v) for v in axis.get("xyz").split())
+    xyz = None if axis is None else axis.get("xyz")
+    if xyz is not None and kind not in ("fixed", "floating"):
+        x, y, z = (float(v) for v in xyz.split())
         if math.hypot(x, y, z) < 1e-12:
-            raise URDFError(f"joint {_short(name)} axis must be a non-zero 3-vector; got {_short(axis.get('xyz'))}")
+            raise URDFError(f"joint {_short(name)} axis must be a non-zero 3-vector; got {_short(xyz)}")
     limit = joint.find("limit")
     if kind in ("revolute", "prismatic") and limit is None:
         raise URDFError(f"joint {_short(name)} of type {kind} must have a <limit> element")
@@ -252,10 +264,12 @@ def _check_joint(joint: ET.Element, links: set[str], joints: set[str], parent_of
     if mimic is not None:
         target = mimic.get("joint")
         if target not in joints or target == name:
-            raise URDFError(f"joint {_short(name)} mimics joint {_short(target)}, which must be another joint of the URDF")
+            raise URDFError(
+                f"joint {_short(name)} mimics joint {_short(target)}, which must be another joint of the URDF"
+            )
 
 
-def _check_acyclic(links: list[str], parent_of: dict, root: str) -> None:
+def _check_acyclic(links: list[str], parent_of: dict[str, tuple[str, str]], root: str) -> None:
     """Every link must hang from ``root``; a link that does not lies on (or below) a cycle."""
     children: dict[str, list[str]] = {}
     for child, (parent, _) in parent_of.items():

@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import sys
 import warnings
+from collections.abc import Iterable
+from typing import TypeAlias
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import GimbalLockWarning
 from ..spatial.euler import matrix_to_euler
@@ -25,6 +28,9 @@ Pinocchio stores the same value for unbounded coordinates; readers map ``|limit|
 ZERO_SNAP = 1e-15
 """Numbers smaller than this in magnitude (rounding noise such as cos(π/2)) are written as 0."""
 
+RPY: TypeAlias = tuple[float, float, float]
+"""URDF ``(roll, pitch, yaw)`` [rad] of R = Rz(yaw) Ry(pitch) Rx(roll)."""
+
 
 def number(value: float) -> str:
     """Shortest text that reads back as the same double; rounding noise below ZERO_SNAP becomes 0."""
@@ -36,12 +42,12 @@ def number(value: float) -> str:
     return repr(value)
 
 
-def numbers(values) -> str:
+def numbers(values: Iterable[float]) -> str:
     """Numbers separated by spaces, as URDF attributes hold them (``xyz``, ``rpy``, ``size``)."""
     return " ".join(number(v) for v in values)
 
 
-def rpy(R: np.ndarray) -> tuple[float, float, float]:
+def rpy(R: NDArray[np.float64]) -> RPY:
     """URDF ``(roll, pitch, yaw)`` of rotation R = Rz(yaw) Ry(pitch) Rx(roll); at gimbal lock one valid triple."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GimbalLockWarning)  # one valid solution is returned, which reproduces R
@@ -49,12 +55,20 @@ def rpy(R: np.ndarray) -> tuple[float, float, float]:
     return float(roll), float(pitch), float(yaw)
 
 
-def origin(H: np.ndarray, angles=None) -> str:
+def origin(H: NDArray[np.float64], angles: RPY | None = None) -> str:
     """``<origin xyz=… rpy=…/>`` of the 4×4 pose H; ``angles``, when given, is H's (roll, pitch, yaw) already."""
     return f'<origin xyz="{numbers(H[:3, 3])}" rpy="{numbers(rpy(H[:3, :3]) if angles is None else angles)}"/>'
 
 
-def joint(name: str, kind: str, parent: str, child: str, placement: str, axis=None, limit=None) -> list[str]:
+def joint(
+    name: str,
+    kind: str,
+    parent: str,
+    child: str,
+    placement: str,
+    axis: Iterable[float] | None = None,
+    limit: tuple[float | None, float | None] | None = None,
+) -> list[str]:
     """A ``<joint>`` element: ``placement`` is its ``<origin>``, ``axis`` (3,) and ``limit`` (lower, upper)
     [rad or m] are written when given (effort and velocity as :data:`NO_LIMIT`; a None bound too)."""
     lines = [f'  <joint name="{name}" type="{kind}">', f'    <parent link="{parent}"/>', f'    <child link="{child}"/>',
@@ -74,7 +88,8 @@ def link(name: str, visuals: list[str]) -> list[str]:
 
 
 def visual(geometry: str, placement: str, material: str, rgba: str) -> str:
-    """A ``<visual>`` of ``geometry`` (e.g. ``<box size="…"/>``) at ``placement`` (an ``<origin>``), coloured ``rgba``."""
+    """A ``<visual>`` of ``geometry`` (e.g. ``<box size="…"/>``) at ``placement`` (an ``<origin>``),
+    coloured ``rgba``."""
     return (f"    <visual>{placement}<geometry>{geometry}</geometry>"
             f'<material name="{material}"><color rgba="{rgba}"/></material></visual>')
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import html
 from pathlib import Path
+from typing import Any, Protocol
 
 import meshcat
 import umsgpack
@@ -43,19 +44,26 @@ for (const command of commands) {{
 """
 
 
-class Window:
-    """Stands in for meshcat's ``ViewerWindow``: records every command, forwards it over ``zmq_url`` if given."""
+class _Command(Protocol):
+    """A meshcat command (``meshcat.commands.SetObject``, ``SetTransform``, ``Delete`` …)."""
 
-    def __init__(self, zmq_url: str | None = None):
+    def lower(self) -> dict[str, Any]: ...
+
+
+class Window:
+    """Stands in for meshcat's ``ViewerWindow``: records every command, forwards it over ``zmq_url`` if
+    given."""
+
+    def __init__(self, zmq_url: str | None = None) -> None:
         self.tree = SceneTree()
-        self.socket = None
+        self.socket: zmq.Socket[bytes] | None = None
         if zmq_url is not None:
             self.socket = zmq.Context.instance().socket(zmq.REQ)
             self.socket.setsockopt(zmq.LINGER, 0)
             self.socket.setsockopt(zmq.RCVTIMEO, int(REPLY_TIMEOUT * 1000))
             self.socket.connect(zmq_url)
 
-    def send(self, command) -> None:
+    def send(self, command: _Command) -> None:
         data = command.lower()
         packed = umsgpack.packb(data)
         self.record(data["type"], data["path"], packed)
@@ -85,7 +93,7 @@ class Window:
         elif kind == "set_animation":
             node.animation = packed
 
-    def node(self, path: str):
+    def node(self, path: str) -> SceneTree | None:
         """The recorded node at ``path`` (e.g. ``"/meshcat/robot"``), or None; for inspection."""
         node = self.tree
         for key in (key for key in path.split("/") if key):
@@ -96,7 +104,7 @@ class Window:
 
     def commands(self) -> list[bytes]:
         """Every recorded command, packed, in the order that rebuilds the scene."""
-        out = []
+        out: list[bytes] = []
         for node in walk(self.tree):
             out += [node.object] if node.object is not None else []
             out += node.properties
@@ -105,7 +113,8 @@ class Window:
 
     def static_html(self, title: str = "kinematics viewer") -> str:
         commands = ",\n".join(f'"{base64.b64encode(data).decode()}"' for data in self.commands())
-        return PAGE.format(title=html.escape(title), javascript=MESHCAT_JS.read_text(encoding="utf-8"), commands=commands)
+        javascript = MESHCAT_JS.read_text(encoding="utf-8")
+        return PAGE.format(title=html.escape(title), javascript=javascript, commands=commands)
 
     def close(self) -> None:
         if self.socket is not None:
@@ -113,6 +122,6 @@ class Window:
             self.socket = None
 
 
-def unpack(packed: bytes) -> dict:
+def unpack(packed: bytes) -> dict[str, Any]:
     """A recorded command as the dict meshcat sent (for tests and inspection)."""
     return umsgpack.unpackb(packed)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import contextlib
 import functools
 import os
 import selectors
@@ -19,8 +20,12 @@ import signal
 import subprocess
 import sys
 import time
+from typing import TYPE_CHECKING
 
 from ..errors import KinematicsError
+
+if TYPE_CHECKING:
+    import tornado.web
 
 HOST = "127.0.0.1"
 DEFAULT_PORT = 7000
@@ -36,12 +41,13 @@ PARENT_POLL = 0.5
 class Server:
     """A running meshcat server: ``url`` (the page) and ``zmq_url`` (the command socket)."""
 
-    def __init__(self, port: int | None = None):
+    def __init__(self, port: int | None = None) -> None:
         command = [sys.executable, "-u", "-m", "kinematics.viewer.server", "--parent", str(os.getpid())]
         if port is not None:
             command += ["--port", str(port)]
         self.process = subprocess.Popen(
-            command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True
+            command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+            start_new_session=True,
         )
         atexit.register(self.close)
         try:
@@ -58,19 +64,21 @@ class Server:
     def _read_urls(self) -> dict[str, str]:
         fields: dict[str, str] = {}
         deadline = time.monotonic() + START_TIMEOUT
+        stdout = self.process.stdout
+        assert stdout is not None  # stdout=subprocess.PIPE
         with selectors.DefaultSelector() as selector:
-            selector.register(self.process.stdout, selectors.EVENT_READ)
+            selector.register(stdout, selectors.EVENT_READ)
             while not {"web_url", "zmq_url"} <= fields.keys():
                 if not selector.select(max(0.0, deadline - time.monotonic())):
                     raise KinematicsError(f"the meshcat server did not start within {START_TIMEOUT:g} s")
-                line = self.process.stdout.readline().decode("utf-8", "replace").strip()
+                line = stdout.readline().decode("utf-8", "replace").strip()
                 if not line:
                     raise KinematicsError("the meshcat server exited before it reported its URL")
                 key, _, value = line.partition("=")
                 if key == "error":
                     raise KinematicsError(value)
                 fields[key] = value
-        self.process.stdout.close()
+        stdout.close()
         return fields
 
     def close(self) -> None:
@@ -78,10 +86,8 @@ class Server:
         atexit.unregister(self.close)
         if self.process.poll() is None:
             _signal_group(self.process.pid, signal.SIGTERM)
-            try:
+            with contextlib.suppress(subprocess.TimeoutExpired):
                 self.process.wait(STOP_TIMEOUT)
-            except subprocess.TimeoutExpired:
-                pass
         _signal_group(self.process.pid, signal.SIGKILL)  # children that ignored SIGTERM
         if self.process.poll() is None:
             self.process.wait()
@@ -90,10 +96,8 @@ class Server:
 
 
 def _signal_group(pgid: int, sig: int) -> None:
-    try:
+    with contextlib.suppress(ProcessLookupError, PermissionError):
         os.killpg(pgid, sig)
-    except (ProcessLookupError, PermissionError):
-        pass
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
     class LocalBridge(ZMQWebSocketBridge):
-        def make_app(self):
+        def make_app(self) -> tornado.web.Application:
             app = super().make_app()
             app.listen = functools.partial(app.listen, address=HOST)  # meshcat listens on every interface
             return app
@@ -123,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     os.dup2(devnull, 1)
     os.dup2(devnull, 2)
 
-    def check_parent():
+    def check_parent() -> None:
         if os.getppid() != args.parent:
             bridge.ioloop.stop()
 

@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import html
 import io
+import os
 import webbrowser
+from collections.abc import Sequence
 
 import meshcat
 import meshcat.geometry as g
@@ -30,8 +32,10 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 from meshcat.animation import Animation
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError, URDFError
+from ..robot import Robot
 from ..validation import check_array, check_count, check_scalar
 from .scene import Window
 from .server import Server
@@ -67,11 +71,11 @@ class Viewer:
     ``frame_scale`` [m]: the length of the triad axes (default: a tenth of the robot's reach, 2 to 10 cm).
     """
 
-    def __init__(self, robot=None, q=None, *, serve: bool = True, port: int | None = None,
-                 open_browser: bool = False, frame_scale: float | None = None):
+    def __init__(self, robot: Robot | None = None, q: ArrayLike | None = None, *, serve: bool = True,
+                 port: int | None = None, open_browser: bool = False, frame_scale: float | None = None) -> None:
         self.robot = robot
         self.frame_scale = None if frame_scale is None else check_scalar(frame_scale, "frame_scale", positive=True)
-        self.server = None
+        self.server: Server | None = None
         if serve:
             if port is not None and (not isinstance(port, int) or not 0 < port < 65536):
                 raise KinematicsError(f"port must be an integer in 1..65535; got {port!r}")
@@ -86,7 +90,7 @@ class Viewer:
         if self.server:
             print(f"kinematics viewer: {self.url}", flush=True)
             if open_browser:
-                webbrowser.open(self.url, new=2)
+                webbrowser.open(self.server.url, new=2)
 
     def __repr__(self) -> str:
         return f"Viewer(robot={self.robot.name if self.robot else None!r}, url={self.url!r})"
@@ -97,7 +101,7 @@ class Viewer:
         return self.server.url if self.server else None
 
     # -- the scene ---------------------------------------------------------------------------
-    def _build(self, q) -> None:
+    def _build(self, q: ArrayLike | None) -> None:
         self.vis["/Axes"].set_property("visible", False)  # frames/world replaces meshcat's own axes
         if self.robot is None:
             self.frame_scale = FRAME_SCALE if self.frame_scale is None else self.frame_scale
@@ -105,10 +109,11 @@ class Viewer:
             return
         model = self.robot.model
         visuals = _visuals(self.robot)
-        self._links = {}
+        self._links: dict[str, int | None] = {}
         for link in visuals:
             fid = model.getFrameId(link, pin.FrameType.BODY)
-            self._links[link] = fid if fid < len(model.frames) else None  # None: a link Pinocchio merged into the world
+            # None: a link Pinocchio merged into the world
+            self._links[link] = fid if fid < len(model.frames) else None
         poses = self._poses(self.robot.neutral() if q is None else q)
         size = max(np.linalg.norm(H[:3, 3]) for H in poses.values())  # [m] how far the robot reaches from the origin
         if self.frame_scale is None:
@@ -126,27 +131,30 @@ class Viewer:
             self.vis[path].set_transform(H)
         self.set_camera(max(CAMERA_MIN_SIZE, size) * CAMERA_DIRECTION)
 
-    def _poses(self, q) -> dict[str, np.ndarray]:
+    def _poses(self, q: ArrayLike) -> dict[str, NDArray[np.float64]]:
         """Scene path → world pose (4×4) of every link, joint frame and the end effector at ``q``."""
         robot = self.robot
+        assert robot is not None  # only called with a robot (_build, display, animate)
         model, data = robot.model, robot.data
         pin.framesForwardKinematics(model, data, robot.pinocchio_q(q))
-        poses = {f"robot/{link}": np.eye(4) if fid is None else data.oMf[fid].homogeneous for link, fid in self._links.items()}
+        poses = {f"robot/{link}": np.eye(4) if fid is None else data.oMf[fid].homogeneous
+                 for link, fid in self._links.items()}
         poses.update({f"frames/joints/{model.names[j]}": data.oMi[j].homogeneous for j in range(1, model.njoints)})
         poses["frames/ee"] = robot.fk(q)
         return poses
 
-    def _need_robot(self, what: str) -> None:
+    def _need_robot(self, what: str) -> Robot:
         if self.robot is None:
             raise KinematicsError(f"{what} needs a robot: Viewer(robot)")
+        return self.robot
 
-    def display(self, q) -> None:
+    def display(self, q: ArrayLike) -> None:
         """Show the robot at configuration ``q`` (``robot.dof`` numbers, user coordinates)."""
         self._need_robot("display")
         for path, H in self._poses(q).items():
             self.vis[path].set_transform(H)
 
-    def set_camera(self, position) -> None:
+    def set_camera(self, position: ArrayLike) -> None:
         """Put the camera at ``position`` (3,) [m] in world coordinates, looking at the world origin."""
         x, y, z = check_array(position, "position", (3,), batch=False)
         # meshcat's camera hangs below a node turned by Rx(π/2): its own axes are (x, z, -y) of the world
@@ -158,14 +166,16 @@ class Viewer:
             if visible is not None:
                 self.vis["frames"][group].set_property("visible", bool(visible))
 
-    def animate(self, trajectory, dt: float = 0.05, repetitions: int = 1, play: bool = True) -> np.ndarray:
+    def animate(
+        self, trajectory: ArrayLike, dt: float = 0.05, repetitions: int = 1, play: bool = True
+    ) -> NDArray[np.float64]:
         """Play configurations ``trajectory`` (N, dof), one every ``dt`` [s], and draw the end-effector path.
 
         Returns the end-effector positions (N, 3) [m] that make up the drawn path; the robot is
         left at the last configuration.
         """
-        self._need_robot("animate")
-        Q = check_array(trajectory, "trajectory", (None, self.robot.dof), batch=False)
+        robot = self._need_robot("animate")
+        Q = check_array(trajectory, "trajectory", (None, robot.dof), batch=False)
         if len(Q) == 0:
             raise KinematicsError("trajectory must hold at least one configuration; got none")
         dt = check_scalar(dt, "dt", positive=True)
@@ -182,23 +192,29 @@ class Viewer:
         self.vis.set_animation(animation, play=play, repetitions=check_count(repetitions, "repetitions"))
         return path
 
-    def show_line(self, name: str, points, color: int = PATH_COLOR) -> None:
+    def show_line(self, name: str, points: ArrayLike, color: int = PATH_COLOR) -> None:
         """A polyline through ``points`` (N, 3) [m] at scene path ``name``."""
         points = check_array(points, "points", (None, 3), batch=False)
-        self.vis[name].set_object(g.Line(g.PointsGeometry(points.T.astype(np.float32)), g.LineBasicMaterial(color=color)))
+        line = g.Line(g.PointsGeometry(points.T.astype(np.float32)), g.LineBasicMaterial(color=color))
+        self.vis[name].set_object(line)
 
-    def show_points(self, points, name: str = "workspace", color=POINT_COLOR, size: float = 0.01) -> None:
-        """A point cloud of positions ``points`` (N, 3) [m]; ``color`` RGB in [0, 1], one (3,) or one per point (N, 3)."""
+    def show_points(
+        self, points: ArrayLike, name: str = "workspace", color: ArrayLike = POINT_COLOR, size: float = 0.01
+    ) -> None:
+        """A point cloud of positions ``points`` (N, 3) [m]; ``color`` RGB in [0, 1], one (3,) or one per point
+        (N, 3)."""
         points = check_array(points, "points", (None, 3), batch=False)
         colors = check_array(color, "color", (3,), batch=True)
         if colors.shape not in ((3,), points.shape) or np.any((colors < 0) | (colors > 1)):
-            raise KinematicsError(f"color must be RGB in [0, 1], shape (3,) or {points.shape}; got shape {colors.shape}")
+            raise KinematicsError(
+                f"color must be RGB in [0, 1], shape (3,) or {points.shape}; got shape {colors.shape}"
+            )
         colors = np.broadcast_to(colors, points.shape)
         size = check_scalar(size, "size", positive=True)
         cloud = g.PointCloud(points.T.astype(np.float32), colors.T.astype(np.float32), size=size)
         self.vis["points"][name].set_object(cloud)
 
-    def show_mobile(self, path, center=None, name: str = "base") -> None:
+    def show_mobile(self, path: ArrayLike, center: ArrayLike | None = None, name: str = "base") -> None:
         """A planar path ``path`` (N, 3) of poses (x [m], y [m], θ [rad]) on the ground, headings as triads,
         and, if given, the instantaneous centre of rotation ``center`` (x, y) [m] with a line to the last pose."""
         X = check_array(path, "path", (None, 3), batch=False)
@@ -208,7 +224,8 @@ class Viewer:
         ground = np.column_stack([X[:, :2], np.zeros(len(X))])
         self.show_line(f"mobile/{name}/path", ground)
         node["headings"].delete()
-        for k, i in enumerate(np.unique(np.linspace(0, len(X) - 1, min(len(X), HEADINGS)).round().astype(int))):
+        shown = np.unique(np.linspace(0, len(X) - 1, min(len(X), HEADINGS)).round().astype(int))
+        for k, i in enumerate(shown):
             heading = node["headings"][str(k)]
             heading.set_object(g.triad(self.frame_scale))
             heading.set_transform(_planar_pose(*X[i]))
@@ -216,6 +233,7 @@ class Viewer:
         node["radius"].delete()
         if center is not None:
             c = check_array(center, "center", (2,), batch=False)
+            assert self.frame_scale is not None  # set by _build
             node["center"].set_object(g.Sphere(0.4 * self.frame_scale), g.MeshLambertMaterial(color=CENTER_COLOR))
             node["center"].set_transform(_planar_pose(c[0], c[1], 0.0))
             self.show_line(f"mobile/{name}/radius", [[*c, 0.0], ground[-1]], color=CENTER_COLOR)
@@ -225,7 +243,7 @@ class Viewer:
         """The scene as one self-contained HTML page (meshcat's JavaScript and every mesh inlined)."""
         return self.window.static_html(f"kinematics viewer: {self.robot.name}" if self.robot else "kinematics viewer")
 
-    def save_html(self, path) -> None:
+    def save_html(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`static_html` to the file ``path``."""
         try:
             with open(path, "w", encoding="utf-8") as file:
@@ -234,7 +252,8 @@ class Viewer:
             raise KinematicsError(f"path: cannot write {str(path)!r}: {error.strerror or error}") from None
 
     def inline_html(self, height: int = 400) -> str:
-        """The static page in an ``<iframe srcdoc>``: shows in a notebook cell, and in a saved notebook, without a server."""
+        """The static page in an ``<iframe srcdoc>``: shows in a notebook cell, and in a saved notebook, without
+        a server."""
         return (f'<iframe srcdoc="{html.escape(self.static_html(), quote=True)}" '
                 f'style="width: 100%; height: {int(height)}px; border: none"></iframe>')
 
@@ -247,19 +266,19 @@ class Viewer:
         if self.server is not None:
             self.server.close()
 
-    def __enter__(self) -> "Viewer":
+    def __enter__(self) -> Viewer:
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
 
-def _planar_pose(x: float, y: float, theta: float) -> np.ndarray:
+def _planar_pose(x: float, y: float, theta: float) -> NDArray[np.float64]:
     c, s = np.cos(theta), np.sin(theta)
     return np.array([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1.0]])
 
 
-def _visuals(robot) -> dict[str, list]:
+def _visuals(robot: Robot) -> dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]]:
     """Link name → [(meshcat geometry, material, 4×4 pose in the link frame)] from the robot's URDF."""
     try:
         urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False,
@@ -268,7 +287,7 @@ def _visuals(robot) -> dict[str, list]:
         raise URDFError(f"the visuals of robot {robot.name!r} cannot be read: {error}") from None
     colors = {m.name: m.color.rgba for m in urdf.robot.materials if m.color is not None}
     meshes: dict[str, str | bytes] = {}
-    out = {}
+    out: dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]] = {}
     for link in urdf.robot.links:
         out[link.name] = []
         for visual in link.visuals:
@@ -278,7 +297,9 @@ def _visuals(robot) -> dict[str, list]:
     return out
 
 
-def _geometry(geometry, robot, meshes: dict):
+def _geometry(
+    geometry: yourdfpy.Geometry, robot: Robot, meshes: dict[str, str | bytes]
+) -> tuple[g.Geometry, NDArray[np.float64]]:
     """A meshcat geometry for a URDF geometry, and the shape's pose (and scale) in the visual frame."""
     if geometry.box is not None:
         return g.Box(list(map(float, geometry.box.size))), np.eye(4)
@@ -293,13 +314,14 @@ def _geometry(geometry, robot, meshes: dict):
             raise URDFError(f"mesh {geometry.mesh.filename!r}: the viewer reads {', '.join(MESH_FORMATS)} files")
         if str(path) not in meshes:
             meshes[str(path)] = kind.from_file(str(path)).contents
-        scale = np.ones(3) if geometry.mesh.scale is None else np.broadcast_to(np.asarray(geometry.mesh.scale, float), (3,))
+        given = geometry.mesh.scale
+        scale = np.ones(3) if given is None else np.broadcast_to(np.asarray(given, float), (3,))
         return g.MeshGeometry(meshes[str(path)], path.suffix.lower()[1:]), np.diag([*scale, 1.0])
     raise URDFError("a visual has no box, cylinder, sphere or mesh geometry")
 
 
-def _material(material, colors: dict):
-    rgba = DEFAULT_COLOR
+def _material(material: yourdfpy.Material | None, colors: dict[str, NDArray[np.float64]]) -> g.MeshPhongMaterial:
+    rgba: Sequence[float] | NDArray[np.float64] = DEFAULT_COLOR
     if material is not None:
         if material.color is not None:
             rgba = material.color.rgba

@@ -48,19 +48,21 @@ def wrap(theta: float) -> float:
 def wrap_array(theta: NDArray[np.float64]) -> NDArray[np.float64]:
     """Finite angles [rad] into (−π, π], element by element: a new array (NaN stays NaN).
 
-    Where every |θ| < 3π — the angles the solvers produce — ``θ − n·2π`` with n = round(θ / 2π) in
-    {−1, 0, 1} is exact (Sterbenz's lemma again) and three times cheaper than ``fmod``; other arrays take
-    ``fmod``. Either way the result is the exact remainder, then moved by ±2π (exactly) off −π and off
-    the rare rounding of θ / 2π at ±½.
+    Where every |θ| < 3π — the angles the solvers produce — ``θ − n·2π`` with n = round(θ / 2π) is exact
+    (n·2π is exact for |n| ≤ 2, and Sterbenz's lemma applies to the difference) and cheaper than ``fmod``;
+    other arrays take ``fmod``. Either way the exact remainder is then moved by ±2π (exactly) off −π, and
+    off π where θ / 2π rounded at ±½.
     """
     if theta.ndim == 0:
         return np.array(wrap(float(theta)))
-    turns = np.rint(theta * (0.5 / math.pi))
-    if np.abs(turns).max(initial=0.0) <= 1.0:
-        r = theta - turns * TWO_PI
+    if -3.0 * math.pi < theta.min() and theta.max() < 3.0 * math.pi:  # NaN fails both: fmod
+        r = theta * (0.5 / math.pi)
+        np.rint(r, out=r)
+        r *= -TWO_PI
+        r += theta
     else:
         r = np.fmod(theta, TWO_PI)
-    np.subtract(r, TWO_PI, out=r, where=r > math.pi)
-    np.add(r, TWO_PI, out=r, where=r <= -math.pi)
+    r[r > math.pi] -= TWO_PI
+    r[r <= -math.pi] += TWO_PI
     r += 0.0  # −0.0 becomes 0.0
     return r

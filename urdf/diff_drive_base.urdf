@@ -12,6 +12,7 @@
   </joint>
   <link name="base_footprint">
     <visual><origin xyz="-0.1 0 0.14" rpy="0 0 0"/><geometry><box size="0.5 0.34 0.12"/></geometry><material name="mobile_chassis"><color rgba="0.3 0.3 0.35 1"/></material></visual>
+    <collision><origin xyz="-0.1 0 0.14" rpy="0 0 0"/><geometry><box size="0.5 0.34 0.12"/></geometry></collision>
   </link>
   <joint name="left_wheel_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -20,6 +21,7 @@
   </joint>
   <link name="left_wheel">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.08" length="0.03"/></geometry><material name="mobile_fixed"><color rgba="0.1 0.1 0.1 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.08" length="0.03"/></geometry></collision>
   </link>
   <joint name="right_wheel_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -28,6 +30,7 @@
   </joint>
   <link name="right_wheel">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.08" length="0.03"/></geometry><material name="mobile_fixed"><color rgba="0.1 0.1 0.1 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.08" length="0.03"/></geometry></collision>
   </link>
   <joint name="caster_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -36,5 +39,6 @@
   </joint>
   <link name="caster">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><sphere radius="0.04"/></geometry><material name="mobile_caster"><color rgba="0.6 0.6 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><sphere radius="0.04"/></geometry></collision>
   </link>
 </robot>

@@ -23,6 +23,9 @@
     <visual><origin xyz="0 0 0.1665" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.333"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.333" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.1665" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.333"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0 0 0.333" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
     <visual><origin xyz="0 0 0.333" rpy="0 0 0"/><geometry><cylinder radius="0.0374" length="0.12"/></geometry><material name="dh_joint"><color rgba="0.15 0.45 0.85 1"/></material></visual>
   </link>
   <joint name="panda_joint1" type="revolute">
@@ -46,6 +49,9 @@
     <visual><origin xyz="0 -0.158 0" rpy="0 1.5707963267948966 -1.5707963267948966"/><geometry><cylinder radius="0.015" length="0.316"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 -0.316 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 -0.158 0" rpy="0 1.5707963267948966 -1.5707963267948966"/><geometry><cylinder radius="0.015" length="0.316"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0 -0.316 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
     <visual><origin xyz="0 -0.316 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.0374" length="0.12"/></geometry><material name="dh_joint"><color rgba="0.15 0.45 0.85 1"/></material></visual>
   </link>
   <joint name="panda_joint3" type="revolute">
@@ -59,6 +65,9 @@
     <visual><origin xyz="0.04125 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.015" length="0.0825"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.0825 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.04125 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.015" length="0.0825"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0.0825 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
     <visual><origin xyz="0.0825 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.0374" length="0.12"/></geometry><material name="dh_joint"><color rgba="0.15 0.45 0.85 1"/></material></visual>
   </link>
   <joint name="panda_joint4" type="revolute">
@@ -74,6 +83,11 @@
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="-0.0825 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="-0.0825 0.384 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="-0.04125 0 0" rpy="0 1.5707963267948966 3.141592653589793"/><geometry><cylinder radius="0.015" length="0.0825"/></geometry></collision>
+    <collision><origin xyz="-0.0825 0.192 0" rpy="0 1.5707963267948966 1.5707963267948966"/><geometry><cylinder radius="0.015" length="0.384"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="-0.0825 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="-0.0825 0.384 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
     <visual><origin xyz="-0.0825 0.384 0" rpy="-1.5707963267948966 0 0"/><geometry><cylinder radius="0.0374" length="0.12"/></geometry><material name="dh_joint"><color rgba="0.15 0.45 0.85 1"/></material></visual>
   </link>
   <joint name="panda_joint5" type="revolute">
@@ -97,6 +111,9 @@
     <visual><origin xyz="0.044 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.015" length="0.088"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.088 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.044 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.015" length="0.088"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0.088 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
     <visual><origin xyz="0.088 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.0374" length="0.12"/></geometry><material name="dh_joint"><color rgba="0.15 0.45 0.85 1"/></material></visual>
   </link>
   <joint name="panda_joint7" type="revolute">
@@ -110,6 +127,9 @@
     <visual><origin xyz="0 0 0.0535" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.107"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.107" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.0535" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.107"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0 0 0.107" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
   </link>
   <joint name="panda_joint8" type="fixed">
     <parent link="frame_7"/>
@@ -120,6 +140,9 @@
     <visual><origin xyz="0 0 0.0517" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.1034"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.1034" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.0517" rpy="0 0 0"/><geometry><cylinder radius="0.015" length="0.1034"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
+    <collision><origin xyz="0 0 0.1034" rpy="0 0 0"/><geometry><sphere radius="0.015"/></geometry></collision>
   </link>
   <joint name="tool_joint" type="fixed">
     <parent link="frame_8"/>
@@ -128,5 +151,6 @@
   </joint>
   <link name="tool">
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0449"/></geometry><material name="dh_tool"><color rgba="0.95 0.55 0.1 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0449"/></geometry></collision>
   </link>
 </robot>

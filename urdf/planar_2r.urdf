@@ -25,6 +25,9 @@
     <visual><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.01" length="0.5"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.5 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.01" length="0.5"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>
+    <collision><origin xyz="0.5 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -44,6 +47,9 @@
     <visual><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.01" length="0.5"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.5 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.01" length="0.5"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>
+    <collision><origin xyz="0.5 0 0" rpy="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>

@@ -30,6 +30,9 @@
     <visual><origin xyz="0 0 0.336" rpy="0 0 0"/><geometry><cylinder radius="0.0171" length="0.672"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.672" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.336" rpy="0 0 0"/><geometry><cylinder radius="0.0171" length="0.672"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
+    <collision><origin xyz="0 0 0.672" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -50,6 +53,9 @@
     <visual><origin xyz="0.2159 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.0171" length="0.4318"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.4318 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.2159 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.0171" length="0.4318"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
+    <collision><origin xyz="0.4318 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>
@@ -72,6 +78,11 @@
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.15005" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.0203 0 0.15005" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.075025" rpy="0 0 0"/><geometry><cylinder radius="0.0171" length="0.15005"/></geometry></collision>
+    <collision><origin xyz="0.01015 0 0.15005" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.0171" length="0.0203"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
+    <collision><origin xyz="0 0 0.15005" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
+    <collision><origin xyz="0.0203 0 0.15005" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
   </link>
   <joint name="frame_3_joint" type="fixed">
     <parent link="link_3"/>
@@ -92,6 +103,9 @@
     <visual><origin xyz="0 0 0.2159" rpy="0 0 0"/><geometry><cylinder radius="0.0171" length="0.4318"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.4318" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.2159" rpy="0 0 0"/><geometry><cylinder radius="0.0171" length="0.4318"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
+    <collision><origin xyz="0 0 0.4318" rpy="0 0 0"/><geometry><sphere radius="0.0171"/></geometry></collision>
   </link>
   <joint name="frame_4_joint" type="fixed">
     <parent link="link_4"/>

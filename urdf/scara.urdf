@@ -30,6 +30,11 @@
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.387" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.325 0 0.387" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.1935" rpy="0 0 0"/><geometry><cylinder radius="0.00987" length="0.387"/></geometry></collision>
+    <collision><origin xyz="0.1625 0 0.387" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00987" length="0.325"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
+    <collision><origin xyz="0 0 0.387" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
+    <collision><origin xyz="0.325 0 0.387" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -50,6 +55,9 @@
     <visual><origin xyz="0.1375 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00987" length="0.275"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.275 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.1375 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00987" length="0.275"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
+    <collision><origin xyz="0.275 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>
@@ -70,6 +78,9 @@
     <visual><origin xyz="0 0 -0.105" rpy="0 0 0"/><geometry><cylinder radius="0.00987" length="0.21"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 -0.21" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 -0.105" rpy="0 0 0"/><geometry><cylinder radius="0.00987" length="0.21"/></geometry></collision>
+    <collision><origin xyz="0 0 -0.21" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00987"/></geometry></collision>
   </link>
   <joint name="frame_3_joint" type="fixed">
     <parent link="link_3"/>

@@ -30,6 +30,9 @@
     <visual><origin xyz="0 0 0.206" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.412"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.412" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.206" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.412"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
+    <collision><origin xyz="0 0 0.412" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -50,6 +53,9 @@
     <visual><origin xyz="0 0 0.077" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.154"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.154" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.077" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.154"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
+    <collision><origin xyz="0 0 0.154" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>
@@ -70,6 +76,9 @@
     <visual><origin xyz="0 0 -0.635" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="1.27"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 -1.27" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 -0.635" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="1.27"/></geometry></collision>
+    <collision><origin xyz="0 0 -1.27" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
   </link>
   <joint name="frame_3_joint" type="fixed">
     <parent link="link_3"/>
@@ -122,6 +131,9 @@
     <visual><origin xyz="0 0 0.1315" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.263"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.263" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.1315" rpy="0 0 0"/><geometry><cylinder radius="0.00829" length="0.263"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
+    <collision><origin xyz="0 0 0.263" rpy="0 0 0"/><geometry><sphere radius="0.00829"/></geometry></collision>
   </link>
   <joint name="frame_6_joint" type="fixed">
     <parent link="link_6"/>

@@ -30,6 +30,9 @@
     <visual><origin xyz="0 0 0.0445795" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.089159"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.089159" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.0445795" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.089159"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="0 0 0.089159" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -50,6 +53,9 @@
     <visual><origin xyz="-0.2125 0 0" rpy="0 1.5707963267948966 -3.141592653589793"/><geometry><cylinder radius="0.0119" length="0.425"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="-0.425 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="-0.2125 0 0" rpy="0 1.5707963267948966 -3.141592653589793"/><geometry><cylinder radius="0.0119" length="0.425"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="-0.425 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>
@@ -70,6 +76,9 @@
     <visual><origin xyz="-0.196125 0 0" rpy="0 1.5707963267948966 -3.141592653589793"/><geometry><cylinder radius="0.0119" length="0.39225"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="-0.39225 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="-0.196125 0 0" rpy="0 1.5707963267948966 -3.141592653589793"/><geometry><cylinder radius="0.0119" length="0.39225"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="-0.39225 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_3_joint" type="fixed">
     <parent link="link_3"/>
@@ -90,6 +99,9 @@
     <visual><origin xyz="0 0 0.054575" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.10915"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.10915" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.054575" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.10915"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="0 0 0.10915" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_4_joint" type="fixed">
     <parent link="link_4"/>
@@ -110,6 +122,9 @@
     <visual><origin xyz="0 0 0.047325" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.09465"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.09465" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.047325" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.09465"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="0 0 0.09465" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_5_joint" type="fixed">
     <parent link="link_5"/>
@@ -130,6 +145,9 @@
     <visual><origin xyz="0 0 0.04115" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.0823"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.0823" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.04115" rpy="0 0 0"/><geometry><cylinder radius="0.0119" length="0.0823"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
+    <collision><origin xyz="0 0 0.0823" rpy="0 0 0"/><geometry><sphere radius="0.0119"/></geometry></collision>
   </link>
   <joint name="frame_6_joint" type="fixed">
     <parent link="link_6"/>

@@ -31,6 +31,11 @@
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.147" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.033 0 0.147" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.0735" rpy="0 0 0"/><geometry><cylinder radius="0.00688" length="0.147"/></geometry></collision>
+    <collision><origin xyz="0.0165 0 0.147" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00688" length="0.033"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
+    <collision><origin xyz="0 0 0.147" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
+    <collision><origin xyz="0.033 0 0.147" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
   </link>
   <joint name="frame_1_joint" type="fixed">
     <parent link="link_1"/>
@@ -51,6 +56,9 @@
     <visual><origin xyz="0 0.0775 0" rpy="0 1.5707963267948966 1.5707963267948966"/><geometry><cylinder radius="0.00688" length="0.155"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0.155 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0.0775 0" rpy="0 1.5707963267948966 1.5707963267948966"/><geometry><cylinder radius="0.00688" length="0.155"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
+    <collision><origin xyz="0 0.155 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
   </link>
   <joint name="frame_2_joint" type="fixed">
     <parent link="link_2"/>
@@ -71,6 +79,9 @@
     <visual><origin xyz="0.0675 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00688" length="0.135"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0.135 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0.0675 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.00688" length="0.135"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
+    <collision><origin xyz="0.135 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
   </link>
   <joint name="frame_3_joint" type="fixed">
     <parent link="link_3"/>
@@ -107,6 +118,9 @@
     <visual><origin xyz="0 0 0.10875" rpy="0 0 0"/><geometry><cylinder radius="0.00688" length="0.2175"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
     <visual><origin xyz="0 0 0.2175" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1"/></material></visual>
+    <collision><origin xyz="0 0 0.10875" rpy="0 0 0"/><geometry><cylinder radius="0.00688" length="0.2175"/></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
+    <collision><origin xyz="0 0 0.2175" rpy="0 0 0"/><geometry><sphere radius="0.00688"/></geometry></collision>
   </link>
   <joint name="frame_5_joint" type="fixed">
     <parent link="link_5"/>

@@ -12,6 +12,7 @@
   </joint>
   <link name="base_footprint">
     <visual><origin xyz="0 0 0.095" rpy="0 0 0"/><geometry><box size="0.58 0.38 0.09"/></geometry><material name="mobile_chassis"><color rgba="0.3 0.3 0.35 1"/></material></visual>
+    <collision><origin xyz="0 0 0.095" rpy="0 0 0"/><geometry><box size="0.58 0.38 0.09"/></geometry></collision>
   </link>
   <joint name="wheel_front_left_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -20,6 +21,7 @@
   </joint>
   <link name="wheel_front_left">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_front_right_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -28,6 +30,7 @@
   </joint>
   <link name="wheel_front_right">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_rear_left_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -36,6 +39,7 @@
   </joint>
   <link name="wheel_rear_left">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_rear_right_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -44,5 +48,6 @@
   </joint>
   <link name="wheel_rear_right">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
 </robot>

@@ -12,6 +12,7 @@
   </joint>
   <link name="base_footprint">
     <visual><origin xyz="0 0 0.095" rpy="0 0 0"/><geometry><box size="0.58 0.38 0.09"/></geometry><material name="mobile_chassis"><color rgba="0.3 0.3 0.35 1"/></material></visual>
+    <collision><origin xyz="0 0 0.095" rpy="0 0 0"/><geometry><box size="0.58 0.38 0.09"/></geometry></collision>
   </link>
   <joint name="wheel_front_left_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -20,6 +21,7 @@
   </joint>
   <link name="wheel_front_left">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_front_right_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -28,6 +30,7 @@
   </joint>
   <link name="wheel_front_right">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_rear_left_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -36,6 +39,7 @@
   </joint>
   <link name="wheel_rear_left">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="wheel_rear_right_joint" type="fixed">
     <parent link="base_footprint"/>
@@ -44,6 +48,7 @@
   </joint>
   <link name="wheel_rear_right">
     <visual><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry><material name="mobile_omni"><color rgba="0.1 0.3 0.6 1"/></material></visual>
+    <collision><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.05" length="0.05"/></geometry></collision>
   </link>
   <joint name="arm_mount" type="fixed">
     <parent link="base_footprint"/>
@@ -72,6 +77,11 @@
     <visual><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0 0.147" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0.033 0 0.147" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
+    <collision><origin xyz="0 0 0.0735" rpy="0 0 0" /><geometry><cylinder radius="0.00688" length="0.147" /></geometry></collision>
+    <collision><origin xyz="0.0165 0 0.147" rpy="0 1.5707963267948966 0" /><geometry><cylinder radius="0.00688" length="0.033" /></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
+    <collision><origin xyz="0 0 0.147" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
+    <collision><origin xyz="0.033 0 0.147" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
   </link>
   <joint name="arm_frame_1_joint" type="fixed">
     <parent link="arm_link_1" />
@@ -92,6 +102,9 @@
     <visual><origin xyz="0 0.0775 0" rpy="0 1.5707963267948966 1.5707963267948966" /><geometry><cylinder radius="0.00688" length="0.155" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0.155 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
+    <collision><origin xyz="0 0.0775 0" rpy="0 1.5707963267948966 1.5707963267948966" /><geometry><cylinder radius="0.00688" length="0.155" /></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
+    <collision><origin xyz="0 0.155 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
   </link>
   <joint name="arm_frame_2_joint" type="fixed">
     <parent link="arm_link_2" />
@@ -112,6 +125,9 @@
     <visual><origin xyz="0.0675 0 0" rpy="0 1.5707963267948966 0" /><geometry><cylinder radius="0.00688" length="0.135" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0.135 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
+    <collision><origin xyz="0.0675 0 0" rpy="0 1.5707963267948966 0" /><geometry><cylinder radius="0.00688" length="0.135" /></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
+    <collision><origin xyz="0.135 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
   </link>
   <joint name="arm_frame_3_joint" type="fixed">
     <parent link="arm_link_3" />
@@ -148,6 +164,9 @@
     <visual><origin xyz="0 0 0.10875" rpy="0 0 0" /><geometry><cylinder radius="0.00688" length="0.2175" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
     <visual><origin xyz="0 0 0.2175" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry><material name="dh_link"><color rgba="0.75 0.75 0.75 1" /></material></visual>
+    <collision><origin xyz="0 0 0.10875" rpy="0 0 0" /><geometry><cylinder radius="0.00688" length="0.2175" /></geometry></collision>
+    <collision><origin xyz="0 0 0" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
+    <collision><origin xyz="0 0 0.2175" rpy="0 0 0" /><geometry><sphere radius="0.00688" /></geometry></collision>
   </link>
   <joint name="arm_frame_5_joint" type="fixed">
     <parent link="arm_link_5" />

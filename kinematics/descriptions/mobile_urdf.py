@@ -4,7 +4,8 @@ Base tree::
 
     world —base (planar, axis z)→ base_footprint —<wheel>_joint (fixed)→ <wheel>  (one per wheel)
 
-``base_footprint`` carries the chassis box; a wheel link's frame sits on the wheel's centre
+``base_footprint`` carries the chassis box (a visual and a collision shape, as every wheel is);
+a wheel link's frame sits on the wheel's centre
 (contact point raised by the radius), x along its rolling direction, y along its axle.
 Fixed and steered wheels are drawn as cylinders, omni wheels as cylinders of another
 colour, casters as spheres. A manipulator adds ``base_footprint —<prefix>mount (fixed,
@@ -95,8 +96,9 @@ def _base_body(base: _Base) -> list[str]:
     body = [
         *write.link(WORLD_LINK, []),
         *write.joint(BASE_JOINT, "planar", WORLD_LINK, BASE_LINK, _placement((0, 0, 0), (0, 0, 0)), axis=(0, 0, 1)),
-        *write.link(BASE_LINK, [_visual(f'<box size="{write.numbers(base.footprint_size)}"/>', base.footprint_xyz,
-                                        (0, 0, 0), "chassis")]),
+        *write.link(BASE_LINK, [_visual(chassis := f'<box size="{write.numbers(base.footprint_size)}"/>',
+                                        base.footprint_xyz, (0, 0, 0), "chassis"),
+                                write.collision(chassis, _placement(base.footprint_xyz, (0, 0, 0)))]),
     ]
     for wheel in base.wheels:
         if wheel.type == "caster":
@@ -106,7 +108,8 @@ def _base_body(base: _Base) -> list[str]:
         placement = _placement((*wheel.position, wheel.radius), (0, 0, wheel.yaw))
         body += write.joint(f"{wheel.name}_joint", "fixed", BASE_LINK, wheel.name, placement)
         # the cylinder's axis along the axle (y)
-        body += write.link(wheel.name, [_visual(geometry, (0, 0, 0), (math.pi / 2, 0, 0), wheel.type)])
+        body += write.link(wheel.name, [_visual(geometry, (0, 0, 0), (math.pi / 2, 0, 0), wheel.type),
+                                        write.collision(geometry, _placement((0, 0, 0), (math.pi / 2, 0, 0)))])
     return body
 
 

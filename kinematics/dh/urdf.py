@@ -1,4 +1,4 @@
-"""URDF text of a DH table: one URDF link per DH frame, with simple visual geometry.
+"""URDF text of a DH table: one URDF link per DH frame, with simple visual and collision geometry.
 
 The tree, for link i (``C_i`` is the constant part of the row, ``q_i`` the joint motion):
 
@@ -22,6 +22,11 @@ sleeve) on a prismatic one; a rod — a cylinder with a sphere at each end, sinc
 ``<capsule>`` loads in neither Pinocchio 4.1 nor yourdfpy — along each link offset d and
 common normal a; and on each prismatic link a rod that slides through its sleeve. Sizes
 scale with the arm.
+
+Collisions: every rod (a cylinder and its two end spheres, together exactly a capsule) and the
+tool's sphere are also ``<collision>`` elements, so Pinocchio's collision model
+(:mod:`kinematics.robot.collision`) checks the links as capsules of the rods' radius; the joint
+markers and sleeves only show the axes and are not collision shapes.
 """
 
 from __future__ import annotations
@@ -116,7 +121,8 @@ def table_to_urdf(table: _Table) -> str:
     tool = table.tool
     if tool is not None:
         visuals[f"frame_{n}"] += _rods([(np.zeros(3), tool[:3, 3])], scale)
-        visuals["tool"] = [_visual(f'<sphere radius="{write.number(_size(0.03 * scale))}"/>', np.eye(4), "dh_tool")]
+        sphere = f'<sphere radius="{write.number(_size(0.03 * scale))}"/>'
+        visuals["tool"] = [_visual(sphere, np.eye(4), "dh_tool"), write.collision(sphere, write.origin(np.eye(4)))]
         tree += [_joint("tool_joint", "fixed", f"frame_{n}", "tool", tool), "tool"]
     lines: list[str] = []
     for item in tree:
@@ -219,9 +225,11 @@ def _joint_marker(joint: str, scale: float, H: NDArray[np.float64]) -> list[str]
 
 
 def _rods(segments: Iterable[Segment], scale: float) -> list[str]:
-    """Capsule-like rods: a cylinder from p to r and a sphere on every end (zero-length segments skipped)."""
+    """Capsule-like rods: a cylinder from p to r and a sphere on every end (zero-length segments skipped), each
+    a visual and a collision."""
     radius = write.number(_size(0.01 * scale))
     out: list[str] = []
+    collisions: list[str] = []
     ends: list[NDArray[np.float64]] = []
     for p, r in segments:
         p, r = np.asarray(p, float), np.asarray(r, float)
@@ -234,9 +242,11 @@ def _rods(segments: Iterable[Segment], scale: float) -> list[str]:
         H[:3, 3] = 0.5 * (p + r)
         cylinder = f'<cylinder radius="{radius}" length="{write.number(length)}"/>'
         out.append(_visual(cylinder, H, "dh_link", (0.0, pitch, yaw)))
+        collisions.append(write.collision(cylinder, write.origin(H, (0.0, pitch, yaw))))
         ends += [e for e in (p, r) if not any(np.allclose(e, f, rtol=0, atol=1e-12) for f in ends)]
     for end in ends:
         E = np.eye(4)
         E[:3, 3] = end
         out.append(_visual(f'<sphere radius="{radius}"/>', E, "dh_link"))
-    return out
+        collisions.append(write.collision(f'<sphere radius="{radius}"/>', write.origin(E)))
+    return out + collisions

@@ -70,6 +70,17 @@ ROBOTS = {
     "z1": "z1_description/urdf/z1.urdf",
 }
 """example-robot-data names → URDF paths relative to its ``robots`` folder."""
+SRDFS = {
+    "hyq": "hyq_description/srdf/hyq.srdf",
+    "icub_reduced": "icub_description/srdf/icub.srdf",
+    "solo12": "solo_description/srdf/solo.srdf",
+    "talos": "talos_data/srdf/talos.srdf",
+    "talos_arm": "talos_data/srdf/talos.srdf",
+    "talos_full": "talos_data/srdf/talos.srdf",
+    "ur5": "ur_description/srdf/ur5.srdf",
+}
+"""The SRDFs whose name differs from their URDF's (as example-robot-data's own loaders pair them); every other
+robot's is ``NAME.srdf`` in the ``srdf`` folder beside its URDF's, when there is one."""
 
 
 @lru_cache(maxsize=1)
@@ -82,6 +93,11 @@ def share_dir() -> Path:
     raise KinematicsError(
         "example-robot-data is not installed: `pip install example-robot-data` (6.x) provides its URDFs"
     )
+
+
+def srdf_path(name: str) -> Path | None:
+    """Path of the SRDF that goes with example-robot-data robot ``name`` when its name differs from the URDF's."""
+    return share_dir() / "example-robot-data" / "robots" / SRDFS[name] if name in SRDFS else None
 
 
 def urdf_path(name: str) -> Path:

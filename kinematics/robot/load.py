@@ -12,27 +12,33 @@ from pathlib import Path
 from ..descriptions import load_description
 from ..dh import DHTable
 from ..errors import URDFError
-from .example_robot_data import ROBOTS, share_dir, urdf_path
+from .example_robot_data import ROBOTS, share_dir, srdf_path, urdf_path
 from .robot import Robot
 
 DESCRIPTION_SUFFIXES = (".toml",)
 
 
-def load(source: str | os.PathLike[str] | bytes) -> Robot:
-    """A Robot from an example-robot-data name, a URDF path or text, or a ``robots/`` description file."""
+def load(source: str | os.PathLike[str] | bytes, *, srdf: str | os.PathLike[str] | bytes | bool | None = None) -> Robot:
+    """A Robot from an example-robot-data name, a URDF path or text, or a ``robots/`` description file.
+
+    ``srdf``: an SRDF path or text for the robot's disabled collision pairs and named states; None takes the
+    one that ships with an example-robot-data robot, or ``NAME.srdf`` beside a URDF file; False, none.
+    """
     if isinstance(source, str) and source in ROBOTS:
-        return Robot.from_urdf(urdf_path(source), package_dirs=[share_dir()])
+        srdf = srdf_path(source) if srdf is None else srdf
+        return Robot.from_urdf(urdf_path(source), package_dirs=[share_dir()], srdf=srdf)
     if isinstance(source, (str, Path)) and str(source).endswith(DESCRIPTION_SUFFIXES):
         description = load_description(source)
         if isinstance(description, DHTable):
-            return Robot.from_dh(description)
-        return Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame)  # a mobile base or manipulator
+            return Robot.from_dh(description, srdf=srdf)
+        return Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame,  # a mobile base or manipulator
+                               srdf=srdf)
     if isinstance(source, str) and not source.lstrip("\ufeff \t\r\n").startswith("<") and not _exists(source):
         raise URDFError(
             f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), "
             f"a URDF or description file, or URDF text; got {source!r:.80}"
         )
-    return Robot.from_urdf(source)
+    return Robot.from_urdf(source, srdf=srdf)
 
 
 def _exists(path: str) -> bool:

@@ -32,6 +32,7 @@ from ..urdf import read_urdf, resolve_mesh
 from ..validation import check_array, check_choice, check_count, check_rng
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
 from .chain_fk import ChainFK
+from .collision import LinkPair, collision_pairs, in_collision, in_collision_batch, named_q, srdf_for
 from .configuration_space import ConfigurationSpace
 from .coordinates import Coordinates
 from .frames import default_ee_frame, frame_ids
@@ -39,6 +40,7 @@ from .model import build_model
 
 if TYPE_CHECKING:
     from ..dh import DHTable
+    from ..urdf import SRDF
 
 REFERENCE_FRAMES = {"world": pin.LOCAL_WORLD_ALIGNED, "local": pin.LOCAL}
 _FLOAT64 = np.dtype(np.float64)
@@ -58,11 +60,14 @@ class Robot:
     """
 
     def __init__(self, urdf: str, ee_frame: str | None = None, package_dirs: PackageDirs = None,
-                 urdf_path: Path | None = None, dh: DHTable | None = None) -> None:
+                 urdf_path: Path | None = None, dh: DHTable | None = None,
+                 srdf: SRDF | str | os.PathLike[str] | bytes | bool | None = None) -> None:
         self.model = build_model(urdf)
         self.dh = dh
         """The :class:`~kinematics.dh.DHTable` this robot was made from, or None."""
         self.coordinates = Coordinates(self.model)
+        self.srdf = srdf_for(srdf, urdf_path)
+        """The robot's :class:`~kinematics.urdf.SRDF` (disabled collision pairs, group states), or None."""
         self._urdf = urdf
         self._package_dirs = _folders(package_dirs)
         self._urdf_path = urdf_path
@@ -77,15 +82,19 @@ class Robot:
 
     @classmethod
     def from_urdf(cls, path_or_xml: str | os.PathLike[str] | bytes, package_dirs: PackageDirs = None,
-                  ee_frame: str | None = None) -> Robot:
-        """Load a URDF file or URDF XML text; ``package_dirs`` are searched first for ``package://`` meshes."""
+                  ee_frame: str | None = None, srdf: str | os.PathLike[str] | bytes | bool | None = None) -> Robot:
+        """Load a URDF file or URDF XML text; ``package_dirs`` are searched first for ``package://`` meshes.
+
+        ``srdf``: an SRDF path or text (disabled collision pairs, named states); None takes ``NAME.srdf``
+        beside the URDF file or in ``../srdf/`` if there is one; False, none.
+        """
         text, path = read_urdf(path_or_xml)
-        return cls(text, ee_frame=ee_frame, package_dirs=package_dirs, urdf_path=path)
+        return cls(text, ee_frame=ee_frame, package_dirs=package_dirs, urdf_path=path, srdf=srdf)
 
     @classmethod
-    def from_dh(cls, table: DHTable) -> Robot:
-        """The robot of a :class:`~kinematics.dh.DHTable`, through its generated URDF."""
-        return cls(table.to_urdf(), ee_frame=table.ee_frame, dh=table)
+    def from_dh(cls, table: DHTable, srdf: str | os.PathLike[str] | bytes | bool | None = None) -> Robot:
+        """The robot of a :class:`~kinematics.dh.DHTable`, through its generated URDF (``srdf`` as in from_urdf)."""
+        return cls(table.to_urdf(), ee_frame=table.ee_frame, dh=table, srdf=srdf)
 
     # -- description -------------------------------------------------------------------------
     @property
@@ -310,6 +319,24 @@ class Robot:
         return bool(is_singular(task_rows(self.jacobian(q, frame), rows), SINGULARITY_TOL if tol is None else tol))
 
     # -- inverse kinematics (§3.8–3.9) -------------------------------------------------------
+    # -- self-collision and named states (robot/collision.py) ---------------------------------
+    def in_collision(self, q: ArrayLike) -> bool:
+        """Whether ``q`` puts two of the robot's links into contact (adjacent and SRDF-disabled pairs
+        skipped; see :mod:`kinematics.robot.collision`)."""
+        return in_collision(self, q)
+
+    def in_collision_batch(self, Q: ArrayLike) -> NDArray[np.bool_]:
+        """:meth:`in_collision` of each configuration of ``Q`` (N, dof): (N,) bool."""
+        return in_collision_batch(self, Q)
+
+    def collision_pairs(self, q: ArrayLike) -> list[LinkPair]:
+        """The colliding link pairs at ``q``, ``[(link_a, link_b, distance)]``, distance [m] ≤ 0 (minus the overlap)."""
+        return collision_pairs(self, q)
+
+    def named_q(self, name: str) -> NDArray[np.float64]:
+        """The configuration (dof,) of the SRDF group state ``name`` (e.g. the Panda's ``"default"``)."""
+        return named_q(self, name)
+
     ik = solve_ik
     """``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``: joint coordinates that put
     ``frame`` at ``target`` (a 4×4 pose or a 3-vector position), an ``IKResult`` — :func:`kinematics.ik.solve_ik`

@@ -83,7 +83,7 @@ def joint(
 
 
 def link(name: str, visuals: list[str]) -> list[str]:
-    """A ``<link>`` element holding ``visuals`` (lines from :func:`visual`)."""
+    """A ``<link>`` element holding ``visuals`` (lines from :func:`visual`, and from :func:`collision`)."""
     return [f'  <link name="{name}"/>'] if not visuals else [f'  <link name="{name}">', *visuals, "  </link>"]
 
 
@@ -92,6 +92,11 @@ def visual(geometry: str, placement: str, material: str, rgba: str) -> str:
     coloured ``rgba``."""
     return (f"    <visual>{placement}<geometry>{geometry}</geometry>"
             f'<material name="{material}"><color rgba="{rgba}"/></material></visual>')
+
+
+def collision(geometry: str, placement: str) -> str:
+    """A ``<collision>`` of ``geometry`` at ``placement`` (an ``<origin>``), for Pinocchio's collision model."""
+    return f"    <collision>{placement}<geometry>{geometry}</geometry></collision>"
 
 
 def comment(lines: list[str]) -> list[str]:

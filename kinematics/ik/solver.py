@@ -46,6 +46,11 @@ Several solutions. A start from ``q0`` that converges is returned as it is: the 
 ``q0`` stays on ``q0``'s branch when it can. ``solutions=k`` keeps starting until k solutions are
 found and returns the one nearest ``q0`` (Euclidean in joint space; continuous angles are taken
 the short way round and returned within π of ``q0``).
+
+Self-collision. With ``collision_free=True`` a converged start whose configuration puts the robot
+through itself (``robot.in_collision``, :mod:`kinematics.ik.collision`) is no solution: the solver
+starts again from the next seed, and reports failure, with the colliding solution it found, if
+every solution within ``restarts`` collides.
 """
 
 from __future__ import annotations
@@ -65,6 +70,7 @@ from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, 
 from ..errors import KinematicsError
 from ..spatial.angles import wrap_array
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
+from .collision import check_collision_free, collides
 from .seeds import SeedCoordinates, SeedRobot, SeedTable
 
 METHODS = ("dls", "pinv", "transpose")
@@ -147,6 +153,10 @@ class RobotLike(SeedRobot, Protocol):
 
     def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
 
+    def in_collision(self, q: ArrayLike) -> bool: ...
+
+    def in_collision_batch(self, Q: ArrayLike) -> NDArray[np.bool_]: ...
+
 
 @dataclass(frozen=True)
 class IKResult:
@@ -155,7 +165,8 @@ class IKResult:
     ``q`` (dof,) user coordinates — the best configuration found when ``success`` is False, within
     the limits whenever they are respected; ``iterations`` steps over all starts;
     ``position_error`` [m] and ``orientation_error`` [rad] at ``q``; ``message`` says how the solve
-    went and, on failure, why.
+    went and, on failure, why. ``in_collision``: whether ``q`` is in self-collision when the solve was
+    asked for ``collision_free`` solutions, else None (not checked).
     """
 
     q: NDArray[np.float64]
@@ -164,6 +175,7 @@ class IKResult:
     position_error: float
     orientation_error: float
     message: str
+    in_collision: bool | None = None
 
 
 class PoseGoal(NamedTuple):
@@ -194,6 +206,8 @@ class Settings(NamedTuple):
     patience: int
     limits: bool
     callback: Callback | None
+    collision_free: bool
+    """Converged starts in self-collision count as failed (see the module docstring)."""
     check_below: float
     """‖e‖² below which the exact errors are worth comparing with the tolerances: tol_position² + tol_orientation²."""
     gauss_newton_below: float
@@ -330,7 +344,7 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
              respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
              orientation_tol: float | None = None, mask: ArrayLike | None = None, step: float = 1.0,
              damping: float | None = None, patience: int | None = None, solutions: int = 1,
-             callback: Callback | None = None) -> IKResult:
+             callback: Callback | None = None, collision_free: bool = False) -> IKResult:
     """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at ``target``.
 
     ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
@@ -340,8 +354,10 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     steps without progress end a start; ``solutions`` = k > 1 collects k solutions and returns the
     one nearest ``q0``; ``callback(q, position_error, orientation_error)`` sees every iterate (user
     coordinates). ``max_iter`` counts steps per start, ``restarts`` extra starts; ``rng`` draws the
-    random starts. An unreachable target gives ``success=False`` and a message, never an exception;
-    bad arguments raise :class:`~kinematics.KinematicsError`. The algorithm is in the module docstring.
+    random starts. ``collision_free=True`` rejects solutions in self-collision and starts again
+    (``IKResult.in_collision`` reports the returned q's). An unreachable target gives ``success=False``
+    and a message, never an exception; bad arguments raise :class:`~kinematics.KinematicsError`. The
+    algorithm is in the module docstring.
     """
     fid = robot.frame_id(frame)
     target, pose = _check_target(target)
@@ -383,7 +399,8 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
         R = target[:3, :3].copy() if target.shape == (4, 4) else None
         goal = MaskedGoal(p, R, rows, sum(mask[:3]))
     settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits),
-                        callback, tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
+                        callback, collision_free is not False and check_collision_free(collision_free),
+                        tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
     return _solve(
         ik_chain, goal, settings, target, mask,
         q0,  # type: ignore[arg-type]  # None or check_q's copy (ndarray.copy() is Any to mypy on Python 3.10)
@@ -403,6 +420,7 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
             first = chain.project(first)
             note = "; q0 was outside the joint limits and was projected onto them"
     total, found, best = 0, [], None  # best: (‖e‖², q) of the closest failed start
+    colliding: list[tuple[NDArray[np.float64], tuple[float, float]]] = []  # converged, in self-collision
     for attempt in range(restarts + 1):
         if attempt == 0 and q0 is not None:
             q = first
@@ -423,7 +441,9 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
         if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
             q = chain.project(q)
         total += steps
-        if errors is not None:
+        if errors is not None and settings.collision_free and collides(robot, chain.to_user(q)):
+            colliding.append((q, errors))
+        elif errors is not None:
             found.append((q, errors))
             if len(found) >= solutions:
                 break
@@ -431,6 +451,16 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
             best = (error2, q)
 
     starts = attempt + 1
+    checked = True if settings.collision_free else None  # IKResult.in_collision: True, False, or None (not checked)
+    if colliding:
+        note += f"; {len(colliding)} solution{'s' if len(colliding) > 1 else ''} in self-collision rejected"
+    if colliding and not found:
+        q, (position_error, orientation_error) = colliding[0] if q0 is None else _nearest(colliding, q0, chain)
+        if q0 is None:
+            q = _unwrap(chain.to_user(q), q0, chain)
+        message = (f"no collision-free solution after {starts} starts ({total} iterations): every solution found "
+                   "puts the robot in self-collision")
+        return IKResult(q, False, total, position_error, orientation_error, message + note, checked)
     if found:
         if len(found) == 1:
             q, (position_error, orientation_error) = found[0]
@@ -442,7 +472,7 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
             assert q0 is not None  # several solutions are collected only when q0 is given (see solve_ik)
             q, (position_error, orientation_error) = _nearest(found, q0, chain)
             message = f"converged in {total} iterations ({starts} starts); the nearest to q0 of {len(found)} solutions"
-        return IKResult(q, True, total, position_error, orientation_error, message + note)
+        return IKResult(q, True, total, position_error, orientation_error, message + note, checked and False)
     assert best is not None  # every start failed, and each one set best
     position_error, orientation_error = _errors(chain, work.data, goal, best[1])
     message = (
@@ -450,9 +480,9 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
         f"{position_error:.3g} m, orientation error {orientation_error:.3g} rad: the target may be out of reach"
         + (" or beyond the joint limits" if limits else "")
     )
-    return IKResult(
-        _unwrap(chain.to_user(best[1]), q0, chain), False, total, position_error, orientation_error, message + note
-    )
+    q = _unwrap(chain.to_user(best[1]), q0, chain)
+    return IKResult(q, False, total, position_error, orientation_error, message + note,
+                    collides(robot, q) if checked else None)
 
 
 def _unwrap(q: NDArray[np.float64], q0: NDArray[np.float64] | None, chain: Chain) -> NDArray[np.float64]:

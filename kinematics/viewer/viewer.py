@@ -14,6 +14,7 @@ Scene paths (under meshcat's ``/meshcat``)::
     frames/joints/<joint>          every joint frame,
     frames/ee                      and the end effector
     path/ee                        the end-effector path of the last animation
+    (show_collisions paints the visuals of links in self-collision, robot/<link>/visual_<i>, red)
     points/<name>                  point clouds (e.g. workspace samples)
     mobile/<name>/...              a planar path (x, y, θ), headings, and the instantaneous centre
 """
@@ -50,6 +51,8 @@ DEFAULT_COLOR = (0.7, 0.7, 0.72, 1.0)
 PATH_COLOR = 0xE69F00
 POINT_COLOR = (0.0, 0.45, 0.7)
 CENTER_COLOR = 0xD55E00
+COLLISION_COLOR = (0.9, 0.1, 0.1, 1.0)
+"""RGBA that :meth:`Viewer.show_collisions` paints the visuals of colliding links."""
 CAMERA_DIRECTION = np.array([1.6, 1.2, 1.0])
 """Camera position, in units of the robot's size, for a first view from the front right and above."""
 CAMERA_MIN_SIZE = 0.3
@@ -119,11 +122,14 @@ class Viewer:
         if self.frame_scale is None:
             self.frame_scale = float(np.clip(FRAME_SCALE_FRACTION * size, *FRAME_SCALE_RANGE))
         self.vis["frames/world"].set_object(g.triad(self.frame_scale))
+        self._colors: dict[str, list[list[float]]] = {}  # link → the RGBA of each visual, to restore
         for link, shapes in visuals.items():
             for i, (geometry, material, H) in enumerate(shapes):
                 node = self.vis["robot"][link][f"visual_{i}"]
                 node.set_object(geometry, material)
                 node.set_transform(H)
+                self._colors.setdefault(link, []).append([*_rgb(material.color), float(material.opacity)])
+        self._painted: set[str] = set()
         for j in range(1, model.njoints):
             self.vis["frames/joints"][model.names[j]].set_object(g.triad(self.frame_scale))
         self.vis["frames/ee"].set_object(g.triad(1.5 * self.frame_scale))
@@ -153,6 +159,23 @@ class Viewer:
         self._need_robot("display")
         for path, H in self._poses(q).items():
             self.vis[path].set_transform(H)
+
+    def show_collisions(self, q: ArrayLike, color: ArrayLike = COLLISION_COLOR) -> list[tuple[str, str, float]]:
+        """Show the robot at ``q`` with the links in self-collision painted ``color`` (RGBA in [0, 1]) and the
+        others in their own colours; returns ``robot.collision_pairs(q)``, the colliding pairs."""
+        robot = self._need_robot("show_collisions")
+        rgba = check_array(color, "color", (4,), batch=False)
+        if np.any((rgba < 0) | (rgba > 1)):
+            raise KinematicsError(f"color must be RGBA in [0, 1]; got {rgba.tolist()}")
+        pairs = robot.collision_pairs(q)
+        self.display(q)
+        colliding = {link for a, b, _ in pairs for link in (a, b)} & set(self._colors)
+        for link in colliding | self._painted:
+            for i, own in enumerate(self._colors[link]):
+                shown = rgba.tolist() if link in colliding else own
+                self.vis["robot"][link][f"visual_{i}"].set_property("color", shown)
+        self._painted = colliding
+        return pairs
 
     def set_camera(self, position: ArrayLike) -> None:
         """Put the camera at ``position`` (3,) [m] in world coordinates, looking at the world origin."""
@@ -271,6 +294,11 @@ class Viewer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _rgb(color: int) -> list[float]:
+    """A meshcat colour 0xRRGGBB as RGB in [0, 1]."""
+    return [((color >> shift) & 0xFF) / 255.0 for shift in (16, 8, 0)]
 
 
 def _planar_pose(x: float, y: float, theta: float) -> NDArray[np.float64]:

@@ -33,7 +33,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
-from pinocchio import computeCollisions
+from pinocchio import computeCollisions, computeDistance
 
 from ..errors import KinematicsError, URDFError
 from ..spatial import quat_to_axis_angle
@@ -130,9 +130,10 @@ def in_collision_batch(robot: Robot, Q: ArrayLike) -> NDArray[np.bool_]:
 def collision_pairs(robot: Robot, q: ArrayLike) -> list[LinkPair]:
     """The colliding link pairs at ``q``: ``(link_a, link_b, distance)``, link_a before link_b in the tree.
 
-    ``distance`` [m] ≤ 0 is minus the deepest overlap coal reports between the two links' shapes (for
-    meshes an estimate from their triangles; exact for the DH capsules). Adjacent links, shapes on one
-    body and the pairs the SRDF disables are never checked (module docstring).
+    ``distance`` [m] ≤ 0 is the signed distance coal computes between the two links' overlapping shapes
+    (``computeDistance``: minus the penetration depth, from EPA for primitives, an estimate from the
+    triangles for meshes), the deepest over their shapes. Adjacent links, shapes on one body and the pairs
+    the SRDF disables are never checked (module docstring).
     """
     q = robot.check_q(q)
     model = robot.cache(CACHE_KEY, CollisionModel, robot)
@@ -140,14 +141,12 @@ def collision_pairs(robot: Robot, q: ArrayLike) -> list[LinkPair]:
         return []
     data = robot.thread_cache(CACHE_KEY, model.create_data)
     q_pin = q if robot._same_q else robot.coordinates.to_pinocchio(q)
-    computeCollisions(robot.model, robot.data, model.geometry, data, q_pin, False)
+    computeCollisions(robot.model, robot.data, model.geometry, data, q_pin, False)  # also places the shapes
     found: dict[tuple[str, str], float] = {}
-    for (link_a, link_b), result in zip(model.pair_links, data.collisionResults, strict=True):
-        if result.isCollision():
-            depth = min((result.getContact(k).penetration_depth for k in range(result.numContacts())),
-                        default=result.distance_lower_bound)
-            key = (link_a, link_b)
-            found[key] = min(found.get(key, 0.0), depth, 0.0)
+    for k, (key, result) in enumerate(zip(model.pair_links, data.collisionResults, strict=True)):
+        if result.isCollision():  # the signed distance of this pair (coal's EPA for overlapping shapes)
+            distance = computeDistance(model.geometry, data, k).min_distance
+            found[key] = min(found.get(key, 0.0), distance, 0.0)
     return [(a, b, d) for (a, b), d in found.items()]
 
 

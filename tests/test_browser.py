@@ -174,3 +174,24 @@ def test_static_html_export_draws_the_robot(browser, tmp_path):
     )
     empty_image = screenshot(browser, (tmp_path / "empty.html").as_uri(), 0, camera_of(robot_viewer), "static_empty")
     assert_robot_drawn(robot_image, empty_image)
+
+
+def test_colliding_links_are_drawn_red(browser, tmp_path):
+    robot = kin.load(str(ROOT / "robots" / "planar_3r.toml"))
+    folded = [0.0, 2.8, -np.pi / 2 - 2.8]  # link 3 down through link 1
+    images = {}
+    for name, paint in (("painted", True), ("plain", False)):
+        viewer = Viewer(robot, folded, serve=False)
+        if paint:
+            assert viewer.show_collisions(folded)
+        links = viewer.window.node("/meshcat/robot").values()
+        meshes = sum(visual.startswith("visual") for link in links for visual in link)
+        viewer.save_html(tmp_path / f"{name}.html")
+        images[name] = screenshot(browser, (tmp_path / f"{name}.html").as_uri(), meshes, camera_of(viewer),
+                                  f"collision_{name}")
+
+    def red(image):
+        return (image[..., 0] > 150) & (image[..., 1] < 90) & (image[..., 2] < 90)
+
+    assert red(images["plain"]).mean() < 1e-4  # nothing red without collisions painted
+    assert red(images["painted"]).mean() > 1e-3  # links 1 and 3 in red

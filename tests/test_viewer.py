@@ -219,6 +219,35 @@ def test_display_needs_a_robot_and_checks_q():
         viewer.display([0.0, np.nan])
 
 
+def colors(viewer, link):
+    """The last colour property sent to each visual of ``link`` (None where none was)."""
+    out = []
+    for _, node in sorted(viewer.window.node(f"/meshcat/robot/{link}").items()):
+        sent = [unpack(p)["value"] for p in node.properties if unpack(p)["property"] == "color"]
+        out.append(sent[-1] if sent else None)
+    return out
+
+
+def test_show_collisions_paints_the_colliding_links_and_restores_them():
+    robot = kin.load(str(ROBOTS / "planar_3r.toml"))
+    viewer = Viewer(robot, serve=False)
+    folded = [0.0, 2.8, -np.pi / 2 - 2.8]  # link 3 down through link 1
+    pairs = viewer.show_collisions(folded)
+    assert [(a, b) for a, b, _ in pairs] == [("link_1", "link_3")]
+    assert pairs == robot.collision_pairs(folded)
+    red = list(map(float, kin.viewer.viewer.COLLISION_COLOR))
+    assert all(c == red for c in colors(viewer, "link_1") + colors(viewer, "link_3"))
+    assert all(c is None for c in colors(viewer, "link_2"))  # never painted
+    np.testing.assert_allclose(transform(viewer, "robot/link_3"), robot.fk(folded, "link_3"), atol=1e-12)
+    assert viewer.show_collisions([0.0, 0.0, 0.0]) == []
+    own = [0.75, 0.75, 0.75, 1.0]  # the DH rods' material colour in the URDF
+    assert all(np.allclose(c, own, atol=1 / 255) for c in colors(viewer, "link_1") + colors(viewer, "link_3"))
+    with pytest.raises(kin.KinematicsError, match="color"):
+        viewer.show_collisions(folded, color=(1.0, 0.0, 0.0))
+    with pytest.raises(kin.KinematicsError, match="robot"):
+        Viewer(serve=False).show_collisions([0.0])
+
+
 # -- server -------------------------------------------------------------------------------------
 def listening(port: int) -> set[str]:
     """Local addresses (hex, as in /proc/net/tcp) with a listening TCP socket on ``port``."""

@@ -1,0 +1,112 @@
+"""collision_free inverse kinematics (kinematics.ik.collision and the solver's collision_free=True).
+
+References: raw Pinocchio collision checks (its own geometry model and SRDF reader), forward kinematics for
+the targets, and the UR5's analytic branches (kin.closed_form.ur_ik) checked by FK.
+"""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import kinematics as kin
+from kinematics.robot.example_robot_data import share_dir, srdf_path, urdf_path
+
+FOLDED = np.array([0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.01, 0.01])
+
+
+def raw_checker(name: str, robot: kin.Robot):
+    """in_collision by raw Pinocchio: its geometry, its SRDF reader, and adjacent bodies (a joint and its
+    parent) removed."""
+    geometry = pin.buildGeomFromUrdf(robot.model, str(urdf_path(name)), pin.COLLISION, package_dirs=[str(share_dir())])
+    geometry.addAllCollisionPairs()
+    srdf = srdf_path(name) or urdf_path(name).parent.parent / "srdf" / f"{urdf_path(name).stem}.srdf"
+    pin.removeCollisionPairs(robot.model, geometry, str(srdf))
+    parents, objects = robot.model.parents, geometry.geometryObjects
+    for pair in list(geometry.collisionPairs):
+        a, b = objects[pair.first].parentJoint, objects[pair.second].parentJoint
+        if parents[a] == b or parents[b] == a:
+            geometry.removeCollisionPair(pair)
+    data, geometry_data = robot.model.createData(), pin.GeometryData(geometry)
+
+    def collides(q):
+        return pin.computeCollisions(robot.model, data, geometry, geometry_data, robot.pinocchio_q(q), True)
+
+    return collides
+
+
+@pytest.fixture(scope="module")
+def panda():
+    return kin.load("panda")
+
+
+@pytest.fixture(scope="module")
+def raw_panda(panda):
+    return raw_checker("panda", panda)
+
+
+def test_a_colliding_start_is_traded_for_a_collision_free_solution(panda, raw_panda):
+    Q = panda.random_q_batch(400, rng=3)
+    q_hit = next(q for q in Q if raw_panda(q) and panda.ik(panda.fk(q), q0=q, collision_free=True, rng=1).success)
+    target = panda.fk(q_hit)
+    plain = panda.ik(target, q0=q_hit)
+    assert plain.success and plain.in_collision is None and raw_panda(plain.q)  # not checked: q0 itself
+    result = panda.ik(target, q0=q_hit, collision_free=True, rng=1)
+    assert result.success and result.in_collision is False and not raw_panda(result.q)
+    assert "in self-collision rejected" in result.message
+    assert np.abs(panda.fk(result.q) - target).max() < 1e-5
+    assert np.all(result.q >= panda.lower) and np.all(result.q <= panda.upper)
+
+
+def test_a_target_reached_only_through_itself_fails_and_says_so(panda, raw_panda):
+    target = panda.fk(FOLDED)  # the hand inside link 1: every configuration that reaches it collides
+    result = panda.ik(target, q0=FOLDED, collision_free=True, rng=0, restarts=20)
+    assert not result.success and result.in_collision is True
+    assert raw_panda(result.q) and result.position_error <= 1e-6
+    assert "self-collision" in result.message
+
+
+def test_without_q0_and_for_a_free_target_nothing_changes(panda, raw_panda):
+    target = panda.fk(panda.named_q("default"))
+    result = panda.ik(target, collision_free=True, rng=2)
+    assert result.success and result.in_collision is False and not raw_panda(result.q)
+    failed = panda.ik(np.array([3.0, 0.0, 0.0]), collision_free=True, restarts=2, rng=0)  # out of reach
+    assert not failed.success and failed.in_collision == raw_panda(failed.q)
+
+
+@pytest.mark.parametrize("value", [1, 0, "yes", None, np.array([True])])
+def test_collision_free_must_be_a_boolean(panda, value):
+    with pytest.raises(kin.KinematicsError, match="collision_free"):
+        panda.ik(panda.fk(FOLDED), collision_free=value)
+
+
+def test_ur5_branches_that_collide_are_filtered_as_raw_pinocchio_says():
+    """1000 random targets: the analytic branches (§3.8), each checked by FK, then filtered for self-collision."""
+    ur5 = kin.load("ur5")
+    raw = raw_checker("ur5", ur5)
+    to_dh = np.linalg.inv(ur5.fk(ur5.neutral(), "base"))  # world → the UR's DH frame {0} (README tour)
+    rng = np.random.default_rng(0)
+    losing, dropped, total = 0, 0, 0
+    for _ in range(1000):
+        target = ur5.fk(ur5.random_q(rng), "tool0")
+        branches = kin.closed_form.ur_ik(to_dh @ target, "ur5", ur5.lower, ur5.upper)
+        mask = kin.ik.collision_free_mask(ur5, branches)
+        assert mask.tolist() == [not raw(q) for q in branches]
+        kept = kin.ik.drop_colliding(ur5, branches)
+        np.testing.assert_array_equal(kept, branches[mask])
+        for q in kept:
+            assert np.abs(ur5.fk(q, "tool0") - target).max() < 1e-9
+        losing += not mask.all()
+        dropped += int((~mask).sum())
+        total += len(branches)
+    # about a fifth of the targets lose at least one branch to self-collision (224 of 1000 with this seed)
+    assert 100 < losing < 400 and 0 < dropped < total
+
+
+def test_the_filters_take_bad_input_as_everywhere_else():
+    robot = kin.load("robots/planar_3r.toml")
+    assert kin.ik.drop_colliding(robot, np.zeros((0, 3))).shape == (0, 3)
+    for bad in (np.zeros((2, 2)), "Q", np.full((1, 3), np.nan)):
+        with pytest.raises(kin.KinematicsError, match="Q"):
+            kin.ik.collision_free_mask(robot, bad)
+        with pytest.raises(kin.KinematicsError, match="Q"):
+            kin.ik.drop_colliding(robot, bad)

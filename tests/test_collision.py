@@ -187,6 +187,9 @@ def test_a_planar_3r_folded_back_collides_where_its_capsules_overlap():
     assert crossed > 0
     pointing_down = -np.pi / 2 - theta2  # link 3 straight down from joint 3, through link 1
     assert robot.in_collision([0.0, theta2, pointing_down])
+    first = robot.collision_pairs([0.0, theta2, pointing_down])
+    robot.collision_pairs([0.0, theta2, 2.0])
+    assert robot.collision_pairs([0.0, theta2, pointing_down]) == first  # no warm start from the call before
     assert not robot.in_collision([0.0, theta2, 0.0])
 
 

@@ -91,8 +91,16 @@ class CollisionModel:
         self.checked = bool(self.pair_links)
 
     def create_data(self) -> pin.GeometryData:
-        """A fresh ``pinocchio.GeometryData`` for one thread."""
-        return pin.GeometryData(self.geometry)
+        """A fresh ``pinocchio.GeometryData`` for one thread, its requests without warm starts: GJK started from
+        the last call's answer would make each answer depend on the calls before it."""
+        data = pin.GeometryData(self.geometry)
+        with warnings.catch_warnings():  # coal 3 deprecates the flag (for gjk_initial_guess, which it overrides)
+            warnings.simplefilter("ignore", DeprecationWarning)
+            for request in [*data.collisionRequests, *data.distanceRequests]:
+                request.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+                if hasattr(request, "enable_cached_gjk_guess"):
+                    request.enable_cached_gjk_guess = False
+        return data
 
 
 def collision_model(robot: Robot) -> CollisionModel:
@@ -130,10 +138,11 @@ def in_collision_batch(robot: Robot, Q: ArrayLike) -> NDArray[np.bool_]:
 def collision_pairs(robot: Robot, q: ArrayLike) -> list[LinkPair]:
     """The colliding link pairs at ``q``: ``(link_a, link_b, distance)``, link_a before link_b in the tree.
 
-    ``distance`` [m] ≤ 0 is the signed distance coal computes between the two links' overlapping shapes
-    (``computeDistance``: minus the penetration depth, from EPA for primitives, an estimate from the
-    triangles for meshes), the deepest over their shapes. Adjacent links, shapes on one body and the pairs
-    the SRDF disables are never checked (module docstring).
+    ``distance`` [m] ≤ 0, the deepest over the two links' shapes, is minus their penetration depth: the
+    signed distance of ``computeDistance`` for primitives (coal's EPA: exact for the DH capsules while
+    their axes do not cross), and for meshes, whose distance is 0 once they overlap, the depth of the
+    contact ``computeCollisions`` reports (an estimate from the overlapping triangles; 0 when they only
+    touch). Adjacent links, shapes on one body and SRDF-disabled pairs are never checked (module docstring).
     """
     q = robot.check_q(q)
     model = robot.cache(CACHE_KEY, CollisionModel, robot)
@@ -144,8 +153,11 @@ def collision_pairs(robot: Robot, q: ArrayLike) -> list[LinkPair]:
     computeCollisions(robot.model, robot.data, model.geometry, data, q_pin, False)  # also places the shapes
     found: dict[tuple[str, str], float] = {}
     for k, (key, result) in enumerate(zip(model.pair_links, data.collisionResults, strict=True)):
-        if result.isCollision():  # the signed distance of this pair (coal's EPA for overlapping shapes)
-            distance = computeDistance(model.geometry, data, k).min_distance
+        if result.isCollision():
+            distance = computeDistance(model.geometry, data, k).min_distance  # signed (EPA) for primitives
+            if distance >= 0.0:  # meshes overlap at distance 0: their contact's penetration depth instead
+                distance = min((result.getContact(c).penetration_depth for c in range(result.numContacts())),
+                               default=0.0)
             found[key] = min(found.get(key, 0.0), distance, 0.0)
     return [(a, b, d) for (a, b), d in found.items()]
 

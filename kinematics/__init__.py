@@ -18,7 +18,7 @@ from typing import Any
 from . import closed_form as closed_form  # kin.closed_form, loaded eagerly (pure numpy)
 from .descriptions import load_description
 from .dh import DHLink, DHTable, dh_transform
-from .errors import GimbalLockWarning, KinematicsError, UnreachableError, URDFError
+from .errors import CollisionWarning, GimbalLockWarning, KinematicsError, UnreachableError, URDFError
 from .spatial import (
     axis_angle_to_matrix,
     axis_angle_to_quat,
@@ -74,6 +74,7 @@ def __getattr__(name: str) -> Any:
 
 
 __all__ = [
+    "CollisionWarning",
     "DHLink",
     "DHTable",
     "GimbalLockWarning",

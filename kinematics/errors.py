@@ -18,3 +18,7 @@ class UnreachableError(KinematicsError):
 
 class GimbalLockWarning(UserWarning):
     """Euler angles requested at a singularity, where only one angle combination is defined."""
+
+
+class CollisionWarning(UserWarning):
+    """Collision geometry that could not be used as given (a missing mesh, an SRDF found but unreadable)."""

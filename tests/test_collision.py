@@ -17,7 +17,8 @@ import pinocchio as pin
 import pytest
 
 import kinematics as kin
-from kinematics.robot.collision import CollisionWarning, collision_model
+from kinematics import CollisionWarning
+from kinematics.robot.collision import collision_model
 from kinematics.robot.example_robot_data import share_dir, urdf_path
 
 PANDA_SRDF = share_dir() / "example-robot-data" / "robots" / "panda_description" / "srdf" / "panda.srdf"

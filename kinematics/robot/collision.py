@@ -25,9 +25,10 @@ from __future__ import annotations
 import math
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Callable, Hashable
 from itertools import combinations
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any, Protocol, TypeVar
 
 import coal
 import numpy as np
@@ -35,13 +36,11 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 from pinocchio import computeCollisions, computeDistance
 
-from ..errors import KinematicsError, URDFError
+from ..errors import CollisionWarning, KinematicsError, URDFError
 from ..spatial import quat_to_axis_angle
 from ..urdf import SRDF, parse_urdf, read_srdf
 from ..validation import check_array
-
-if TYPE_CHECKING:
-    from .robot import Robot
+from .coordinates import Coordinates
 
 CACHE_KEY = "collision"
 """Key of the :class:`CollisionModel` in the robot's shared cache and of its GeometryData in each thread's."""
@@ -53,8 +52,29 @@ LinkPair = tuple[str, str, float]
 by which their shapes overlap)."""
 
 
-class CollisionWarning(UserWarning):
-    """A collision shape that could not be used as given (a missing mesh, an SRDF that does not fit)."""
+_T = TypeVar("_T")
+
+
+class Robot(Protocol):
+    """What this module uses of a :class:`~kinematics.robot.Robot` (whose module imports this one)."""
+
+    model: pin.Model
+    coordinates: Coordinates
+    srdf: SRDF | None
+    _same_q: bool
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def data(self) -> pin.Data: ...
+    def to_urdf(self) -> str: ...
+    def mesh_path(self, filename: str) -> Path: ...
+    def neutral(self) -> NDArray[np.float64]: ...
+    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
+    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
 
 
 class CollisionModel:

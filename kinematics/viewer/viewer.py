@@ -162,7 +162,8 @@ class Viewer:
 
     def show_collisions(self, q: ArrayLike, color: ArrayLike = COLLISION_COLOR) -> list[tuple[str, str, float]]:
         """Show the robot at ``q`` with the links in self-collision painted ``color`` (RGBA in [0, 1]) and the
-        others in their own colours; returns ``robot.collision_pairs(q)``, the colliding pairs."""
+        others in their own colours; returns ``robot.collision_pairs(q)``, the colliding pairs. The paint stays
+        (through :meth:`display` too) until the next call, which repaints only what changed."""
         robot = self._need_robot("show_collisions")
         rgba = check_array(color, "color", (4,), batch=False)
         if np.any((rgba < 0) | (rgba > 1)):

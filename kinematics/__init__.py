@@ -18,7 +18,7 @@ from typing import Any
 from . import closed_form as closed_form  # kin.closed_form, loaded eagerly (pure numpy)
 from .descriptions import load_description
 from .dh import DHLink, DHTable, dh_transform
-from .errors import GimbalLockWarning, KinematicsError, UnreachableError, URDFError
+from .errors import CollisionWarning, GimbalLockWarning, KinematicsError, UnreachableError, URDFError
 from .spatial import (
     axis_angle_to_matrix,
     axis_angle_to_quat,
@@ -53,7 +53,7 @@ from .velocity import inverse_velocity, null_space, point_velocity
 
 __version__ = "0.2.0"
 
-_SUBMODULES = ("mobile", "viewer", "workspace")
+_SUBMODULES = ("mobile", "viewer", "workspace", "ik")
 """Reachable as ``kin.<name>`` right after ``import kinematics``, imported on first use."""
 _LAZY = {
     "Robot": "robot",
@@ -74,6 +74,7 @@ def __getattr__(name: str) -> Any:
 
 
 __all__ = [
+    "CollisionWarning",
     "DHLink",
     "DHTable",
     "GimbalLockWarning",

@@ -252,3 +252,12 @@ def check_batch(*named_shapes: tuple[str, tuple[int, ...]]) -> tuple[int, ...]:
     except ValueError:
         listed = " and ".join(f"{name} {shape}" for name, shape in named_shapes)
         raise KinematicsError(f"batch sizes must match or be single items; got {listed}") from None
+
+
+def check_fraction(value: ArrayLike, name: str = "t") -> NDArray[np.float64]:
+    """Return ``value`` as finite float64 number(s) in ``[0, 1]``: shape ``()`` or ``(N,)``."""
+    t = check_array(value, name, (), batch=True)
+    outside = (t < 0.0) | (t > 1.0)
+    if outside.any():
+        raise KinematicsError(f"{name} must lie in [0, 1]; got {t[outside].flat[0]}")
+    return t

@@ -21,7 +21,7 @@ LAYERS = [
     {"urdf"},  # URDF reading (hardened) and the one writer, knowing no robot kinds
     {"dh"},  # DH tables, their numpy FK and their URDF layout (table.to_urdf is the contract's)
     {"descriptions"},  # robots/*.toml: the one place that dispatches on kind
-    {"ik", "velocity", "closed_form"},  # algorithms: functions of a Robot's interface, or hand-derived closed forms
+    {"ik", "velocity", "jacobians", "closed_form"},  # algorithms: functions of a Robot's interface, or hand-derived closed forms
     {"robot"},  # Pinocchio: Robot (binding the algorithms as methods), load
     {"workspace", "mobile", "crosscheck"},  # built on robots
     {"viewer"},
@@ -113,7 +113,7 @@ def test_every_module_belongs_to_a_layer():
 
 def test_the_algorithms_never_import_the_robot():
     for name, targets in GRAPH.items():
-        if layer_of(name) in ("ik", "velocity", "closed_form"):
+        if layer_of(name) in ("ik", "velocity", "jacobians", "closed_form"):
             assert not any(t.startswith("kinematics.robot") for t in targets), name
 
 

@@ -199,3 +199,68 @@ class Coordinates:
             else:
                 out[..., u] = J[..., v]
         return out
+
+    # -- velocities and Jacobian rates (for kinematics.jacobians) --------------------------------
+    def velocity_to_pinocchio(self, q: NDArray[np.float64], qdot: NDArray[np.float64]) -> NDArray[np.float64]:
+        """User rates ``q̇`` (dof,) at ``q`` → Pinocchio's velocity ``v`` (nv,), the inverse of the column
+        map of :meth:`jacobian_to_user` (``J_user q̇ = J v``): a planar joint's ``(ẋ, ẏ)`` in parent axes
+        become ``Rᵀ(θ) (ẋ, ẏ)``; a free joint's ``ṗ`` becomes ``Rᵀ ṗ`` and ``ṙ`` becomes ``J_r(r) ṙ``."""
+        v = np.empty(self.nv)
+        for joint in self.joints:
+            u, i = joint.idx_user, joint.idx_v
+            if joint.kind == "planar":
+                c, s = np.cos(q[u + 2]), np.sin(q[u + 2])
+                v[i], v[i + 1] = c * qdot[u] + s * qdot[u + 1], -s * qdot[u] + c * qdot[u + 1]
+                v[i + 2] = qdot[u + 2]
+            elif joint.kind == "free":
+                r = np.asarray(q[u + 3:u + 6], dtype=float)
+                v[i:i + 3] = pin.exp3(r).T @ qdot[u:u + 3]
+                v[i + 3:i + 6] = pin.Jexp3(r) @ qdot[u + 3:u + 6]
+            else:
+                v[i] = qdot[u]
+        return v
+
+    def jacobian_rate_to_user(self, J: NDArray[np.float64], dJ: NDArray[np.float64], q: NDArray[np.float64],
+                              qdot: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``d/dt`` of :meth:`jacobian_to_user` ``(6, dof)``: ``J̇_user = J̇ T + J Ṫ`` along ``q̇``, where
+        ``J_user = J T(q)``; ``J`` and ``dJ`` ``(6, nv)`` are Pinocchio's Jacobian and its time variation
+        at the velocity :meth:`velocity_to_pinocchio` ``(q, q̇)``."""
+        out = self.jacobian_to_user(dJ, q)
+        for joint in self.joints:
+            u, v = joint.idx_user, joint.idx_v
+            if joint.kind == "planar":  # d/dt of the planar columns of jacobian_to_user: θ̇ × their θ-derivative
+                c, s, rate = np.cos(q[u + 2]), np.sin(q[u + 2]), qdot[u + 2]
+                out[:, u] += rate * (-s * J[:, v] - c * J[:, v + 1])
+                out[:, u + 1] += rate * (c * J[:, v] - s * J[:, v + 1])
+            elif joint.kind == "free":
+                r, r_dot = np.asarray(q[u + 3:u + 6], dtype=float), qdot[u + 3:u + 6]
+                w = pin.Jexp3(r) @ r_dot  # body angular velocity: d/dt exp3(r)ᵀ = −[w]× exp3(r)ᵀ
+                out[:, u:u + 3] -= J[:, v:v + 3] @ (pin.skew(w) @ pin.exp3(r).T)
+                out[:, u + 3:u + 6] += J[:, v + 3:v + 6] @ right_jacobian_rate(r, r_dot)
+        return out
+
+
+_RATE_SERIES_BELOW = 0.1
+"""Below this angle [rad] the coefficient derivatives of :func:`right_jacobian_rate` come from their series."""
+_DB_SERIES = (-1 / 12, 1 / 180, -1 / 6720, 1 / 453600, -1 / 47900160)
+_DC_SERIES = (-1 / 60, 1 / 1260, -1 / 60480, 1 / 4989600, -1 / 622702080)
+
+
+def right_jacobian_rate(r: NDArray[np.float64], r_dot: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``d/dt J_r(r)`` (3, 3) along ``ṙ`` for the right Jacobian ``J_r = I − B [r]× + C [r]×²`` of the
+    exponential map (``pin.Jexp3``), ``B = (1 − cos θ)/θ²``, ``C = (θ − sin θ)/θ³``, ``θ = |r|``."""
+    theta = float(np.linalg.norm(r))
+    if theta < _RATE_SERIES_BELOW:
+        t2 = theta * theta
+        B = 0.5 - t2 / 24 + t2 * t2 / 720 - t2**3 / 40320 + t2**4 / 3628800
+        C = 1 / 6 - t2 / 120 + t2 * t2 / 5040 - t2**3 / 362880 + t2**4 / 39916800
+        dB = sum(c * t2**k for k, c in enumerate(_DB_SERIES))  # (dB/dθ)/θ
+        dC = sum(c * t2**k for k, c in enumerate(_DC_SERIES))  # (dC/dθ)/θ
+    else:
+        c, s = np.cos(theta), np.sin(theta)
+        B, C = (1 - c) / theta**2, (theta - s) / theta**3
+        dB = (theta * s - 2 * (1 - c)) / theta**4
+        dC = (theta * (1 - c) - 3 * (theta - s)) / theta**5
+    rate = float(r @ r_dot)  # θ θ̇
+    S, S_dot = pin.skew(r), pin.skew(r_dot)
+    return -dB * rate * S - B * S_dot + dC * rate * (S @ S) + C * (S_dot @ S + S @ S_dot)

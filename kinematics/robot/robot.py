@@ -28,6 +28,7 @@ from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacem
 
 from ..errors import KinematicsError, URDFError
 from ..ik import solve_ik
+from ..jacobians import analytic_jacobian, jacobian_dot
 from ..urdf import read_urdf, resolve_mesh
 from ..validation import check_array, check_choice, check_count, check_rng
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
@@ -308,6 +309,13 @@ class Robot:
         ``tol`` defaults to :data:`kinematics.velocity.SINGULARITY_TOL`; ``rows`` as in :meth:`manipulability`.
         """
         return bool(is_singular(task_rows(self.jacobian(q, frame), rows), SINGULARITY_TOL if tol is None else tol))
+
+    jacobian_dot = jacobian_dot
+    """``robot.jacobian_dot(q, qdot, frame=None, reference="world")``: ``dJ/dt`` (6, dof) of :meth:`jacobian`
+    along the joint velocity ``qdot`` — :func:`kinematics.jacobians.jacobian_dot` with the robot first."""
+    analytic_jacobian = analytic_jacobian
+    """``robot.analytic_jacobian(q, frame=None, order="ZYX", euler_frame="current")``: rows ``[ẋ, ẏ, ż, α̇, β̇, γ̇]``
+    (6, dof), the Euler angles of ``matrix_to_euler`` — :func:`kinematics.jacobians.analytic_jacobian`."""
 
     # -- inverse kinematics (§3.8–3.9) -------------------------------------------------------
     ik = solve_ik

@@ -22,6 +22,7 @@ from ..errors import GimbalLockWarning
 from ..validation import check_array, check_choice, check_rotation, check_scalar
 from .angles import wrap_array
 from .quaternions import hamilton, unit_quat_to_matrix
+from .rotations import axis_rotation
 
 ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
 FRAMES = ("current", "fixed")
@@ -139,3 +140,40 @@ def _rotate_about(v: NDArray[np.float64], axis: int, angle: NDArray[np.float64])
     out[..., m] = c * v[..., m] - s * v[..., n]
     out[..., n] = s * v[..., m] + c * v[..., n]
     return out
+
+
+def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
+    """The matrix ``E`` (3, 3) with ``ω = E [α̇, β̇, γ̇]``: angular velocity in fixed (world) axes from
+    the rates of Euler angles ``(α, β, γ)`` [rad] (``(N, 3)`` gives ``(N, 3, 3)``).
+
+    ``frame="current"`` (``R = R_a(α) R_b(β) R_c(γ)``): the columns are ``e_a``, ``R_a(α) e_b`` and
+    ``R_a(α) R_b(β) e_c``. ``frame="fixed"`` (``R = R_c(γ) R_b(β) R_a(α)``): ``R_c(γ) R_b(β) e_a``,
+    ``R_c(γ) e_b`` and ``e_c``. ``det E`` is ``±cos β`` (Tait–Bryan) or ``±sin β`` (proper Euler): it
+    vanishes exactly at gimbal lock, where the rates are not defined.
+    """
+    angles = check_array(angles, "angles", (3,))
+    a, b, c = _axes(order)
+    check_choice(frame, "frame", FRAMES)
+    unit = np.eye(3)
+    alpha, beta, gamma = angles[..., 0], angles[..., 1], angles[..., 2]
+    if frame == "current":
+        Ra = axis_rotation(a, alpha)
+        columns = [np.broadcast_to(unit[a], angles.shape), Ra @ unit[b], Ra @ axis_rotation(b, beta) @ unit[c]]
+    else:
+        Rc = axis_rotation(c, gamma)
+        columns = [Rc @ axis_rotation(b, beta) @ unit[a], Rc @ unit[b], np.broadcast_to(unit[c], angles.shape)]
+    return np.stack(columns, axis=-1)
+
+
+def gimbal_lock_measure(R: ArrayLike, order: str = "ZYX", frame: str = "current") -> np.float64 | NDArray[np.float64]:
+    """``|cos β|`` (Tait–Bryan orders) or ``|sin β|`` (proper Euler orders) of the Euler angles of ``R``,
+    computed as :func:`matrix_to_euler` does: it declares gimbal lock (and warns) where this is at most
+    its ``lock_tol``. Shape ``()`` or ``(N,)``."""
+    R = check_rotation(R)
+    i, j, k = _axes(order)
+    check_choice(frame, "frame", FRAMES)
+    if frame == "fixed":
+        R = np.swapaxes(R, -1, -2)
+    if i != k:
+        return np.hypot(R[..., i, i], R[..., i, j])
+    return np.hypot(R[..., i, j], R[..., i, 3 - i - j])

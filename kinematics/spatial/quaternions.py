@@ -226,3 +226,38 @@ def quat_slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike) -> NDArray[np.float64
     q = a * q0 + b * q1
     return _canonical(q / np.linalg.norm(q, axis=-1, keepdims=True))
 
+
+
+def quat_angle(q0: ArrayLike, q1: ArrayLike) -> np.float64 | NDArray[np.float64]:
+    """The angle [rad] in ``[0, π]`` of the rotation that takes unit quaternion ``q0`` to ``q1``.
+
+    That is the angle of ``q1 · q0⁻¹`` (and of ``q0⁻¹ · q1``); ``q`` and ``−q`` are one rotation, so
+    ``quat_angle(q, −q) = 0``. Computed as ``4 atan2(|q0 − q1|, |q0 + q1|)`` with the sign of ``q1``
+    chosen nearest ``q0``, which keeps full relative accuracy for tiny angles, where ``2 arccos|q0 · q1|``
+    returns 0 below ~1e-8 rad. A batch ``(N, 4)`` (either argument) gives ``(N,)``.
+
+    >>> float(quat_angle([1.0, 0.0, 0.0, 0.0], axis_angle_to_quat([0.0, 0.0, 1.0], 1e-9)))
+    1e-09
+    """
+    q0, q1 = check_unit_quaternion(q0, "q0"), check_unit_quaternion(q1, "q1")
+    check_batch(("q0", q0.shape[:-1]), ("q1", q1.shape[:-1]))
+    apart, together = vector_norm(q0 - q1), vector_norm(q0 + q1)
+    return 4.0 * np.arctan2(np.minimum(apart, together), np.maximum(apart, together))
+
+
+def quat_to_xyzw(q: ArrayLike) -> NDArray[np.float64]:
+    """Scalar-first ``[w, x, y, z]`` → scalar-last ``[x, y, z, w]``, the storage order of scipy, ROS and
+    Pinocchio (``Rotation.from_quat``, ``geometry_msgs/Quaternion``, ``pin.Quaternion(x, y, z, w)``).
+
+    A reordering only: any finite quaternion ``(4,)`` or ``(N, 4)`` is accepted and none is normalised.
+    Use it where a quaternion leaves the package; the package itself always stores ``[w, x, y, z]``.
+    """
+    return np.roll(_quat(q, "q"), -1, axis=-1)
+
+
+def quat_from_xyzw(q: ArrayLike) -> NDArray[np.float64]:
+    """Scalar-last ``[x, y, z, w]`` (scipy, ROS, Pinocchio) → the package's scalar-first ``[w, x, y, z]``.
+
+    A reordering only (see :func:`quat_to_xyzw`): ``(4,)`` or ``(N, 4)``, finite, not normalised.
+    """
+    return np.roll(_quat(q, "q"), 1, axis=-1)

@@ -1,4 +1,4 @@
-"""Elementary rotations and the rotation-matrix test (chapter §3.3.1, Eqs. 3.55–3.57).
+"""Elementary rotations, the rotation-matrix test and the projection onto SO(3) (chapter §3.3.1, Eqs. 3.55–3.57).
 
 A rotation matrix ``R_B^G`` holds the axes of frame {B} written in frame {G} as its
 columns (Eq. 3.48). Every function accepts one angle or a 1-D array of N angles and
@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import KinematicsError
 from ..validation import check_array, check_scalar, rotation_errors
 
 AXES = "XYZ"
@@ -73,3 +74,38 @@ def skew(v: ArrayLike) -> NDArray[np.float64]:
     S[..., 1, 0], S[..., 1, 2] = v[..., 2], -v[..., 0]
     S[..., 2, 0], S[..., 2, 1] = -v[..., 1], v[..., 0]
     return S
+
+
+PROJECTION_GAP = 1e-12
+""":func:`project_to_rotation` refuses a matrix whose nearest rotation is not unique to within this
+fraction of its largest singular value (``σ2 + sign(det M) σ3 <= PROJECTION_GAP σ1``)."""
+
+
+def project_to_rotation(M: ArrayLike) -> NDArray[np.float64]:
+    """The rotation nearest to the 3×3 matrix ``M`` in the Frobenius norm: ``(3, 3)`` or ``(N, 3, 3)``.
+
+    For a matrix that has drifted from a rotation (a long product of rotations in finite precision,
+    a noisy estimate): with ``M = U Σ Vᵀ`` (SVD) the answer is ``U diag(1, 1, d) Vᵀ``, ``d = det(U Vᵀ)``,
+    so that ``det = +1`` even when ``det M < 0`` (a reflection is never returned). A rotation is
+    returned as it is, to rounding. The nearest rotation is unique unless ``σ2 + d σ3 = 0`` (rank
+    below 2, or a reflection with two equal smallest singular values such as ``−I``): such a matrix
+    (within :data:`PROJECTION_GAP`) raises a :class:`~kinematics.errors.KinematicsError`.
+
+    >>> M = rot_z(0.3) + 1e-3 * np.arange(9.0).reshape(3, 3)        # drifted off SO(3)
+    >>> R = project_to_rotation(M)
+    >>> bool(is_rotation_matrix(R)), bool(np.abs(R - M).max() < 1e-2)
+    (True, True)
+    """
+    M = check_array(M, "M", (3, 3))
+    U, s, Vt = np.linalg.svd(M)
+    d = np.sign(np.linalg.det(U @ Vt))
+    gap = s[..., 1] + d * s[..., 2]
+    bad = ~(gap > PROJECTION_GAP * s[..., 0])
+    if bad.any():
+        where = f" (matrix {int(np.argmax(bad))})" if bad.ndim else ""
+        raise KinematicsError(
+            f"M must have a unique nearest rotation{where}: rank at least 2, and not a reflection whose two "
+            f"smallest singular values are equal; got singular values {np.asarray(s).reshape(-1, 3)[np.argmax(bad)]}"
+        )
+    U[..., :, 2] *= d[..., None]
+    return U @ Vt

@@ -1,0 +1,117 @@
+"""Jacobians beyond the geometric one (chapter §3.9): its time derivative and the analytic Jacobian.
+
+Both are functions of a :class:`~kinematics.robot.Robot`'s public interface (``model``, ``data``,
+``coordinates``, ``frame_id``, ``check_q``, ``fk``, ``jacobian``) and never import the robot package;
+the Robot binds them as the methods ``robot.jacobian_dot`` and ``robot.analytic_jacobian``.
+
+* ``J̇ = d/dt J(q(t))`` along the joint velocity ``q̇`` (6, dof): with it the acceleration of a frame
+  is ``[a; α] = J q̈ + J̇ q̇`` (the derivative of Eq. 3.212's ``ẋ = J q̇``). Pinocchio computes the
+  time variation in its own velocity coordinates (``computeJointJacobiansTimeVariation``,
+  ``getFrameJacobianTimeVariation``); since ``J_user = J T(q)``, where ``T`` maps user rates to
+  Pinocchio's velocity (the identity but for planar and free joints), ``J̇_user = J̇ T + J Ṫ``.
+* The analytic Jacobian (6, dof): rows ``[ẋ, ẏ, ż, α̇, β̇, γ̇]``, the rates of the frame origin in
+  world axes and of the Euler angles that :func:`~kinematics.spatial.matrix_to_euler` returns.
+  Its angular rows are ``E⁻¹ J_ω`` with ``ω = E(α, β, γ) [α̇, β̇, γ̇]``
+  (:func:`~kinematics.spatial.euler.euler_rate_matrix`); E is singular at gimbal lock (Eqs. 3.80–3.82).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from pinocchio import (
+    LOCAL,
+    LOCAL_WORLD_ALIGNED,
+    computeJointJacobiansTimeVariation,
+    getFrameJacobian,
+    getFrameJacobianTimeVariation,
+    updateFramePlacement,
+)
+
+from .errors import KinematicsError
+from .spatial.euler import FRAMES, LOCK_TOL, ORDERS, euler_rate_matrix, gimbal_lock_measure, matrix_to_euler
+from .validation import check_choice, check_scalar
+
+REFERENCES = {"world": LOCAL_WORLD_ALIGNED, "local": LOCAL}
+
+
+class CoordinatesLike(Protocol):
+    """What the functions here use of :class:`~kinematics.robot.coordinates.Coordinates`."""
+
+    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+    def velocity_to_pinocchio(self, q: NDArray[np.float64], qdot: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+    def jacobian_rate_to_user(self, J: NDArray[np.float64], dJ: NDArray[np.float64], q: NDArray[np.float64],
+                              qdot: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+
+class RobotLike(Protocol):
+    """What the functions here use of a :class:`~kinematics.robot.Robot` (a protocol: no import of it)."""
+
+    @property
+    def model(self) -> Any: ...
+
+    @property
+    def data(self) -> Any: ...
+
+    @property
+    def coordinates(self) -> CoordinatesLike: ...
+
+    def frame_id(self, frame: str | None = ..., name: str = ...) -> int: ...
+
+    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
+
+    def fk(self, q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
+
+    def jacobian(self, q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
+
+
+def jacobian_dot(robot: RobotLike, q: ArrayLike, qdot: ArrayLike, frame: str | None = None,
+                 reference: str = "world") -> NDArray[np.float64]:
+    """``J̇ = dJ/dt`` (6, dof) of ``robot.jacobian(q, frame, reference)`` as q moves with velocity ``qdot``.
+
+    Rows ``[vx, vy, vz, ωx, ωy, ωz]`` like the Jacobian's; ``reference`` ``"world"`` or ``"local"``
+    as for :meth:`~kinematics.robot.Robot.jacobian`, and the derivative is of that very matrix (so
+    ``[v̇; ω̇] = J q̈ + J̇ q̇`` for ``"world"``). ``q`` and ``qdot`` are user coordinates and their rates
+    [rad/s, m/s]; continuous, planar and free joints included. Units: those of J per second.
+    """
+    q = robot.check_q(q)
+    qdot = robot.check_q(qdot, "qdot")
+    fid = robot.frame_id(frame)
+    rf = REFERENCES[check_choice(reference, "reference", tuple(REFERENCES))]
+    model, data, coordinates = robot.model, robot.data, robot.coordinates
+    computeJointJacobiansTimeVariation(model, data, coordinates.to_pinocchio(q), coordinates.velocity_to_pinocchio(q, qdot))
+    updateFramePlacement(model, data, fid)
+    J = getFrameJacobian(model, data, fid, rf).reshape(6, -1)
+    dJ = getFrameJacobianTimeVariation(model, data, fid, rf).reshape(6, -1)
+    return coordinates.jacobian_rate_to_user(J, dJ, q, qdot)
+
+
+def analytic_jacobian(robot: RobotLike, q: ArrayLike, frame: str | None = None, order: str = "ZYX",
+                      euler_frame: str = "current", lock_tol: float = LOCK_TOL) -> NDArray[np.float64]:
+    """The analytic Jacobian (6, dof): rows ``[ẋ, ẏ, ż, α̇, β̇, γ̇]`` per unit joint rate.
+
+    Rows 0–2 are the velocity of the origin of ``frame`` in world axes (those of the geometric
+    world Jacobian); rows 3–5 the rates of the Euler angles ``matrix_to_euler(R, order, euler_frame)``
+    of its orientation R, ``E⁻¹ J_ω`` (see :func:`~kinematics.spatial.euler.euler_rate_matrix`).
+    Near gimbal lock these rates grow like ``1/cos β`` (``1/sin β`` for proper Euler orders); at
+    lock — where :func:`~kinematics.spatial.matrix_to_euler` would warn ``GimbalLockWarning``
+    (within ``lock_tol``) — they do not exist and a :class:`~kinematics.errors.KinematicsError` says so.
+    """
+    check_choice(order, "order", ORDERS)
+    check_choice(euler_frame, "euler_frame", FRAMES)
+    lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
+    q = robot.check_q(q)
+    J = robot.jacobian(q, frame, "world")
+    R = robot.fk(q, frame)[:3, :3]
+    if gimbal_lock_measure(R, order, euler_frame) <= lock_tol:
+        where = "β = ±π/2" if order[0] != order[2] else "β = 0 or π"
+        raise KinematicsError(
+            f"q puts the {order} Euler angles ({euler_frame} frame) of {frame or 'the end effector'} at gimbal "
+            f"lock ({where}), where their rates are not defined; choose another order or use the geometric jacobian"
+        )
+    E = euler_rate_matrix(matrix_to_euler(R, order, euler_frame, lock_tol), order, euler_frame)
+    return np.concatenate([J[:3], np.linalg.solve(E, J[3:])])

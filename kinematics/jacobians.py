@@ -83,7 +83,8 @@ def jacobian_dot(robot: RobotLike, q: ArrayLike, qdot: ArrayLike, frame: str | N
     fid = robot.frame_id(frame)
     rf = REFERENCES[check_choice(reference, "reference", tuple(REFERENCES))]
     model, data, coordinates = robot.model, robot.data, robot.coordinates
-    computeJointJacobiansTimeVariation(model, data, coordinates.to_pinocchio(q), coordinates.velocity_to_pinocchio(q, qdot))
+    v = coordinates.velocity_to_pinocchio(q, qdot)
+    computeJointJacobiansTimeVariation(model, data, coordinates.to_pinocchio(q), v)
     updateFramePlacement(model, data, fid)
     J = getFrameJacobian(model, data, fid, rf).reshape(6, -1)
     dJ = getFrameJacobianTimeVariation(model, data, fid, rf).reshape(6, -1)

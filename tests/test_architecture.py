@@ -21,7 +21,8 @@ LAYERS = [
     {"urdf"},  # URDF reading (hardened) and the one writer, knowing no robot kinds
     {"dh"},  # DH tables, their numpy FK and their URDF layout (table.to_urdf is the contract's)
     {"descriptions"},  # robots/*.toml: the one place that dispatches on kind
-    {"ik", "velocity", "jacobians", "closed_form"},  # algorithms: functions of a Robot's interface, or hand-derived closed forms
+    # algorithms: functions of a Robot's interface, or hand-derived closed forms
+    {"ik", "velocity", "jacobians", "closed_form"},
     {"robot"},  # Pinocchio: Robot (binding the algorithms as methods), load
     {"workspace", "mobile", "crosscheck"},  # built on robots
     {"viewer"},

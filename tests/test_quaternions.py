@@ -562,3 +562,57 @@ def test_half_turns_are_canonical_under_rounding(rot, axis):
     for q in (kin.axis_angle_to_quat(np.eye(3)[axis], -np.pi), kin.quat_canonical([6e-17, *-np.eye(3)[axis]])):
         assert q[0] == 0.0
         np.testing.assert_allclose(q, expected, atol=1e-16)
+
+
+# -- quat_angle and scalar-last storage --------------------------------------------------------------
+
+
+def test_quat_angle_is_scipys_magnitude_of_the_relative_rotation():
+    rng = np.random.default_rng(40)
+    q0, q1 = unit_quats(rng, N), unit_quats(rng, N)
+    relative = Rotation.from_quat(q1[:, [1, 2, 3, 0]]) * Rotation.from_quat(q0[:, [1, 2, 3, 0]]).inv()
+    angle = kin.quat_angle(q0, q1)
+    assert angle.shape == (N,)
+    np.testing.assert_allclose(angle, relative.magnitude(), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(kin.quat_angle(q1, q0), angle, rtol=0, atol=1e-15)  # symmetric
+    np.testing.assert_allclose(kin.quat_angle(q0, -q1), angle, rtol=0, atol=1e-15)  # q and −q: one rotation
+    assert ((angle >= 0.0) & (angle <= np.pi)).all()
+
+
+@pytest.mark.parametrize("theta", [1e-15, 1e-12, 1e-9, 1e-8, 1e-6, 1e-3])
+def test_quat_angle_keeps_full_relative_accuracy_for_tiny_angles(theta):
+    """Against the identity the exact answer is known; 2 arccos(q0 · q1) returns 0 below ~1e-8 rad."""
+    rng = np.random.default_rng(41)
+    for axis in unit_vectors(rng, 50):
+        q = kin.axis_angle_to_quat(axis, theta)
+        assert kin.quat_angle(ONE, q) == pytest.approx(theta, rel=1e-14)
+        assert kin.quat_angle(q, ONE) == pytest.approx(theta, rel=1e-14)
+    if theta < 1e-8:
+        assert 2 * np.arccos(min(1.0, float(ONE @ q))) == 0.0  # the formula this replaces
+    # between two general orientations the answer is as good as the inputs' rounding (~1e-16 rad)
+    for q0, axis in zip(unit_quats(rng, 50), unit_vectors(rng, 50), strict=True):
+        q1 = kin.quat_multiply(q0, kin.axis_angle_to_quat(axis, theta))
+        assert abs(kin.quat_angle(q0, q1) - theta) < 1e-15
+
+
+def test_quat_angle_of_half_turns_and_of_equal_rotations():
+    assert kin.quat_angle(ONE, I) == pytest.approx(np.pi, abs=1e-15)
+    assert kin.quat_angle(J, K) == pytest.approx(np.pi, abs=1e-15)
+    assert kin.quat_angle(I, -I) == 0.0 and kin.quat_angle(ONE, ONE) == 0.0
+    assert isinstance(kin.quat_angle(ONE, I), float)
+
+
+def test_scalar_last_storage_is_scipys_and_pinocchios():
+    rng = np.random.default_rng(42)
+    q = unit_quats(rng, 200)
+    xyzw = kin.quat_to_xyzw(q)
+    np.testing.assert_allclose(Rotation.from_quat(xyzw).as_matrix(), kin.quat_to_matrix(q), atol=1e-14)
+    for one, stored in zip(q[:50], xyzw[:50], strict=True):
+        np.testing.assert_allclose(pin.Quaternion(stored).toRotationMatrix(), kin.quat_to_matrix(one), atol=1e-14)
+        np.testing.assert_array_equal(pin.Quaternion(stored).coeffs(), stored)  # coeffs() is [x, y, z, w]
+    R = Rotation.random(50, random_state=43)
+    np.testing.assert_allclose(kin.quat_canonical(kin.quat_from_xyzw(R.as_quat())), kin.matrix_to_quat(R.as_matrix()),
+                               atol=1e-14)
+    np.testing.assert_array_equal(kin.quat_from_xyzw(xyzw), q)
+    np.testing.assert_array_equal(kin.quat_to_xyzw([1.0, 2.0, 3.0, 4.0]), [2.0, 3.0, 4.0, 1.0])  # no normalising
+    np.testing.assert_array_equal(kin.quat_from_xyzw([2.0, 3.0, 4.0, 1.0]), [1.0, 2.0, 3.0, 4.0])

@@ -244,3 +244,72 @@ def test_rotating_a_vector_within_one_frame_eq_3_64():
         np.testing.assert_allclose(moved, rotate_about(k, t, p), atol=1e-14)
         assert np.linalg.norm(moved) == pytest.approx(np.linalg.norm(p), rel=1e-14)  # lengths kept
         assert moved @ k == pytest.approx(p @ k, abs=1e-14)  # component along the axis kept
+
+
+# -- project_to_rotation: the nearest rotation (Frobenius) -------------------------------------------
+
+
+def homogeneous_eq_3_97(q):
+    """Eq. 3.97 with the 1 written as |q|², a quadratic form in q (the rotation of q/|q|, times |q|²)."""
+    w, x, y, z = q
+    n = q @ q
+    return np.array([[2 * (w * w + x * x) - n, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 2 * (w * w + y * y) - n, 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 2 * (w * w + z * z) - n]])
+
+
+def davenport(M):
+    """Nearest rotation by Davenport's q-method: |R − M|² = 3 + |M|² − 2 tr(Mᵀ R), and tr(Mᵀ R(q)) is the
+    quadratic form qᵀ K q, so the best unit q is K's top eigenvector (K found by polarisation)."""
+    f = lambda q: np.sum(M * homogeneous_eq_3_97(q))  # noqa: E731
+    E = np.eye(4)
+    K = np.array([[f(E[a]) if a == b else (f(E[a] + E[b]) - f(E[a]) - f(E[b])) / 2 for b in range(4)]
+                  for a in range(4)])
+    return kin.quat_to_matrix(np.linalg.eigh(K)[1][:, -1])
+
+
+def test_project_to_rotation_is_davenports_nearest_rotation():
+    rng = np.random.default_rng(30)
+    M = rng.normal(size=(300, 3, 3))  # general matrices, about half with det < 0
+    R = kin.project_to_rotation(M)
+    assert R.shape == (300, 3, 3) and kin.is_rotation_matrix(R).all()
+    assert (np.linalg.det(M) < 0).sum() > 100
+    for m, r in zip(M, R, strict=True):
+        np.testing.assert_allclose(r, davenport(m), atol=1e-12)
+        np.testing.assert_array_equal(r, kin.project_to_rotation(m))
+
+
+def test_project_to_rotation_is_the_polar_factor_when_det_is_positive():
+    import scipy.linalg
+
+    rng = np.random.default_rng(31)
+    for _ in range(200):
+        M = Rotation.random(random_state=rng).as_matrix() + 0.3 * rng.normal(size=(3, 3))
+        if np.linalg.det(M) <= 0:
+            continue
+        np.testing.assert_allclose(kin.project_to_rotation(M), scipy.linalg.polar(M)[0], atol=1e-13)
+
+
+def test_project_to_rotation_repairs_drift_and_keeps_rotations():
+    R = Rotation.random(100, random_state=32).as_matrix()
+    np.testing.assert_allclose(kin.project_to_rotation(R), R, atol=1e-15)
+    drifted = R + 1e-4 * np.random.default_rng(33).normal(size=R.shape)
+    assert not kin.is_rotation_matrix(drifted, tol=1e-6).any()
+    fixed = kin.project_to_rotation(drifted)
+    assert kin.is_rotation_matrix(fixed, tol=1e-14).all()
+    assert np.abs(fixed - R).max() < 1e-3
+    np.testing.assert_allclose(kin.project_to_rotation(np.diag([1.0, 1.0, 0.0])), np.eye(3), atol=1e-15)  # rank 2
+
+
+def test_project_to_rotation_of_a_reflection_flips_the_weakest_direction():
+    R = kin.project_to_rotation(np.diag([3.0, 2.0, -1.0]))  # det < 0: the smallest singular direction is flipped
+    np.testing.assert_allclose(R, np.eye(3), atol=1e-15)
+    R = kin.project_to_rotation(np.diag([-3.0, 2.0, 1.0]))
+    np.testing.assert_allclose(R, np.diag([-1.0, 1.0, -1.0]), atol=1e-15)
+
+
+@pytest.mark.parametrize("M", [np.zeros((3, 3)), np.outer([1.0, 2.0, 3.0], [0.5, -1.0, 2.0]), -np.eye(3),
+                               np.stack([np.eye(3), np.zeros((3, 3))])], ids=["zero", "rank 1", "-I", "in a batch"])
+def test_project_to_rotation_refuses_matrices_without_a_unique_answer(M):
+    with pytest.raises(kin.KinematicsError, match=r"\bM\b"):
+        kin.project_to_rotation(M)

@@ -10,7 +10,8 @@ import pytest
 
 import kinematics as kin
 
-FOUNDATION = {f"kinematics.spatial.{m}" for m in ("rotations", "euler", "axis_angle", "quaternions", "transforms")}
+FOUNDATION = {f"kinematics.spatial.{m}"
+              for m in ("rotations", "euler", "axis_angle", "quaternions", "transforms", "se3")}
 """The spatial modules whose functions take fixed shapes (wrap_angle takes any shape: tests/test_angles.py)."""
 
 R0 = kin.rot_z(0.3) @ kin.rot_x(-0.2)
@@ -50,6 +51,15 @@ CALLS = {
     "compose": ({"H": H0, "motion": H0, "frame": "fixed"}, {"H": np.eye(5), "motion": R0}),
     "transform_points": ({"H": H0, "points": [1.0, 2.0, 3.0]}, {"H": np.eye(3), "points": np.ones((2, 2, 3))}),
     "transform_directions": ({"H": H0, "directions": [1.0, 2.0, 3.0]}, {"H": H0[:3], "directions": [1.0, 2.0]}),
+    "project_to_rotation": ({"M": R0 + 1e-3}, {"M": np.eye(4)}),
+    "quat_angle": ({"q0": Q0, "q1": [1.0, 0.0, 0.0, 0.0]}, {"q0": Q0[:3], "q1": np.eye(4)[None]}),
+    "quat_to_xyzw": ({"q": [1.0, 2.0, 3.0, 4.0]}, {"q": np.zeros((4, 4, 1))}),
+    "quat_from_xyzw": ({"q": [1.0, 2.0, 3.0, 4.0]}, {"q": [1.0, 2.0, 3.0]}),
+    "se3_exp": ({"xi": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]}, {"xi": np.zeros((2, 2, 6))}),
+    "se3_log": ({"H": H0}, {"H": H0[:3]}),
+    "adjoint": ({"H": H0}, {"H": np.eye(6)}),
+    "transform_interpolate": ({"H0": H0, "H1": np.eye(4), "t": 0.5},
+                              {"H0": R0, "H1": np.eye(4)[None, None], "t": [[0.5]]}),
 }
 CHOICES = [("euler_to_matrix", "order"), ("euler_to_matrix", "frame"), ("matrix_to_euler", "order"),
            ("matrix_to_euler", "frame"), ("compose", "frame")]  # fmt: skip
@@ -160,6 +170,9 @@ MISMATCHED = {
     "compose rotations": {"H": R2, "motion": R3},
     "transform_points": {"H": H2, "points": np.ones((3, 3))},
     "transform_directions": {"H": H2, "directions": np.ones((3, 3))},
+    "quat_angle": {"q0": Q2, "q1": Q3},
+    "transform_interpolate H0 H1": {"H0": H2, "H1": H3},
+    "transform_interpolate t": {"H0": H2, "H1": H2, "t": [0.1, 0.2, 0.3]},
 }
 
 
@@ -193,6 +206,10 @@ TAKES_A_ROTATION = {
     "transform_points": lambda R: kin.transform_points(embed(R), [1.0, 2.0, 3.0]),
     "transform_directions": lambda R: kin.transform_directions(embed(R), [1.0, 2.0, 3.0]),
     "compose H": lambda R: kin.compose(embed(R), H0),
+    "se3_log": lambda R: kin.se3_log(embed(R)),
+    "adjoint": lambda R: kin.adjoint(embed(R)),
+    "transform_interpolate H0": lambda R: kin.transform_interpolate(embed(R), H0, 0.5),
+    "transform_interpolate H1": lambda R: kin.transform_interpolate(H0, embed(R), 0.5),
 }
 SHEAR = np.zeros((3, 3))
 SHEAR[0, 1] = 1.0
@@ -219,7 +236,7 @@ NOT_ROTATIONS = {
 @pytest.mark.parametrize("function", TAKES_A_ROTATION)
 @pytest.mark.parametrize("case", NOT_ROTATIONS)
 def test_non_rotations_are_rejected(function, case):
-    with pytest.raises(kin.KinematicsError, match=r"\bR\b|\bH\b|motion"):
+    with pytest.raises(kin.KinematicsError, match=r"\bR\b|\bH[01]?\b|motion"):
         TAKES_A_ROTATION[function](NOT_ROTATIONS[case])
 
 
@@ -265,7 +282,7 @@ def test_zero_rotation_vector_is_the_identity_not_an_error():
 
 
 QUATERNION_ARGS = [("quat_to_matrix", "q"), ("quat_rotate", "q"), ("quat_to_axis_angle", "q"), ("quat_canonical", "q"),
-                   ("quat_slerp", "q0"), ("quat_slerp", "q1")]  # fmt: skip
+                   ("quat_slerp", "q0"), ("quat_slerp", "q1"), ("quat_angle", "q0"), ("quat_angle", "q1")]  # fmt: skip
 
 
 @pytest.mark.parametrize("name, arg", QUATERNION_ARGS)

@@ -1,5 +1,6 @@
 """Spatial maths (chapter §3.1, §3.3–3.5): rotations, Euler angles, axis-angle, quaternions,
-homogeneous transforms, twists (se3: exp, log, adjoint, screw interpolation) and angle wrapping. Pure numpy: nothing here imports Pinocchio.
+homogeneous transforms, twists (se3: exp, log, adjoint, screw interpolation) and angle
+wrapping. Pure numpy: nothing here imports Pinocchio.
 
 Every function takes one item or a batch with a leading dimension and validates its input
 (:mod:`kinematics.validation`); the conventions are those of the package docstring.
@@ -11,11 +12,11 @@ from .euler import euler_to_matrix, matrix_to_euler
 from .quaternions import (
     axis_angle_to_quat,
     matrix_to_quat,
+    quat_angle,
     quat_canonical,
     quat_conjugate,
-    quat_inverse,
-    quat_angle,
     quat_from_xyzw,
+    quat_inverse,
     quat_multiply,
     quat_rotate,
     quat_slerp,

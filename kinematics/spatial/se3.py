@@ -77,7 +77,7 @@ def se3_exp(xi: ArrayLike) -> NDArray[np.float64]:
 
     >>> H = se3_exp([1.0, 0.0, 0.0, 0.0, 0.0, np.pi / 2])    # a quarter turn about z, driven by vx = 1
     >>> H[:3, 3].round(6)                                   # the origin moves along an arc: (2/π, 2/π, 0)
-    array([0.63662 , 0.63662 , 0.      ])
+    array([0.63662, 0.63662, 0.     ])
     """
     xi = twist(xi)
     v, w = xi[..., :3], xi[..., 3:]

@@ -78,7 +78,8 @@ def test_fk_json_has_exactly_the_contract_keys_and_the_chapter_pose(capsys):
     status, out, err = cli(capsys, "fk", PLANAR_2R, "--q", "-1e-05", "0.3", "--json")
     assert status == 0 and err == ""
     data = json.loads(out)
-    assert set(data) == {"robot", "frame", "q", "transform", "position", "quaternion_wxyz"}
+    assert set(data) == {"robot", "frame", "q", "transform", "position", "quaternion_wxyz", "angle_unit"}
+    assert data["angle_unit"] == "rad"
     assert data["robot"] == PLANAR_2R and data["frame"] == "frame_2"
     assert data["q"] == [-1e-05, 0.3]  # scientific-notation negatives parse exactly
     H = planar_2r_pose([-1e-05, 0.3])
@@ -123,7 +124,7 @@ def test_jacobian_json_world_and_local_against_the_chapter(capsys):
     q = [0.7, -1.2e-3]
     status, out, _ = cli(capsys, "jacobian", PLANAR_2R, "--q", *q, "--json")
     data = json.loads(out)
-    assert status == 0 and set(data) == {"robot", "frame", "q", "reference", "jacobian"}
+    assert status == 0 and set(data) == {"robot", "frame", "q", "reference", "jacobian", "angle_unit"}
     assert data["reference"] == "world" and data["frame"] == "frame_2" and data["q"] == q
     J = planar_2r_jacobian(q)
     np.testing.assert_allclose(data["jacobian"], J, atol=1e-12)
@@ -141,7 +142,8 @@ def test_jacobian_json_world_and_local_against_the_chapter(capsys):
 def test_ik_position_only_json_solves_the_chapter_arm(capsys):
     status, out, _ = cli(capsys, "ik", PLANAR_2R, "--position", "0.6", "0.4", "0", "--json")
     data = json.loads(out)
-    assert set(data) == {"robot", "frame", "success", "q", "iterations", "position_error", "orientation_error"}
+    assert set(data) == {"robot", "frame", "success", "q", "iterations", "position_error", "orientation_error",
+                         "angle_unit"}
     assert status == 0 and data["success"] is True and isinstance(data["iterations"], int)
     np.testing.assert_allclose(planar_2r_pose(data["q"])[:3, 3], [0.6, 0.4, 0], atol=1e-6)
     assert data["position_error"] <= 1e-6
@@ -159,6 +161,54 @@ def test_ik_with_rpy_and_with_quat_reach_the_orientation(capsys):
                0.5 * np.sin(t1) + 0.5 * np.sin(t1 + t2) + 0.2 * np.sin(t1 + t2 + t3)]
         np.testing.assert_allclose(tip, [0.7, 0.3], atol=1e-6)
         assert np.angle(np.exp(1j * (t1 + t2 + t3 - phi))) == pytest.approx(0, abs=1e-6)
+
+
+def test_degrees_for_every_angle_read_and_printed(capsys, tmp_path):
+    """--degrees: --q of revolute and continuous joints and a planar base's θ, --rpy, and the joint values
+    printed; prismatic joints and the planar x, y stay in metres, and the JSON says "angle_unit"."""
+    q = [30.0, -45.0]
+    status, out, _ = cli(capsys, "fk", PLANAR_2R, "--q", *q, "--degrees", "--json")
+    data = json.loads(out)
+    assert status == 0 and data["angle_unit"] == "deg" and data["q"] == q
+    np.testing.assert_allclose(data["transform"], planar_2r_pose(np.radians(q)), atol=1e-12)
+    status, out, _ = cli(capsys, "jacobian", PLANAR_2R, "--q", *q, "--degrees", "--json")
+    data = json.loads(out)
+    assert data["angle_unit"] == "deg" and data["q"] == q
+    np.testing.assert_allclose(data["jacobian"], planar_2r_jacobian(np.radians(q)), atol=1e-12)  # per rad
+    _, out, _ = cli(capsys, "fk", PLANAR_2R, "--q", *q, "--degrees")
+    assert "q = [30, -45] (angles in deg)" in out
+
+    from samples import MOBILE_ARM  # planar base (x, y, θ), continuous shoulder, prismatic slide
+
+    urdf = tmp_path / "mobile_arm.urdf"
+    urdf.write_text(MOBILE_ARM)
+    robot = kin.Robot.from_urdf(urdf)
+    typed = [0.5, -0.2, 90.0, -30.0, 0.25]  # x [m], y [m], θ [deg], shoulder [deg], slide [m]
+    in_radians = [0.5, -0.2, np.pi / 2, -np.pi / 6, 0.25]
+    _, out, _ = cli(capsys, "fk", urdf, "--q", *typed, "--degrees", "--json")
+    data = json.loads(out)
+    np.testing.assert_allclose(data["q"], typed, atol=1e-12)
+    np.testing.assert_allclose(data["transform"], robot.fk(in_radians), atol=1e-12)
+
+    phi = 35.0  # the 3R arm's tip pointing at 35° (--rpy in degrees); the solution printed in degrees
+    status, out, _ = cli(capsys, "ik", PLANAR_3R, "--position", 0.7, 0.3, 0, "--rpy", 0, 0, phi,
+                         "--q0", 5.7, 28.6, -11.5, "--degrees", "--json")
+    data = json.loads(out)
+    assert status == 0 and data["success"] is True and data["angle_unit"] == "deg"
+    assert np.angle(np.exp(1j * np.radians(sum(data["q"]) - phi))) == pytest.approx(0, abs=1e-6)
+    arm = kin.load(PLANAR_3R)
+    np.testing.assert_allclose(arm.fk(np.radians(data["q"]))[:2, 3], [0.7, 0.3], atol=1e-6)
+    assert data["orientation_error"] <= 1e-6  # errors stay in radians, as IKResult gives them
+    status, out, _ = cli(capsys, "ik", PLANAR_3R, "--position", 0.7, 0.3, 0, "--rpy", 0, 0, phi, "--degrees")
+    assert status == 0 and "q [deg or m]" in out
+
+    status, out, _ = cli(capsys, "info", "robots/puma560.toml", "--degrees")
+    assert status == 0 and "limits in deg or m" in out and "theta [deg]" in out
+    puma = kin.load("robots/puma560.toml")
+    row = next(line.split() for line in out.splitlines() if line.split()[:1] == [puma.joint_names[0]])
+    np.testing.assert_allclose([float(row[1]), float(row[2])], np.degrees([puma.lower[0], puma.upper[0]]), atol=1e-4)
+    link = next(line.split() for line in out.splitlines() if line.split()[:2] == ["1", "revolute"])
+    assert float(link[3]) == pytest.approx(np.degrees(puma.dh.links[0].alpha), abs=1e-4)
 
 
 def test_ik_out_of_reach_exits_1_with_the_result(capsys):

@@ -25,6 +25,7 @@ from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_m
 from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
 from .tables import format_matrix, format_table, number
+from .units import add_degrees_argument, angle_unit, angular, for_display, to_radians
 
 EXAMPLES = """examples:
   kinematics demo                                   the main job: FK, Jacobian, IK and the browser preview on the Panda
@@ -35,6 +36,7 @@ EXAMPLES = """examples:
   kinematics jacobian robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --reference local
   kinematics ik robots/planar_2r.toml --position 0.6 0.4 0
   kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0 --json
+  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 180 0 0 --degrees   angles typed and printed in degrees
   kinematics urdf robots/puma560.toml -o puma560.urdf
   kinematics view panda --port 7001                 serve the robot on http://127.0.0.1:7001/static/
   kinematics check robots/scara.toml                Pinocchio vs the DH product and finite differences
@@ -145,16 +147,22 @@ def _vector(v: Iterable[float]) -> str:
     return "[" + ", ".join(f"{float(x):.6g}" for x in v) + "]"
 
 
+def _unit_note(robot: Robot, degrees: bool) -> str:
+    """`` (angles in deg)`` after joint values printed in degrees (when the robot has angles)."""
+    return " (angles in deg)" if degrees and angular(robot).any() else ""
+
+
 def _load(source: str) -> Robot:
     return load(source)
 
 
-def _q(robot: Robot, q: ArrayLike, name: str = "--q") -> NDArray[np.float64]:
+def _q(robot: Robot, q: ArrayLike, name: str = "--q", degrees: bool = False) -> NDArray[np.float64]:
+    """Joint values as typed, checked for their count, in radians (converted from degrees if ``degrees``)."""
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.dof,):
         raise KinematicsError(
             f"{name} must give {robot.dof} numbers for {robot.name} ({', '.join(robot.joint_names)}); got {q.size}")
-    return q
+    return to_radians(robot, q, degrees)
 
 
 # -- commands ---------------------------------------------------------------------------------
@@ -169,32 +177,42 @@ def info(args: argparse.Namespace) -> int:
     print(f"robot     {robot.name}")
     print(f"dof       {robot.dof}")
     print(f"ee frame  {robot.ee_frame}")
-    limits = zip(robot.joint_names, robot.lower, robot.upper, strict=True)
+    shown = (for_display(robot, robot.lower, args.degrees), for_display(robot, robot.upper, args.degrees))
+    limits = zip(robot.joint_names, *shown, strict=True)
     rows = [[name, number(lo), number(hi)] for name, lo, hi in limits]
-    print("joints (limits in rad or m)")
+    print(f"joints (limits in {angle_unit(args.degrees)} or m)")
     print(format_table(rows, ["joint", "lower", "upper"]))
     print(f"frames ({len(robot.frame_names)}): {' '.join(robot.frame_names)}")
     if robot.dh is not None:
         table = robot.dh
-        print(f"DH table ({table.convention} convention; a, d [m], alpha, theta [rad])")
-        rows = [[str(k + 1), link.joint, *(number(getattr(link, f)) for f in ("a", "alpha", "d", "theta", "offset"))]
+        print(f"DH table ({table.convention} convention; a, d [m], alpha, theta [{angle_unit(args.degrees)}])")
+        fields = ("a", "alpha", "d", "theta", "offset")
+        rows = [[str(k + 1), link.joint, *(_dh_cell(link, f, args.degrees) for f in fields)]
                 for k, link in enumerate(table.links)]
         print(format_table(rows, ["link", "joint", "a", "alpha", "d", "theta", "offset"]))
     return 0
 
 
+def _dh_cell(link: Any, field: str, degrees: bool) -> str:
+    """A DH parameter as ``info`` prints it: alpha, theta and a revolute joint's offset are angles."""
+    value = getattr(link, field)
+    angle = field in ("alpha", "theta") or (field == "offset" and link.joint == "revolute")
+    return number(np.degrees(value) if degrees and angle else value)
+
+
 def fk(args: argparse.Namespace) -> int:
     """Pose of a frame (default: the end effector) at q."""
     robot = _load(args.robot)
-    q = _q(robot, args.q)
+    q = _q(robot, args.q, degrees=args.degrees)
     frame = args.frame or robot.ee_frame
     H = robot.fk(q, frame)
     quaternion = matrix_to_quat(H[:3, :3])
+    shown = np.asarray(args.q, dtype=float)  # q as typed (degrees back from radians would not round-trip exactly)
     if args.json:
-        _json({"robot": args.robot, "frame": frame, "q": q, "transform": H, "position": H[:3, 3],
-               "quaternion_wxyz": quaternion})
+        _json({"robot": args.robot, "frame": frame, "q": shown, "transform": H, "position": H[:3, 3],
+               "quaternion_wxyz": quaternion, "angle_unit": angle_unit(args.degrees)})
         return 0
-    print(f"{robot.name}: pose of {frame} in the world at q = {_vector(q)}")
+    print(f"{robot.name}: pose of {frame} in the world at q = {_vector(shown)}{_unit_note(robot, args.degrees)}")
     print("  H =")
     print(format_matrix(H, digits=6))
     print(format_table([
@@ -207,14 +225,17 @@ def fk(args: argparse.Namespace) -> int:
 def jacobian(args: argparse.Namespace) -> int:
     """Geometric Jacobian 6 × dof, rows vx vy vz ωx ωy ωz."""
     robot = _load(args.robot)
-    q = _q(robot, args.q)
+    q = _q(robot, args.q, degrees=args.degrees)
     frame = args.frame or robot.ee_frame
     J = robot.jacobian(q, frame, reference=args.reference)
+    shown = np.asarray(args.q, dtype=float)  # q as typed
     if args.json:
-        _json({"robot": args.robot, "frame": frame, "q": q, "reference": args.reference, "jacobian": J})
+        _json({"robot": args.robot, "frame": frame, "q": shown, "reference": args.reference, "jacobian": J,
+               "angle_unit": angle_unit(args.degrees)})
         return 0
     axes = "world axes" if args.reference == "world" else f"the axes of {frame}"
-    print(f"{robot.name}: Jacobian of {frame} ({axes}) at q = {_vector(q)}")
+    note = _unit_note(robot, args.degrees) + (", columns per rad" if args.degrees and angular(robot).any() else "")
+    print(f"{robot.name}: Jacobian of {frame} ({axes}) at q = {_vector(shown)}{note}")
     print(format_matrix(J, ["vx", "vy", "vz", "ωx", "ωy", "ωz"], robot.joint_names, digits=6))
     return 0
 
@@ -223,18 +244,20 @@ def ik(args: argparse.Namespace) -> int:
     """Joint coordinates that put a frame at a position (and orientation); exit 1 if not solved."""
     robot = _load(args.robot)
     frame = args.frame or robot.ee_frame
-    q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
+    q0 = None if args.q0 is None else _q(robot, args.q0, "--q0", args.degrees)
     if args.rpy is not None:  # roll, pitch, yaw about the fixed x, y, z axes: R = Rz(yaw) Ry(pitch) Rx(roll)
-        target = make_transform(euler_to_matrix(args.rpy, "XYZ", "fixed"), args.position)
+        rpy = np.radians(args.rpy) if args.degrees else args.rpy
+        target = make_transform(euler_to_matrix(rpy, "XYZ", "fixed"), args.position)
     elif args.quat is not None:
         target = make_transform(quat_to_matrix(check_unit_quaternion(args.quat, "--quat")), args.position)
     else:
         target = np.asarray(args.position)
     result = robot.ik(target, frame=frame, q0=q0, rng=args.seed)
+    shown = for_display(robot, result.q, args.degrees)
     if args.json:
-        _json({"robot": args.robot, "frame": frame, "success": bool(result.success), "q": result.q,
+        _json({"robot": args.robot, "frame": frame, "success": bool(result.success), "q": shown,
                "iterations": int(result.iterations), "position_error": result.position_error,
-               "orientation_error": result.orientation_error})
+               "orientation_error": result.orientation_error, "angle_unit": angle_unit(args.degrees)})
     else:
         kind = "position only" if target.ndim == 1 else "position and orientation"
         print(f"{robot.name}: IK of {frame} to {_vector(args.position)} m ({kind})")
@@ -244,8 +267,9 @@ def ik(args: argparse.Namespace) -> int:
             ["position error [m]", f"{result.position_error:.3e}"],
             ["orientation error [rad]", f"{result.orientation_error:.3e}"],
         ]))
-        solution = zip(robot.joint_names, result.q, strict=True)
-        print(format_table([[name, number(v, 6)] for name, v in solution], ["joint", "q"]))
+        solution = zip(robot.joint_names, shown, strict=True)
+        unit = " [deg or m]" if args.degrees else ""
+        print(format_table([[name, number(v, 6)] for name, v in solution], ["joint", "q" + unit]))
         if not result.success:
             print(f"  {result.message}")
     return 0 if result.success else 1
@@ -270,7 +294,7 @@ def view(args: argparse.Namespace) -> int:
     from ..viewer import Viewer  # meshcat: only for the commands that serve a page
 
     robot = _load(args.robot)
-    q = None if args.q is None else _q(robot, args.q)
+    q = None if args.q is None else _q(robot, args.q, degrees=args.degrees)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # unwinds through the viewer's `with`
     with Viewer(robot, q, port=args.port, open_browser=has_display()):
         try:
@@ -334,8 +358,9 @@ def build_parser() -> Parser:
                      help="viewer HTTP port (default: the first free one from 7000)")
 
     sub = command("info", info, "joints, limits, frames (and the DH table) of a robot",
-                  "  kinematics info panda\n  kinematics info robots/puma560.toml\n")
+                  "  kinematics info panda\n  kinematics info robots/puma560.toml --degrees\n")
     robot_argument(sub)
+    add_degrees_argument(sub)
 
     sub = command("fk", fk, "forward kinematics: the pose of a frame at q",
                   "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n"
@@ -345,6 +370,7 @@ def build_parser() -> Parser:
                      help="joint coordinates [rad or m], one per degree of freedom")
     frame_argument(sub)
     sub.add_argument("--json", action="store_true", help="print one JSON object")
+    add_degrees_argument(sub)
 
     sub = command("jacobian", jacobian, "the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q",
                   "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n"
@@ -356,6 +382,7 @@ def build_parser() -> Parser:
     sub.add_argument("--reference", choices=("world", "local"), default="world",
                      help="world: origin velocity and ω in world axes (default); local: both in the frame's axes")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
+    add_degrees_argument(sub)
 
     sub = command("ik", ik,
                   "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
@@ -367,7 +394,8 @@ def build_parser() -> Parser:
                      help="target position [m] in the world")
     orientation = sub.add_mutually_exclusive_group()
     orientation.add_argument("--rpy", nargs=3, type=finite_number, metavar=("R", "P", "Y"),
-                             help="target roll, pitch, yaw [rad] about the fixed x, y, z axes (R = Rz Ry Rx)")
+                             help="target roll, pitch, yaw [rad, or deg with --degrees] about the fixed x, y, z axes "
+                                  "(R = Rz Ry Rx)")
     orientation.add_argument("--quat", nargs=4, type=finite_number, metavar=("W", "X", "Y", "Z"),
                              help="target orientation, unit quaternion [w x y z]")
     frame_argument(sub)
@@ -375,6 +403,7 @@ def build_parser() -> Parser:
                      help="initial guess (default: the nearest of a table of samples)")
     sub.add_argument("--seed", type=seed_number, default=0, help="random seed for restarts (default 0)")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
+    add_degrees_argument(sub)
 
     sub = command("urdf", urdf, "the URDF of a DH description file (robots/*.toml)",
                   "  kinematics urdf robots/puma560.toml\n  kinematics urdf robots/puma560.toml -o puma560.urdf\n")
@@ -387,6 +416,7 @@ def build_parser() -> Parser:
     sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
                      help="joint coordinates (default: the neutral configuration)")
     sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
+    add_degrees_argument(sub)
 
     sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",
                   "  kinematics check panda\n  kinematics check robots/scara.toml --samples 1000\n")

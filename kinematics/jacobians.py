@@ -17,7 +17,8 @@ the Robot binds them as the methods ``robot.jacobian_dot`` and ``robot.analytic_
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from collections.abc import Callable, Hashable, Sequence
+from typing import Any, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,14 +32,23 @@ from pinocchio import (
 )
 
 from .errors import KinematicsError
-from .spatial.euler import FRAMES, LOCK_TOL, ORDERS, euler_rate_matrix, gimbal_lock_measure, matrix_to_euler
+from .spatial.euler import FRAMES, LOCK_TOL, ORDERS, rate_matrix, rotation_to_euler
 from .validation import check_choice, check_scalar
 
 REFERENCES = {"world": LOCAL_WORLD_ALIGNED, "local": LOCAL}
+_T = TypeVar("_T")
+
+
+class JointLike(Protocol):
+    @property
+    def kind(self) -> str: ...
 
 
 class CoordinatesLike(Protocol):
     """What the functions here use of :class:`~kinematics.robot.coordinates.Coordinates`."""
+
+    @property
+    def joints(self) -> Sequence[JointLike]: ...
 
     def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
 
@@ -64,6 +74,8 @@ class RobotLike(Protocol):
 
     def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
 
+    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+
     def fk(self, q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
 
     def jacobian(self, q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
@@ -83,12 +95,21 @@ def jacobian_dot(robot: RobotLike, q: ArrayLike, qdot: ArrayLike, frame: str | N
     fid = robot.frame_id(frame)
     rf = REFERENCES[check_choice(reference, "reference", tuple(REFERENCES))]
     model, data, coordinates = robot.model, robot.data, robot.coordinates
+    if robot.cache("user_q_is_pinocchio_q", _same_coordinates, coordinates):  # revolute and prismatic joints only
+        computeJointJacobiansTimeVariation(model, data, q, qdot)
+        updateFramePlacement(model, data, fid)
+        return getFrameJacobianTimeVariation(model, data, fid, rf).reshape(6, -1)
     v = coordinates.velocity_to_pinocchio(q, qdot)
     computeJointJacobiansTimeVariation(model, data, coordinates.to_pinocchio(q), v)
     updateFramePlacement(model, data, fid)
     J = getFrameJacobian(model, data, fid, rf).reshape(6, -1)
     dJ = getFrameJacobianTimeVariation(model, data, fid, rf).reshape(6, -1)
     return coordinates.jacobian_rate_to_user(J, dJ, q, qdot)
+
+
+def _same_coordinates(coordinates: CoordinatesLike) -> bool:
+    """Whether user coordinates and rates are Pinocchio's q and v (no continuous, planar or free joint)."""
+    return all(joint.kind in ("revolute", "prismatic") for joint in coordinates.joints)
 
 
 def analytic_jacobian(robot: RobotLike, q: ArrayLike, frame: str | None = None, order: str = "ZYX",
@@ -102,17 +123,17 @@ def analytic_jacobian(robot: RobotLike, q: ArrayLike, frame: str | None = None, 
     lock — where :func:`~kinematics.spatial.matrix_to_euler` would warn ``GimbalLockWarning``
     (within ``lock_tol``) — they do not exist and a :class:`~kinematics.errors.KinematicsError` says so.
     """
-    check_choice(order, "order", ORDERS)
+    i, j, k = map("XYZ".index, check_choice(order, "order", ORDERS))
     check_choice(euler_frame, "euler_frame", FRAMES)
     lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
     q = robot.check_q(q)
     J = robot.jacobian(q, frame, "world")
-    R = robot.fk(q, frame)[:3, :3]
-    if gimbal_lock_measure(R, order, euler_frame) <= lock_tol:
+    angles, locked = rotation_to_euler(robot.fk(q, frame)[:3, :3], (i, j, k), euler_frame, lock_tol)
+    if locked:
         where = "β = ±π/2" if order[0] != order[2] else "β = 0 or π"
         raise KinematicsError(
             f"q puts the {order} Euler angles ({euler_frame} frame) of {frame or 'the end effector'} at gimbal "
             f"lock ({where}), where their rates are not defined; choose another order or use the geometric jacobian"
         )
-    E = euler_rate_matrix(matrix_to_euler(R, order, euler_frame, lock_tol), order, euler_frame)
+    E = rate_matrix(angles, (i, j, k), euler_frame)
     return np.concatenate([J[:3], np.linalg.solve(E, J[3:])])

@@ -69,6 +69,24 @@ def matrix_to_euler(
     axes = _axes(order)
     check_choice(frame, "frame", FRAMES)
     lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
+    angles, locked = rotation_to_euler(R, axes, frame, lock_tol)
+    if locked.any():
+        where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
+        count = f" for {int(locked.sum())} of {locked.size} matrices" if locked.ndim else ""
+        warnings.warn(
+            f"gimbal lock in {order} Euler angles ({frame} frame) at {where}{count}: "
+            "only α and γ combined are defined; γ is set to 0",
+            GimbalLockWarning,
+            stacklevel=2,
+        )
+    return angles
+
+
+def rotation_to_euler(
+    R: NDArray[np.float64], axes: tuple[int, int, int], frame: str, lock_tol: float
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """:func:`matrix_to_euler` for validated rotations and choices, without the warning: the angles
+    (wrapped into (−π, π]) and the gimbal-lock mask (where γ has been set to 0)."""
     if frame == "current":
         angles, locked = _intrinsic(R, axes, lock_tol)
     else:
@@ -80,16 +98,7 @@ def matrix_to_euler(
             angles[..., 0] += np.where(flip, np.pi, 0.0)
             angles[..., 2] += np.where(flip, np.pi, 0.0)
             angles[..., 1] = np.abs(angles[..., 1])
-    if locked.any():
-        where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
-        count = f" for {int(locked.sum())} of {locked.size} matrices" if locked.ndim else ""
-        warnings.warn(
-            f"gimbal lock in {order} Euler angles ({frame} frame) at {where}{count}: "
-            "only α and γ combined are defined; γ is set to 0",
-            GimbalLockWarning,
-            stacklevel=2,
-        )
-    return wrap_array(angles)
+    return wrap_array(angles), locked
 
 
 def _intrinsic(
@@ -152,8 +161,14 @@ def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "curre
     vanishes exactly at gimbal lock, where the rates are not defined.
     """
     angles = check_array(angles, "angles", (3,))
-    a, b, c = _axes(order)
+    axes = _axes(order)
     check_choice(frame, "frame", FRAMES)
+    return rate_matrix(angles, axes, frame)
+
+
+def rate_matrix(angles: NDArray[np.float64], axes: tuple[int, int, int], frame: str) -> NDArray[np.float64]:
+    """:func:`euler_rate_matrix` for validated angles ``(..., 3)``, axes (indices 0–2) and frame."""
+    a, b, c = axes
     unit = np.eye(3)
     alpha, beta, gamma = angles[..., 0], angles[..., 1], angles[..., 2]
     if frame == "current":
@@ -164,16 +179,3 @@ def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "curre
         columns = [Rc @ axis_rotation(b, beta) @ unit[a], Rc @ unit[b], np.broadcast_to(unit[c], angles.shape)]
     return np.stack(columns, axis=-1)
 
-
-def gimbal_lock_measure(R: ArrayLike, order: str = "ZYX", frame: str = "current") -> np.float64 | NDArray[np.float64]:
-    """``|cos β|`` (Tait–Bryan orders) or ``|sin β|`` (proper Euler orders) of the Euler angles of ``R``,
-    computed as :func:`matrix_to_euler` does: it declares gimbal lock (and warns) where this is at most
-    its ``lock_tol``. Shape ``()`` or ``(N,)``."""
-    R = check_rotation(R)
-    i, j, k = _axes(order)
-    check_choice(frame, "frame", FRAMES)
-    if frame == "fixed":
-        R = np.swapaxes(R, -1, -2)
-    if i != k:
-        return np.hypot(R[..., i, i], R[..., i, j])
-    return np.hypot(R[..., i, j], R[..., i, 3 - i - j])

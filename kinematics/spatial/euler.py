@@ -22,6 +22,7 @@ from ..errors import GimbalLockWarning
 from ..validation import check_array, check_choice, check_rotation, check_scalar
 from .angles import wrap_array
 from .quaternions import hamilton, unit_quat_to_matrix
+from .rotations import axis_rotation
 
 ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
 FRAMES = ("current", "fixed")
@@ -68,6 +69,24 @@ def matrix_to_euler(
     axes = _axes(order)
     check_choice(frame, "frame", FRAMES)
     lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
+    angles, locked = rotation_to_euler(R, axes, frame, lock_tol)
+    if locked.any():
+        where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
+        count = f" for {int(locked.sum())} of {locked.size} matrices" if locked.ndim else ""
+        warnings.warn(
+            f"gimbal lock in {order} Euler angles ({frame} frame) at {where}{count}: "
+            "only α and γ combined are defined; γ is set to 0",
+            GimbalLockWarning,
+            stacklevel=2,
+        )
+    return angles
+
+
+def rotation_to_euler(
+    R: NDArray[np.float64], axes: tuple[int, int, int], frame: str, lock_tol: float
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """:func:`matrix_to_euler` for validated rotations and choices, without the warning: the angles
+    (wrapped into (−π, π]) and the gimbal-lock mask (where γ has been set to 0)."""
     if frame == "current":
         angles, locked = _intrinsic(R, axes, lock_tol)
     else:
@@ -79,16 +98,7 @@ def matrix_to_euler(
             angles[..., 0] += np.where(flip, np.pi, 0.0)
             angles[..., 2] += np.where(flip, np.pi, 0.0)
             angles[..., 1] = np.abs(angles[..., 1])
-    if locked.any():
-        where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
-        count = f" for {int(locked.sum())} of {locked.size} matrices" if locked.ndim else ""
-        warnings.warn(
-            f"gimbal lock in {order} Euler angles ({frame} frame) at {where}{count}: "
-            "only α and γ combined are defined; γ is set to 0",
-            GimbalLockWarning,
-            stacklevel=2,
-        )
-    return wrap_array(angles)
+    return wrap_array(angles), locked
 
 
 def _intrinsic(
@@ -139,3 +149,33 @@ def _rotate_about(v: NDArray[np.float64], axis: int, angle: NDArray[np.float64])
     out[..., m] = c * v[..., m] - s * v[..., n]
     out[..., n] = s * v[..., m] + c * v[..., n]
     return out
+
+
+def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
+    """The matrix ``E`` (3, 3) with ``ω = E [α̇, β̇, γ̇]``: angular velocity in fixed (world) axes from
+    the rates of Euler angles ``(α, β, γ)`` [rad] (``(N, 3)`` gives ``(N, 3, 3)``).
+
+    ``frame="current"`` (``R = R_a(α) R_b(β) R_c(γ)``): the columns are ``e_a``, ``R_a(α) e_b`` and
+    ``R_a(α) R_b(β) e_c``. ``frame="fixed"`` (``R = R_c(γ) R_b(β) R_a(α)``): ``R_c(γ) R_b(β) e_a``,
+    ``R_c(γ) e_b`` and ``e_c``. ``det E`` is ``±cos β`` (Tait–Bryan) or ``±sin β`` (proper Euler): it
+    vanishes exactly at gimbal lock, where the rates are not defined.
+    """
+    angles = check_array(angles, "angles", (3,))
+    axes = _axes(order)
+    check_choice(frame, "frame", FRAMES)
+    return rate_matrix(angles, axes, frame)
+
+
+def rate_matrix(angles: NDArray[np.float64], axes: tuple[int, int, int], frame: str) -> NDArray[np.float64]:
+    """:func:`euler_rate_matrix` for validated angles ``(..., 3)``, axes (indices 0–2) and frame."""
+    a, b, c = axes
+    unit = np.eye(3)
+    alpha, beta, gamma = angles[..., 0], angles[..., 1], angles[..., 2]
+    if frame == "current":
+        Ra = axis_rotation(a, alpha)
+        columns = [np.broadcast_to(unit[a], angles.shape), Ra @ unit[b], Ra @ axis_rotation(b, beta) @ unit[c]]
+    else:
+        Rc = axis_rotation(c, gamma)
+        columns = [Rc @ axis_rotation(b, beta) @ unit[a], Rc @ unit[b], np.broadcast_to(unit[c], angles.shape)]
+    return np.stack(columns, axis=-1)
+

@@ -58,6 +58,7 @@ _SUBMODULES = ("mobile", "viewer", "workspace")
 _LAZY = {
     "Robot": "robot",
     "load": "robot",
+    "robot_names": "robot",
     "dh_from_robot": "robot",
     "robot_to_dh": "robot",
     "IKResult": "ik",
@@ -108,6 +109,7 @@ __all__ = [
     "quat_slerp",
     "quat_to_axis_angle",
     "quat_to_matrix",
+    "robot_names",
     "robot_to_dh",
     "rot_2d",
     "rot_x",

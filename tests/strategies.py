@@ -313,7 +313,7 @@ def cli_arguments(draw):
     if command in ("info", "fk", "jacobian", "ik", "check"):
         argv.append(draw(cli_robots()))
     if command == "urdf":
-        sources = [str(ROOT / "robots" / "planar_2r.toml"), str(ROOT / "urdf" / "ur5.urdf"), "missing.toml", ""]
+        sources = [str(ROOT / "robots" / "planar_2r.toml"), str(ROOT / "urdf" / "ur5_dh.urdf"), "missing.toml", ""]
         argv.append(draw(st.sampled_from(sources)))
     options = {
         "fk": ["--q", "--frame", "--json"], "jacobian": ["--q", "--frame", "--reference", "--json"],

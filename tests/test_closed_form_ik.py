@@ -126,7 +126,7 @@ def ur_table(model):
 
 
 def test_ur5_parameters_are_those_of_robots_ur5_toml():
-    table = kin.load_description(ROOT / "robots" / "ur5.toml")
+    table = kin.load_description(ROOT / "robots" / "ur5_dh.toml")
     np.testing.assert_array_equal(table.base, np.eye(4))
     assert table.tool is None
     for mine, theirs in zip(ur_table("ur5").links, table.links, strict=True):
@@ -149,7 +149,7 @@ def contains(solutions, q, tol=1e-7):
 
 def test_ur5_ik_finds_every_random_configuration_and_only_exact_solutions():
     robot = kin.load("ur5")  # example-robot-data: ±2π, the elbow ±π
-    table = kin.load_description(ROOT / "robots" / "ur5.toml")
+    table = kin.load_description(ROOT / "robots" / "ur5_dh.toml")
     lower, upper = robot.lower, robot.upper
     rng = np.random.default_rng(14)
     Q = robot.random_q_batch(1000, rng)
@@ -230,7 +230,7 @@ def test_ur_ik_at_and_near_the_wrist_singularity_and_out_of_reach():
     solutions = cf.ur_ik(target)
     singular = [s for s in solutions if abs(s[4]) < 1e-12]
     assert singular and all(s[5] == 0.0 for s in singular)
-    np.testing.assert_allclose(kin.load_description(ROOT / "robots" / "ur5.toml").fk(solutions),
+    np.testing.assert_allclose(kin.load_description(ROOT / "robots" / "ur5_dh.toml").fk(solutions),
                                np.broadcast_to(target, (len(solutions), 4, 4)), atol=1e-9)
     for t5 in (1e-7, -1e-9, np.pi - 1e-8):  # close to it, the original is still found
         q[4] = t5

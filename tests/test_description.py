@@ -33,7 +33,7 @@ def write(tmp_path, text, name="arm.toml"):
 
 def test_at_least_the_required_robots_are_shipped_and_named_after_their_files():
     names = {path.stem for path in DESCRIPTIONS}
-    assert {"planar_2r", "planar_3r", "scara", "stanford_arm", "puma560", "ur5", "panda"} <= names
+    assert {"planar_2r", "planar_3r", "scara", "stanford_arm", "puma560", "ur5_dh", "panda_mdh"} <= names
     for path in DESCRIPTIONS:
         assert load_description(path).name == path.stem
     readme = (ROOT / "robots" / "README.md").read_text(encoding="utf-8")
@@ -45,7 +45,7 @@ def rows(table):
 
 
 def test_ur5_has_universal_robots_published_parameters():
-    table = load_description(ROOT / "robots" / "ur5.toml")
+    table = load_description(ROOT / "robots" / "ur5_dh.toml")
     h = np.pi / 2
     assert table.convention == "standard"
     assert rows(table) == [
@@ -57,7 +57,7 @@ def test_ur5_has_universal_robots_published_parameters():
 
 
 def test_panda_has_franka_published_modified_parameters():
-    table = load_description(ROOT / "robots" / "panda.toml")
+    table = load_description(ROOT / "robots" / "panda_mdh.toml")
     h = np.pi / 2
     assert table.convention == "modified" and table.dof == 7 and table.ee_frame == "tool"
     assert [(l.a, l.alpha, l.d) for l in table.links] == [

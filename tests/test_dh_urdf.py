@@ -182,7 +182,7 @@ def test_rods_join_the_dh_frame_origins(path):
 
 
 def test_panda_table_reproduces_example_robot_data_at_link8_and_the_hand():
-    table = load_description(ROOT / "robots" / "panda.toml")
+    table = load_description(ROOT / "robots" / "panda_mdh.toml")
     model = pin.buildModelFromUrdf(str(ERD / "panda_description" / "urdf" / "panda.urdf"))
     arm = PinocchioArm(model, table.joint_names)
     Q = random_q(table, np.random.default_rng(RNG_SEED + 4), 500)
@@ -195,7 +195,7 @@ def test_panda_table_reproduces_example_robot_data_at_link8_and_the_hand():
 
 def test_ur5_table_reproduces_example_robot_data_up_to_base_and_tool():
     """Base and tool transforms are found at one configuration and then hold at many others."""
-    table = load_description(ROOT / "robots" / "ur5.toml")
+    table = load_description(ROOT / "robots" / "ur5_dh.toml")
     model = pin.buildModelFromUrdf(str(ERD / "ur_description" / "urdf" / "ur5_robot.urdf"))
     arm = PinocchioArm(model, table.joint_names)
     rng = np.random.default_rng(RNG_SEED + 5)
@@ -237,7 +237,7 @@ def test_cli_urdf_prints_and_writes(tmp_path, capsys):
 
 @pytest.mark.parametrize("make_args", [
     lambda tmp: ["urdf", str(tmp / "missing.toml")],
-    lambda tmp: ["urdf", str(ROOT / "robots" / "ur5.toml"), "-o", str(tmp / "no" / "such" / "dir.urdf")],
+    lambda tmp: ["urdf", str(ROOT / "robots" / "ur5_dh.toml"), "-o", str(tmp / "no" / "such" / "dir.urdf")],
 ])
 def test_cli_urdf_bad_input_exits_2_with_one_line(tmp_path, capsys, make_args):
     assert main(make_args(tmp_path)) == 2

@@ -179,7 +179,7 @@ def test_planar_2r_singular_set_is_theta2_in_0_and_pi(planar_2r):
     np.testing.assert_array_equal(cf.planar_2r_singular([0.0, 1e-10, 1e-3, np.pi]), [True, True, False, True])
 
 
-@pytest.mark.parametrize("source", ["ur5", "robots/ur5.toml"])
+@pytest.mark.parametrize("source", ["ur5", "robots/ur5_dh.toml"])
 def test_ur5_wrist_singularity_is_detected(source):
     robot = kin.load(source if source == "ur5" else ROOT / source)
     rng = np.random.default_rng(8)

@@ -19,8 +19,10 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from ..descriptions import load_description
+from ..descriptions.shipped import shipped_names, shipped_path
 from ..errors import KinematicsError
 from ..robot import Robot, load
+from ..robot.load import robot_sources
 from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_matrix
 from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
@@ -38,8 +40,12 @@ EXAMPLES = """examples:
   kinematics urdf robots/puma560.toml -o puma560.urdf
   kinematics view panda --port 7001                 serve the robot on http://127.0.0.1:7001/static/
   kinematics check robots/scara.toml                Pinocchio vs the DH product and finite differences
+  kinematics list --json                            every robot name ROBOT may be, with its source
+  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --relative-to base_link    a pose in another frame's axes
+  kinematics info robot.urdf.xacro --xacro-arg prefix:=left_           a xacro file with an argument
 
-ROBOT is an example-robot-data name (panda, ur5, ...), a .urdf file, or a robots/*.toml description.
+ROBOT is an example-robot-data name (panda, ur5, ...), a shipped robot's name (puma560, scara, ...),
+a .urdf, .xacro or MJCF file, or a robots/*.toml description (`kinematics list` prints the names).
 exit status: 0 success, 1 an IK or check that did not succeed, 2 bad input
 """
 CHECK_CHUNK = 20
@@ -145,8 +151,17 @@ def _vector(v: Iterable[float]) -> str:
     return "[" + ", ".join(f"{float(x):.6g}" for x in v) + "]"
 
 
-def _load(source: str) -> Robot:
-    return load(source)
+def _load(source: str, args: argparse.Namespace | None = None) -> Robot:
+    pairs = getattr(args, "xacro_arg", None)
+    return load(source, xacro_args=None if pairs is None else dict(pairs))
+
+
+def xacro_pair(text: str) -> tuple[str, str]:
+    """An argparse type: ``NAME:=VALUE`` (a xacro argument)."""
+    name, sep, value = text.partition(":=")
+    if not sep or not name.strip().isidentifier():
+        raise argparse.ArgumentTypeError(f"expected NAME:=VALUE, got {text.strip()!r}")
+    return name.strip(), value
 
 
 def _q(robot: Robot, q: ArrayLike, name: str = "--q") -> NDArray[np.float64]:
@@ -165,7 +180,7 @@ def demo(args: argparse.Namespace) -> int:
 
 def info(args: argparse.Namespace) -> int:
     """Name, degrees of freedom, joints with their limits, frames and (for DH robots) the DH table."""
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     print(f"robot     {robot.name}")
     print(f"dof       {robot.dof}")
     print(f"ee frame  {robot.ee_frame}")
@@ -185,16 +200,18 @@ def info(args: argparse.Namespace) -> int:
 
 def fk(args: argparse.Namespace) -> int:
     """Pose of a frame (default: the end effector) at q."""
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     q = _q(robot, args.q)
     frame = args.frame or robot.ee_frame
-    H = robot.fk(q, frame)
+    H = robot.fk(q, frame, relative_to=args.relative_to)
     quaternion = matrix_to_quat(H[:3, :3])
     if args.json:
+        extra = {} if args.relative_to is None else {"relative_to": args.relative_to}
         _json({"robot": args.robot, "frame": frame, "q": q, "transform": H, "position": H[:3, 3],
-               "quaternion_wxyz": quaternion})
+               "quaternion_wxyz": quaternion, **extra})
         return 0
-    print(f"{robot.name}: pose of {frame} in the world at q = {_vector(q)}")
+    where = "the world" if args.relative_to is None else f"the axes of {args.relative_to}"
+    print(f"{robot.name}: pose of {frame} in {where} at q = {_vector(q)}")
     print("  H =")
     print(format_matrix(H, digits=6))
     print(format_table([
@@ -206,7 +223,7 @@ def fk(args: argparse.Namespace) -> int:
 
 def jacobian(args: argparse.Namespace) -> int:
     """Geometric Jacobian 6 × dof, rows vx vy vz ωx ωy ωz."""
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     q = _q(robot, args.q)
     frame = args.frame or robot.ee_frame
     J = robot.jacobian(q, frame, reference=args.reference)
@@ -221,7 +238,7 @@ def jacobian(args: argparse.Namespace) -> int:
 
 def ik(args: argparse.Namespace) -> int:
     """Joint coordinates that put a frame at a position (and orientation); exit 1 if not solved."""
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     frame = args.frame or robot.ee_frame
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0")
     if args.rpy is not None:  # roll, pitch, yaw about the fixed x, y, z axes: R = Rz(yaw) Ry(pitch) Rx(roll)
@@ -251,9 +268,20 @@ def ik(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def robots(args: argparse.Namespace) -> int:
+    """Every name ROBOT may be, with where it comes from (shipped with the package or example-robot-data)."""
+    sources = robot_sources()
+    if args.json:
+        _json({"robots": [{"name": name, "source": source} for name, source in sources.items()]})
+        return 0
+    print(format_table([[name, source] for name, source in sources.items()], ["robot", "source"]))
+    return 0
+
+
 def urdf(args: argparse.Namespace) -> int:
     """Print the URDF of a robots/ description file, or write it to ``-o FILE``."""
-    text = load_description(args.description).to_urdf()
+    description = args.description
+    text = load_description(shipped_path(description) if description in shipped_names() else description).to_urdf()
     if args.output is None:
         sys.stdout.write(text)
         return 0
@@ -269,7 +297,7 @@ def view(args: argparse.Namespace) -> int:
     """Serve the robot at q in the browser until Enter (on a terminal), Ctrl-C or SIGTERM."""
     from ..viewer import Viewer  # meshcat: only for the commands that serve a page
 
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     q = None if args.q is None else _q(robot, args.q)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # unwinds through the viewer's `with`
     with Viewer(robot, q, port=args.port, open_browser=has_display()):
@@ -289,7 +317,7 @@ def check(args: argparse.Namespace) -> int:
     """Compare Pinocchio's FK and Jacobian with independent references; exit 1 on a mismatch."""
     from ..crosscheck import CheckRow, check_robot, format_rows  # yourdfpy and trimesh: only for `check`
 
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     rng = np.random.default_rng(args.seed)  # one generator through every chunk: the same samples as one call
     rows: dict[str, CheckRow] = {}
     with tqdm(total=args.samples, desc="check", unit="q", file=sys.stderr, disable=not sys.stderr.isatty()) as bar:
@@ -322,7 +350,10 @@ def build_parser() -> Parser:
 
     def robot_argument(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("robot", metavar="ROBOT",
-                         help="an example-robot-data name, a URDF file or a robots/*.toml description")
+                         help="a robot name (`kinematics list`), a URDF, xacro or MJCF file, or a robots/*.toml "
+                              "description")
+        sub.add_argument("--xacro-arg", action="append", type=xacro_pair, metavar="NAME:=VALUE",
+                         help="an argument of a .xacro ROBOT (repeatable)")
 
     def frame_argument(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("--frame", metavar="F", help="frame name (default: the end effector)")
@@ -344,6 +375,8 @@ def build_parser() -> Parser:
     sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q",
                      help="joint coordinates [rad or m], one per degree of freedom")
     frame_argument(sub)
+    sub.add_argument("--relative-to", metavar="F",
+                     help="give the pose in the axes of frame F (default: the world)")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
 
     sub = command("jacobian", jacobian, "the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q",
@@ -387,6 +420,10 @@ def build_parser() -> Parser:
     sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
                      help="joint coordinates (default: the neutral configuration)")
     sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
+
+    sub = command("list", robots, "every robot name ROBOT may be: shipped robots and example-robot-data",
+                  "  kinematics list\n  kinematics list --json\n")
+    sub.add_argument("--json", action="store_true", help='print {"robots": [{"name", "source"}]}')
 
     sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",
                   "  kinematics check panda\n  kinematics check robots/scara.toml --samples 1000\n")

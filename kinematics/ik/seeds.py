@@ -27,6 +27,7 @@ on Python floats: for a dozen numbers it is cheaper than numpy.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterator, Sequence
 from math import atan2, cos, inf, sin
 from typing import Protocol
@@ -131,7 +132,8 @@ class SeedTable:
         self._starts = np.clip(ranks - window // 2, 0, max(len(Q) - window, 0)).tolist()  # of the window centred there
         self._scorers: dict[tuple[bool, bool], NDArray[np.float32]] = {}
         self._pose_scorer = self._scorer(True, True)
-        self._features = np.empty(self.features.shape[1] + 1, dtype=np.float32)  # a target's, reused
+        self._width = self.features.shape[1] + 1  # of a target's features (and the constant 1)
+        self._local = threading.local()  # .features: each thread's own buffer for a target's features, reused
 
     def _scorer(self, position: bool, rotation: bool) -> NDArray[np.float32]:
         """S with S[k] @ [f, 1] = ‖f_k − f‖²_W − ‖f‖²_W for every entry k (for a target's features f), in
@@ -182,7 +184,10 @@ class SeedTable:
         if position:  # the window of entries centred on the target's first feature
             start = self._starts[min(max(int((f[0] - self._key0) * self._key_scale), 0), RANK_BINS - 1)]
             stop = start + self.window
-        features = self._features
+        try:
+            features = self._local.features
+        except AttributeError:  # the thread's first search: the table is shared, the buffer is not
+            features = self._local.features = np.empty(self._width, dtype=np.float32)
         features[:] = f
         distances = np.dot(scorer[start:stop], features)
         base = self.base[2] if self.base is not None else None

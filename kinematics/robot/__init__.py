@@ -8,7 +8,7 @@ coordinates, sampling), :mod:`.frames`, :mod:`.chain_fk` (vectorised FK and Jaco
 
 from .configuration_space import ConfigurationSpace
 from .dh_table import dh_from_robot, robot_to_dh
-from .load import load
+from .load import load, robot_names
 from .robot import Robot
 
-__all__ = ["ConfigurationSpace", "Robot", "dh_from_robot", "load", "robot_to_dh"]
+__all__ = ["ConfigurationSpace", "Robot", "dh_from_robot", "load", "robot_names", "robot_to_dh"]

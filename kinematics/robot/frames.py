@@ -10,6 +10,9 @@ EE_WORDS = ("tcp", "tool", "end_effector", "eef", "ee", "flange", "hand", "gripp
 GRIPPER_DEPTH = 2
 """A branch whose sub-chains have at most this many joints is a gripper, not a new limb."""
 
+JAW_WORDS = ("gripper", "jaw", "finger")
+"""Words in a joint's or link's name that mark a gripper's moving part."""
+
 
 def frame_ids(model: pin.Model) -> dict[str, int]:
     """Frame name → Pinocchio frame id; a link (BODY) wins over a joint of the same name."""
@@ -27,7 +30,12 @@ def default_ee_frame(model: pin.Model) -> str:
 
     Follow the deepest joint path from the root. If it ends in a gripper-like branch
     (several short sub-chains, e.g. the Panda's fingers), the tip is the link the branch
-    hangs from; otherwise it is the deepest link fixed to the last joint.
+    hangs from. If its last joint is a moving jaw (its name or its link's holds gripper, jaw or
+    finger: so101's ``gripper`` moving ``moving_jaw_so101_v1_link``, z1's ``jointGripper`` moving
+    ``gripperMover``), the tip is the gripper's fixed frame on the link the jaw hangs from, when
+    there is one: a frame named with tcp first, then a gripper frame, base or stator
+    (``gripper_frame_link``, ``gripperStator``), then any gripper frame. Otherwise it is the deepest
+    link fixed to the last joint, a name with an end-effector word (tcp, tool, …) preferred.
     """
     parents = list(model.parents)
     depth = [0] * model.njoints
@@ -49,6 +57,9 @@ def default_ee_frame(model: pin.Model) -> str:
     if j > 0 and all(subtree_depth(c) <= GRIPPER_DEPTH for c in children[j]):
         joint_frame = model.getFrameId(model.names[children[j][0]], pin.FrameType.JOINT)
         return model.frames[model.frames[joint_frame].parentFrame].name
+    jaw = _gripper_fixed_frame(model, deepest, bodies)
+    if jaw is not None:
+        return model.frames[jaw].name
     attached = [f for f in bodies if model.frames[f].parentJoint == deepest]
 
     def fixed_depth(f: int) -> int:
@@ -63,3 +74,22 @@ def default_ee_frame(model: pin.Model) -> str:
         return rank, fixed_depth(f), f
 
     return model.frames[max(attached, key=preference)].name
+
+
+def _gripper_fixed_frame(model: pin.Model, jaw: int, bodies: list[int]) -> int | None:
+    """The gripper's fixed frame if joint ``jaw`` (the last of the longest chain) moves a gripper jaw, else None."""
+    moved = [model.frames[f].name for f in bodies if model.frames[f].parentJoint == jaw]
+    if not any(word in name.lower() for name in (model.names[jaw], *moved) for word in JAW_WORDS):
+        return None
+    parent = model.parents[jaw]
+
+    def rank(f: int) -> int:
+        name = model.frames[f].name.lower()
+        if "tcp" in name:
+            return 3
+        if "gripper" in name:
+            return 2 if any(word in name for word in ("frame", "base", "stator")) else 1
+        return 0
+
+    candidates = [f for f in bodies if model.frames[f].parentJoint == parent and rank(f) > 0] if parent > 0 else []
+    return max(candidates, key=lambda f: (rank(f), f)) if candidates else None

@@ -1,38 +1,104 @@
-"""``load``: a Robot from whatever names or holds a robot description.
+"""``load``: a Robot from whatever names or holds a robot description, and ``robot_names``.
 
-Sources, tried in this order: an example-robot-data name (``"panda"``); a description file
-(``.toml``, :mod:`kinematics.descriptions`); URDF XML text; a URDF file.
+Sources, tried in this order: an example-robot-data name (``"panda"``); the name of a robot shipped
+with the package (``"puma560"``, :mod:`kinematics.descriptions.shipped`); a description file
+(``.toml``, :mod:`kinematics.descriptions`); a xacro file (``.xacro``, expanded by
+:mod:`kinematics.urdf.xacro`, then read as URDF); XML text or a file whose root element is
+``<mujoco>`` (MJCF, :mod:`kinematics.robot.mjcf`); URDF XML text; a URDF file.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 
 from ..descriptions import load_description
+from ..descriptions.shipped import shipped_names, shipped_path
 from ..dh import DHTable
-from ..errors import URDFError
+from ..errors import KinematicsError, URDFError
+from ..urdf import read_urdf
+from ..urdf.mjcf import is_mjcf, read_mjcf
 from .example_robot_data import ROBOTS, share_dir, urdf_path
-from .robot import Robot
+from .robot import PackageDirs, Robot, _folders
+from .source import Source
 
 DESCRIPTION_SUFFIXES = (".toml",)
+XACRO_SUFFIXES = (".xacro",)
+MJCF_PEEK = 4096
+"""Bytes read from the start of a file to see whether its root element is ``<mujoco>``."""
 
 
-def load(source: str | os.PathLike[str] | bytes) -> Robot:
-    """A Robot from an example-robot-data name, a URDF path or text, or a ``robots/`` description file."""
+def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = None, ee_frame: str | None = None,
+         xacro_args: Mapping[str, str] | None = None) -> Robot:
+    """A Robot from an example-robot-data name, a shipped robot's name, a ``.toml`` description, a ``.xacro``
+    file, an MJCF file or text (root ``<mujoco>``), or a URDF file or text.
+
+    ``package_dirs``: folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first;
+    ``ee_frame``: the end-effector frame (default: :func:`kinematics.robot.frames.default_ee_frame`);
+    ``xacro_args``: ``{name: value}`` strings for a xacro file's ``xacro:arg``. URDF, MJCF and TOML are
+    untrusted input; a xacro file is a program, loaded only as trusted input (see
+    :func:`kinematics.urdf.xacro.expand_xacro`).
+    """
+    folders = _folders(package_dirs)
+    is_path = isinstance(source, (str, os.PathLike)) and not str(source).lstrip("\ufeff \t\r\n").startswith("<")
+    if xacro_args is not None and not (is_path and str(source).endswith(XACRO_SUFFIXES)):
+        raise KinematicsError(f"xacro_args apply to a .xacro file only; source is {str(source)!r:.80}")
     if isinstance(source, str) and source in ROBOTS:
-        return Robot.from_urdf(urdf_path(source), package_dirs=[share_dir()])
-    if isinstance(source, (str, Path)) and str(source).endswith(DESCRIPTION_SUFFIXES):
-        description = load_description(source)
+        return Robot.from_urdf(urdf_path(source), package_dirs=[*folders, share_dir()], ee_frame=ee_frame)
+    if isinstance(source, str) and source in shipped_names():
+        source = shipped_path(source)
+    if is_path and str(source).endswith(DESCRIPTION_SUFFIXES):
+        description = load_description(source)  # type: ignore[arg-type]  # a str or PathLike (is_path)
         if isinstance(description, DHTable):
-            return Robot.from_dh(description)
-        return Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame)  # a mobile base or manipulator
-    if isinstance(source, str) and not source.lstrip("\ufeff \t\r\n").startswith("<") and not _exists(source):
+            robot = Robot.from_dh(description)
+        else:  # a mobile base or manipulator
+            robot = Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame)
+        if ee_frame is not None:
+            robot.ee_frame = ee_frame
+        return robot
+    if is_path and str(source).endswith(XACRO_SUFFIXES):
+        from ..urdf.xacro import expand_xacro  # the xacro package: only for .xacro files
+
+        path = Path(source)  # type: ignore[arg-type]  # a str or PathLike (is_path)
+        text, searched = expand_xacro(path, xacro_args, folders)
+        return Robot(Source("urdf", read_urdf(text)[0], path, searched), ee_frame=ee_frame)
+    if isinstance(source, str) and not is_path and is_mjcf(source):
+        return Robot(Source("mjcf", source, None, folders), ee_frame=ee_frame)
+    if is_path and _mjcf_file(source):  # type: ignore[arg-type]  # a str or PathLike (is_path)
+        path = Path(source)  # type: ignore[arg-type]
+        return Robot(Source("mjcf", read_mjcf(path), path, folders), ee_frame=ee_frame)
+    if isinstance(source, str) and is_path and not _exists(source):
         raise URDFError(
-            f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), "
-            f"a URDF or description file, or URDF text; got {source!r:.80}"
+            f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), a shipped robot's name "
+            f"({', '.join(shipped_names())}), a URDF, xacro, MJCF or description file, or URDF or MJCF text; "
+            f"got {source!r:.80}"
         )
-    return Robot.from_urdf(source)
+    return Robot.from_urdf(source, package_dirs=folders, ee_frame=ee_frame)
+
+
+def robot_names() -> list[str]:
+    """Every name :func:`load` accepts: the shipped robots' and example-robot-data's, sorted (they never
+    coincide)."""
+    return sorted({*shipped_names(), *ROBOTS})
+
+
+def robot_sources() -> dict[str, str]:
+    """Name → where it comes from, ``"shipped"`` or ``"example-robot-data"``, for every name of
+    :func:`robot_names`."""
+    sources = dict.fromkeys(ROBOTS, "example-robot-data")
+    sources.update(dict.fromkeys(shipped_names(), "shipped"))
+    return {name: sources[name] for name in sorted(sources)}
+
+
+def _mjcf_file(path: str | os.PathLike[str]) -> bool:
+    """Whether the file at ``path`` exists and its root element is ``<mujoco>``."""
+    try:
+        with open(path, "rb") as file:
+            head = file.read(MJCF_PEEK)
+    except (OSError, ValueError):
+        return False
+    return is_mjcf(head.decode("utf-8", errors="replace"))
 
 
 def _exists(path: str) -> bool:

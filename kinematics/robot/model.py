@@ -19,7 +19,7 @@ from ..urdf import parse_urdf
 def build_model(text: str) -> pin.Model:
     """Pinocchio model of validated URDF ``text``; urdfdom's stderr becomes the URDFError message."""
     parse_urdf(text)
-    with _captured_stderr() as captured:
+    with captured_stderr() as captured:
         try:
             model = pin.buildModelFromXML(text)
         except Exception as error:  # urdfdom and Pinocchio errors arrive as several Python types
@@ -30,10 +30,10 @@ def build_model(text: str) -> pin.Model:
     return model
 
 
-class _captured_stderr:
+class captured_stderr:
     """Redirect the process's file descriptor 2 (where urdfdom writes) into a temporary file."""
 
-    def __enter__(self) -> _captured_stderr:
+    def __enter__(self) -> captured_stderr:
         self._file = tempfile.TemporaryFile()
         self._saved = os.dup(2)
         os.dup2(self._file.fileno(), 2)

@@ -10,6 +10,10 @@ writes lives per thread (a ``threading.local``): each thread that uses the robot
 ``pinocchio.Data`` on its first call (``robot.data`` is the calling thread's) and its own scratch objects
 (:meth:`Robot.thread_cache`), so one Robot may be used from several threads at once. What is read-only once
 built — batch-FK chains, IK seed tables — is built once per robot and shared (:meth:`Robot.cache`).
+
+Pickling. A Robot pickles as what it was made from (:mod:`kinematics.robot.source`: its description text,
+the frames added and the joints held since, ``ee_frame`` and its DH table) and is rebuilt from that text on
+unpickling, through the same hardened parser; Pinocchio objects are never pickled.
 """
 
 from __future__ import annotations
@@ -29,13 +33,13 @@ from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacem
 from ..errors import KinematicsError, URDFError
 from ..ik import solve_ik
 from ..urdf import read_urdf, resolve_mesh
-from ..validation import check_array, check_choice, check_count, check_rng
+from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
 from .chain_fk import ChainFK
 from .configuration_space import ConfigurationSpace
 from .coordinates import Coordinates
 from .frames import default_ee_frame, frame_ids
-from .model import build_model
+from .source import AddedFrame, Edit, Reduction, Source, apply_edits
 
 if TYPE_CHECKING:
     from ..dh import DHTable
@@ -57,15 +61,20 @@ class Robot:
     takes effect at once.
     """
 
-    def __init__(self, urdf: str, ee_frame: str | None = None, package_dirs: PackageDirs = None,
-                 urdf_path: Path | None = None, dh: DHTable | None = None) -> None:
-        self.model = build_model(urdf)
+    def __init__(self, urdf: str | Source, ee_frame: str | None = None, package_dirs: PackageDirs = None,
+                 urdf_path: Path | None = None, dh: DHTable | None = None, *, edits: tuple[Edit, ...] = ()) -> None:
+        # urdf: URDF text, or a Source (any format); edits: frames added and joints held, in order
+        source = urdf if isinstance(urdf, Source) else Source("urdf", urdf, urdf_path, _folders(package_dirs))
+        self.source = source
+        """What the robot was made from (:class:`~kinematics.robot.source.Source`): its format, text and file."""
+        self._edits = edits
+        self.model = apply_edits(source.model(), edits)
         self.dh = dh
         """The :class:`~kinematics.dh.DHTable` this robot was made from, or None."""
         self.coordinates = Coordinates(self.model)
-        self._urdf = urdf
-        self._package_dirs = _folders(package_dirs)
-        self._urdf_path = urdf_path
+        self._urdf = source.text
+        self._package_dirs = source.package_dirs
+        self._urdf_path = source.path
         self._frame_ids = frame_ids(self.model)
         self._thread = threading.local()  # .data and .scratch: what the calling thread writes (see _thread_data)
         self._cache: dict[Hashable, Any] = {}
@@ -143,8 +152,91 @@ class Robot:
         return f"Robot({self.name!r}, dof={self.dof}, ee_frame={self.ee_frame!r})"
 
     def to_urdf(self) -> str:
-        """The URDF text this robot was built from."""
+        """The URDF text this robot was built from (KinematicsError for a robot loaded from MJCF)."""
+        if self.source.kind != "urdf":
+            raise KinematicsError(f"robot {self.name!r} was loaded from {self.source.kind.upper()}, not from URDF; "
+                                  "its text is robot.source.text")
         return self._urdf
+
+    def __reduce__(self) -> tuple[Callable[..., Robot], tuple[Any, ...]]:
+        """Pickled as its source text, edits, ``ee_frame`` and DH table (see the module docstring)."""
+        return _rebuild, (type(self), self.source, self._edits, self.ee_frame, self.dh)
+
+    # -- joint subsets and user frames -------------------------------------------------------
+    def reduced(self, locked: dict[str, Any]) -> Robot:
+        """A new Robot with the joints of ``locked`` held: ``{joint_name: value}`` (rad or m; a planar or
+        free joint's name takes its 3 or 6 coordinates), through Pinocchio's ``buildReducedModel``.
+
+        The other joints keep their order, names and limits; every frame (``ee_frame`` included) stays.
+        """
+        return type(self)(self.source, ee_frame=self.ee_frame, edits=(*self._edits, self._reduction(locked)))
+
+    def _reduction(self, locked: dict[str, Any]) -> Reduction:
+        if not isinstance(locked, dict) or not locked:
+            raise KinematicsError(f"locked must be a non-empty dict {{joint_name: value}}; got {locked!r:.80}")
+        joints = {joint.name: joint for joint in self.coordinates.joints}
+        pairs = []
+        for name, value in locked.items():
+            joint = joints.get(name) if isinstance(name, str) else None
+            if joint is None:
+                raise KinematicsError(f"locked joint must be one of {', '.join(joints)}; got {name!r:.80}")
+            values = (check_scalar(value, f"locked[{name!r}]") if joint.size == 1
+                      else check_array(value, f"locked[{name!r}]", (joint.size,), batch=False))
+            q = np.zeros(self.dof)
+            q[joint.idx_user:joint.idx_user + joint.size] = values
+            q_pin = self.coordinates.to_pinocchio(q)
+            nq = self.model.joints[self.model.getJointId(name)].nq
+            pairs.append((name, tuple(float(v) for v in q_pin[joint.idx_q:joint.idx_q + nq])))
+        return Reduction(tuple(pairs))
+
+    def q_from(self, values: dict[str, float], q0: ArrayLike | None = None,
+               ignore_unknown: bool = False) -> NDArray[np.float64]:
+        """Joint coordinates ``(dof,)`` from ``{joint_name: value}`` in any order (ROS ``joint_states``).
+
+        Names are those of ``joint_names``; a name left out takes its value in ``q0`` (without ``q0`` every
+        name is needed); unknown names are an error unless ``ignore_unknown``.
+        """
+        if not isinstance(values, dict):
+            raise KinematicsError(f"values must be a dict {{joint_name: value}}; got {type(values).__name__}")
+        index = {name: i for i, name in enumerate(self.coordinates.names)}
+        unknown = [name for name in values if name not in index]
+        if unknown and not ignore_unknown:
+            raise KinematicsError(f"values names unknown joint(s) {', '.join(map(repr, unknown))[:200]}; "
+                                  f"the joints are {', '.join(index)}")
+        missing = [name for name in index if name not in values]
+        if missing and q0 is None:
+            raise KinematicsError(f"values must give every joint (or pass q0); missing {', '.join(missing)}")
+        q = np.zeros(self.dof) if q0 is None else self.check_q(q0, "q0").copy()
+        for name, value in values.items():
+            if name in index:
+                q[index[name]] = check_scalar(value, f"values[{name!r}]")
+        return q
+
+    def q_to_dict(self, q: ArrayLike) -> dict[str, float]:
+        """``{joint_name: value}`` of configuration ``q``, in ``joint_names`` order."""
+        return dict(zip(self.coordinates.names, self.check_q(q).tolist(), strict=True))
+
+    def add_frame(self, name: str, parent: str, H: ArrayLike) -> None:
+        """Add a fixed frame ``name`` (a tool centre point, a camera) at pose ``H`` (4×4) in the axes of frame
+        ``parent``; ``fk``, ``jacobian``, ``ik``, ``frame_names`` and the viewer know it at once.
+
+        Call it while setting the robot up, not while other threads use it (each thread's Data is remade).
+        """
+        if not isinstance(name, str) or not name:
+            raise KinematicsError(f"name must be a non-empty string; got {name!r:.80}")
+        self.frame_id(parent, "parent")
+        edit = AddedFrame(name, parent, check_transform(H, "H").copy())
+        model = apply_edits(self.model, (edit,))
+        self.model, self._edits = model, (*self._edits, edit)
+        self._frame_ids = frame_ids(model)
+        self._thread = threading.local()
+        with self._cache_lock:
+            self._cache = {}
+
+    @property
+    def added_frames(self) -> list[str]:
+        """Names of the frames added with :meth:`add_frame`, in order."""
+        return [edit.name for edit in self._edits if isinstance(edit, AddedFrame)]
 
     def configuration_space(self) -> ConfigurationSpace:
         """The configuration space as a product of ℝ and 𝕊 factors (chapter §3.6)."""
@@ -221,9 +313,10 @@ class Robot:
     # whose coordinates Pinocchio shares, a known frame — and hand anything else to the
     # checked path, which validates every argument and says what is wrong.
 
-    def fk(self, q: ArrayLike, frame: str | None = None) -> NDArray[np.float64]:
-        """Pose ``H`` (4×4) of ``frame`` (default ``ee_frame``) in the world at configuration ``q``."""
-        if self._same_q:
+    def fk(self, q: ArrayLike, frame: str | None = None, relative_to: str | None = None) -> NDArray[np.float64]:
+        """Pose ``H`` (4×4) of ``frame`` (default ``ee_frame``) at configuration ``q``: in the world, or with
+        ``relative_to`` in the axes of that frame, ``H_ref⁻¹ H`` (Eq. 3.136 and the composition of Eq. 3.140)."""
+        if self._same_q and relative_to is None:
             try:  # q.tolist() fails for lists, nests for 2-D arrays; the sum is NaN or inf if an entry is
                 if (
                     type(total := sum(q.tolist())) is float  # type: ignore[union-attr]  # ArrayLike may lack .tolist()
@@ -236,6 +329,11 @@ class Robot:
             except (AttributeError, KeyError, TypeError, ValueError):
                 pass
         q_pin, fid, data = self.pinocchio_q(q), self.frame_id(frame), self.data
+        if relative_to is not None:
+            ref = self.frame_id(relative_to, "relative_to")
+            forwardKinematics(self.model, data, q_pin)
+            H_ref = updateFramePlacement(self.model, data, ref)  # a view into data.oMf[ref], not overwritten below
+            return H_ref.actInv(updateFramePlacement(self.model, data, fid)).homogeneous
         forwardKinematics(self.model, data, q_pin)
         return updateFramePlacement(self.model, data, fid).homogeneous
 
@@ -314,6 +412,12 @@ class Robot:
     """``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``: joint coordinates that put
     ``frame`` at ``target`` (a 4×4 pose or a 3-vector position), an ``IKResult`` — :func:`kinematics.ik.solve_ik`
     with the robot first (the method itself, so a solve pays for no extra call)."""
+
+
+def _rebuild(cls: type[Robot], source: Source, edits: tuple[Edit, ...], ee_frame: str,
+             dh: DHTable | None) -> Robot:
+    """A pickled Robot, made again from its source (see :meth:`Robot.__reduce__`)."""
+    return cls(source, ee_frame=ee_frame, dh=dh, edits=edits)
 
 
 def _folders(package_dirs: PackageDirs) -> tuple[Path, ...]:

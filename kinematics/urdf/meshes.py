@@ -72,6 +72,18 @@ def resolve_mesh(
     raise URDFError(f"mesh {filename!r:.80} not found; tried: {', '.join(tried) or 'no package folders'}")
 
 
+def find_package(
+    package: str, package_dirs: Iterable[str | os.PathLike[str]] | None = (), near: Path | None = None
+) -> tuple[Path | None, list[Path]]:
+    """The folder of ``package`` (None if not found) searched as for ``package://`` (``near``: the file whose
+    surroundings count, as ``urdf_path`` in :func:`resolve_mesh`), and the folders searched, in order."""
+    bases = _package_bases(package_dirs, near)
+    for base, trusted in bases:
+        for root in _roots(base, package, trusted):
+            return root.resolve(), [base for base, _ in bases]
+    return None, [base for base, _ in bases]
+
+
 def _package_bases(
     package_dirs: Iterable[str | os.PathLike[str]] | None, urdf_path: Path | None
 ) -> list[tuple[Path, bool]]:

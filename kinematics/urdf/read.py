@@ -145,7 +145,18 @@ def parse_urdf(text: str) -> ET.Element:
     return root
 
 
-def _parse_xml(data: bytes) -> ET.Element:
+def parse_xml(data: bytes, what: str = "URDF") -> ET.Element:
+    """The root element of XML ``data`` (``what`` names the format in messages), parsed with the limits of
+    this module: no DOCTYPE or ENTITY declaration, no XInclude or xacro element, bounded size, element count,
+    depth and attributes per element; any problem is a URDFError."""
+    if len(data) > MAX_URDF_BYTES:
+        raise URDFError(f"{what} text is {len(data)} bytes; at most {MAX_URDF_BYTES} are accepted")
+    if _DECLARATION.search(data):
+        raise URDFError(f"{what} must not contain DOCTYPE or ENTITY declarations (they can expand or read files)")
+    return _parse_xml(data, what)
+
+
+def _parse_xml(data: bytes, what: str = "URDF") -> ET.Element:
     """Parse ``data`` incrementally, stopping at the first element beyond the limits on count, depth and attributes."""
     parser: ET.XMLPullParser[ET.Element] = ET.XMLPullParser(events=("start", "end"))
     root, depth, count = None, 0, 0
@@ -162,29 +173,29 @@ def _parse_xml(data: bytes) -> ET.Element:
                     continue
                 root = element if root is None else root
                 depth, count = depth + 1, count + 1
-                _check_element(element, depth, count)
+                _check_element(element, depth, count, what)
     except ET.ParseError as error:
-        raise URDFError(f"URDF is not well-formed XML: {error}") from None
+        raise URDFError(f"{what} is not well-formed XML: {error}") from None
     assert root is not None, "close() raises on a document without elements"
     return root
 
 
-def _check_element(element: ET.Element, depth: int, count: int) -> None:
+def _check_element(element: ET.Element, depth: int, count: int, what: str = "URDF") -> None:
     if count > MAX_ELEMENTS:
-        raise URDFError(f"URDF has more than {MAX_ELEMENTS} XML elements")
+        raise URDFError(f"{what} has more than {MAX_ELEMENTS} XML elements")
     if depth > MAX_DEPTH:
-        raise URDFError(f"URDF elements nest more than {MAX_DEPTH} deep")
+        raise URDFError(f"{what} elements nest more than {MAX_DEPTH} deep")
     if len(element.attrib) > MAX_ATTRIBUTES:
         raise URDFError(
-            f"URDF element <{_short(element.tag)[1:-1]}> has {len(element.attrib)} attributes; "
+            f"{what} element <{_short(element.tag)[1:-1]}> has {len(element.attrib)} attributes; "
             f"at most {MAX_ATTRIBUTES} are accepted"
         )
     namespace = element.tag[1:].partition("}")[0] if element.tag.startswith("{") else ""
     if namespace in _INCLUDE_NAMESPACES or "xacro" in namespace:
         kind = _INCLUDE_NAMESPACES.get(namespace, "a xacro")
         raise URDFError(
-            f"URDF contains {kind} element <{_short(element.tag.partition('}')[2])[1:-1]}>, which is not expanded here "
-            "(nothing is ever included or read); expand the file first, e.g. with `xacro`"
+            f"{what} contains {kind} element <{_short(element.tag.partition('}')[2])[1:-1]}>, which is not expanded "
+            "here (nothing is ever included or read); expand the file first, e.g. with `xacro`"
         )
 
 

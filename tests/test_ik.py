@@ -258,7 +258,8 @@ def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
     from kinematics.ik.seeds import SeedTable
     from kinematics.ik.solver import SEED_LENGTH, SEED_WINDOW
 
-    for robot in (ur5, panda, kinova, kin.load("talos_arm")):
+    # the talos arm's jaw, not its default end effector (the gripper base, whose origin is off the wrist axis)
+    for robot in (ur5, panda, kinova, kin.load("talos_arm", ee_frame="gripper_left_motor_double_link")):
         fid = robot.frame_id()
         Q = robot.coordinates.sample(np.random.default_rng(5), 4000)
         table = SeedTable(robot, fid, Q, SEED_LENGTH, SEED_WINDOW, 0.0)  # distance alone: the entry itself is nearest
@@ -336,12 +337,12 @@ def test_a_position_target_with_a_rotation_mask_is_bad_input(ur5):
 
 
 def test_joints_held_at_their_stops_keep_newton_fast():
-    """The z1's gripper joint (limits [−π/2, 0]) is in the chain to its end effector. Projecting each
+    """The z1's gripper joint (limits [−π/2, 0]) is in the chain to its jaw, gripperMover. Projecting each
     step onto the limits alone leaves the descent at a linear rate once a joint sits at a stop; holding
     it there and solving again without its column (ik._onto_limits) keeps Newton's rate."""
     from kinematics.ik.solver import chain as ik_chain
 
-    robot, rng = kin.load("z1"), np.random.default_rng(3)
+    robot, rng = kin.load("z1", ee_frame="gripperMover"), np.random.default_rng(3)
     targets = [robot.fk(robot.random_q(rng)) for _ in range(120)]
     chain = ik_chain(robot, robot.frame_id())
 

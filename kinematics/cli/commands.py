@@ -153,7 +153,7 @@ def _vector(v: Iterable[float]) -> str:
 
 def _load(source: str, args: argparse.Namespace | None = None) -> Robot:
     pairs = getattr(args, "xacro_arg", None)
-    return load(source, xacro_args=None if pairs is None else dict(pairs))
+    return load(source) if pairs is None else load(source, xacro_args=dict(pairs))
 
 
 def xacro_pair(text: str) -> tuple[str, str]:

@@ -41,4 +41,6 @@ def shipped_path(name: str) -> Path:
     folder = shipped_dir()
     if folder is not None and name in shipped_names():
         return folder / f"{name}{SUFFIX}"
-    raise KinematicsError(f"robot name must be one of the shipped robots {', '.join(shipped_names())}; got {name!r:.80}")
+    raise KinematicsError(
+        f"robot name must be one of the shipped robots {', '.join(shipped_names())}; got {name!r:.80}"
+    )

@@ -339,3 +339,43 @@ def _joint(joint: ET.Element, default: dict[str, str], to_rad: float, autolimits
         lower, upper = lo * scale, hi * scale
     limits[name] = (lower, upper)
     return 1
+
+
+def visual_mjcf(mjcf: MJCF, folder: Path | None) -> tuple[str, list[str]]:
+    """The prepared text of ``mjcf`` for reading its geoms (the viewer): mesh files found inside ``folder`` (the
+    model file's folder, where ``meshdir``/``assetdir`` point) with absolute paths; meshes that are missing or lie
+    outside it, with every geom that shows them, left out. Returns the text and the mesh files left out."""
+    root = parse_xml(mjcf.text.encode("utf-8"), "MJCF")
+    compiler: dict[str, str] = {}
+    for element in root.iter("compiler"):
+        compiler.update(element.attrib)
+        for key in ("meshdir", "assetdir", "texturedir"):
+            element.attrib.pop(key, None)
+    mesh_dir = compiler.get("meshdir", compiler.get("assetdir", ""))
+    dropped_meshes, left_out = set(), []
+    for asset in root.iter("asset"):
+        for mesh in list(asset):
+            if mesh.tag in ("texture", "hfield", "skin"):  # never needed for the shapes
+                asset.remove(mesh)
+                continue
+            if mesh.tag != "mesh":
+                continue
+            name = mesh.get("name") or Path(mesh.get("file", "")).stem
+            file = mesh.get("file", "")
+            found = None
+            if folder is not None and file and not os.path.isabs(file):
+                target = (folder / mesh_dir / file).resolve()
+                found = target if target.is_relative_to(folder.resolve()) and target.is_file() else None
+            if found is None:
+                asset.remove(mesh)
+                dropped_meshes.add(name)
+                left_out.append(file)
+            else:
+                mesh.set("file", str(found))
+    for material in root.iter("material"):
+        material.attrib.pop("texture", None)
+    for parent in list(root.iter()):
+        for child in list(parent):
+            if child.tag == "geom" and child.get("mesh") in dropped_meshes:
+                parent.remove(child)
+    return ET.tostring(root, encoding="unicode"), left_out

@@ -2,7 +2,9 @@
 
 ``Viewer(robot, q)`` starts a meshcat server bound to 127.0.0.1 (the first free port from 7000,
 or ``port``), prints its URL and draws the robot's URDF visuals — STL, DAE and OBJ meshes, and
-the boxes, cylinders and spheres that DH robots get — with every link at its pose at ``q``.
+the boxes, cylinders and spheres that DH robots get — with every link at its pose at ``q``; a
+robot loaded from MJCF shows its geoms (:mod:`kinematics.viewer.mjcf_visuals`: primitives, and
+meshes where their files are found).
 ``Viewer(..., serve=False)`` draws without a server, for :meth:`Viewer.static_html` (a
 self-contained page) and inline notebook output. Close the viewer (``close()`` or ``with``) to
 end the server; it also ends when the program exits.
@@ -13,6 +15,7 @@ Scene paths (under meshcat's ``/meshcat``)::
     frames/world                   RGB triads (x red, y green, z blue): the world frame,
     frames/joints/<joint>          every joint frame,
     frames/ee                      and the end effector
+    frames/user/<name>             the frames added with robot.add_frame (a TCP, a camera)
     path/ee                        the end-effector path of the last animation
     points/<name>                  point clouds (e.g. workspace samples)
     mobile/<name>/...              a planar path (x, y, θ), headings, and the instantaneous centre
@@ -37,6 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError, URDFError
 from ..robot import Robot
 from ..validation import check_array, check_count, check_scalar
+from .mjcf_visuals import mjcf_visuals
 from .scene import Window
 from .server import Server
 
@@ -108,7 +112,7 @@ class Viewer:
             self.vis["frames/world"].set_object(g.triad(self.frame_scale))
             return
         model = self.robot.model
-        visuals = _visuals(self.robot)
+        visuals = mjcf_visuals(self.robot) if self.robot.source.kind == "mjcf" else _visuals(self.robot)
         self._links: dict[str, int | None] = {}
         for link in visuals:
             fid = model.getFrameId(link, pin.FrameType.BODY)
@@ -127,6 +131,8 @@ class Viewer:
         for j in range(1, model.njoints):
             self.vis["frames/joints"][model.names[j]].set_object(g.triad(self.frame_scale))
         self.vis["frames/ee"].set_object(g.triad(1.5 * self.frame_scale))
+        for name in self.robot.added_frames:
+            self.vis["frames/user"][name].set_object(g.triad(self.frame_scale))
         for path, H in poses.items():
             self.vis[path].set_transform(H)
         self.set_camera(max(CAMERA_MIN_SIZE, size) * CAMERA_DIRECTION)
@@ -140,6 +146,7 @@ class Viewer:
         poses = {f"robot/{link}": np.eye(4) if fid is None else data.oMf[fid].homogeneous
                  for link, fid in self._links.items()}
         poses.update({f"frames/joints/{model.names[j]}": data.oMi[j].homogeneous for j in range(1, model.njoints)})
+        poses.update({f"frames/user/{name}": data.oMf[robot.frame_id(name)].homogeneous for name in robot.added_frames})
         poses["frames/ee"] = robot.fk(q)
         return poses
 

@@ -154,7 +154,8 @@ def test_mjcf_text_loads_as_the_file_does(tmp_path):
 
 
 def test_includes_expand_inside_the_files_folder(tmp_path):
-    body = '<mujoco><worldbody><body name="b" pos="0 0 1"><joint name="j"/><geom size="0.1"/></body></worldbody></mujoco>'
+    body = ('<mujoco><worldbody><body name="b" pos="0 0 1"><joint name="j"/><geom size="0.1"/></body>'
+            '</worldbody></mujoco>')
     write(tmp_path, body, "part.xml")
     scene = write(tmp_path, '<mujoco model="scene"><include file="part.xml"/></mujoco>', "scene.xml")
     robot = kin.load(scene)

@@ -10,7 +10,8 @@ from kinematics.viewer.scene import unpack
 
 mujoco = pytest.importorskip("mujoco")
 
-STL = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
+STL = ("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+       "endsolid t\n")
 MODEL = """<mujoco model="shapes">
   <compiler angle="radian" meshdir="meshes"/>
   <asset>
@@ -78,8 +79,8 @@ def test_mjcf_geoms_are_drawn_where_mujoco_puts_them_and_a_missing_mesh_is_left_
     np.testing.assert_allclose(base[0][1], geom_pose("base_box"), atol=1e-9)
     link = shapes(viewer, "link")
 
-    def drawn(kind, H, correction=np.eye(4)):
-        return any(k == kind and np.allclose(pose @ correction, H, atol=1e-9) for k, pose in link)
+    def drawn(kind, H):
+        return any(k == kind and np.allclose(pose, H, atol=1e-9) for k, pose in link)
 
     assert drawn("SphereGeometry", geom_pose("link_sphere"))
     ellipsoid = next(pose for k, pose in link

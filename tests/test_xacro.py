@@ -105,7 +105,7 @@ def test_bad_xacro_args_are_errors(args, message):
 
 
 def test_xacro_args_for_a_file_that_is_not_xacro_is_an_error():
-    with pytest.raises(kin.KinematicsError, match="xacro_args apply to a .xacro file only"):
+    with pytest.raises(kin.KinematicsError, match=r"xacro_args apply to a \.xacro file only"):
         kin.load("ur5", xacro_args={"prefix": "a"})
 
 
@@ -136,8 +136,8 @@ def test_includes_and_yaml_outside_the_package_folders_are_refused(tmp_path):
     (package / "package.xml").write_text("<package><name>pkg</name></package>", encoding="utf-8")
     (tmp_path / "secret.yaml").write_text("a: 1\n", encoding="utf-8")
     (tmp_path / "outside.xacro").write_text(f'<robot {XACRO_NS}><link name="b"/></robot>', encoding="utf-8")
-    for body in ('<xacro:include filename="../../outside.xacro"/>',
-                 '<xacro:property name="s" value="${xacro.load_yaml(\'../../secret.yaml\')}"/><link name="l${s[\'a\']}"/>'):
+    yaml = '<xacro:property name="s" value="${xacro.load_yaml(\'../../secret.yaml\')}"/><link name="l${s[\'a\']}"/>'
+    for body in ('<xacro:include filename="../../outside.xacro"/>', yaml):
         path = package / "urdf" / "r.urdf.xacro"
         path.write_text(f'<robot name="r" {XACRO_NS}>{body}<link name="a"/></robot>', encoding="utf-8")
         with pytest.raises(kin.KinematicsError, match="outside its package folders"):

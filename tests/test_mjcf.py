@@ -199,3 +199,15 @@ def test_mjcf_text_may_not_include_files():
 def test_a_missing_mjcf_file_is_an_error(tmp_path):
     with pytest.raises(kin.URDFError):
         kin.load(tmp_path / "none.xml")
+
+
+@pytest.mark.parametrize("text, message", [
+    ("<mujoco><worldbody>" + "<body>" * 70 + "</body>" * 70 + "</worldbody></mujoco>", "nest more than"),
+    ("<mujoco><worldbody><body>" + "<site/>" * 100_001 + "</body></worldbody></mujoco>", "more than 100000"),
+    ("<mujoco><worldbody><body " + " ".join(f"a{i}='1'" for i in range(70)) + "/></worldbody></mujoco>",
+     "attributes"),
+    ("<mujoco><worldbody>" + "<body><joint/></body>" * 129 + "</worldbody></mujoco>", "degrees of freedom"),
+])
+def test_size_and_entity_caps_hold_before_pinocchio_sees_the_file(text, message):
+    with pytest.raises(kin.URDFError, match=message):
+        kin.load(text)

@@ -194,3 +194,19 @@ def test_one_robot_from_four_threads_gives_each_call_its_serial_result():
     for outcome in results.values():
         for i, value in outcome:
             np.testing.assert_array_equal(value, serial[i], err_msg=str(calls[i]))
+
+
+def test_to_urdf_of_a_reduced_or_mjcf_robot_says_where_the_text_is(panda):
+    arm = panda.reduced(FINGERS)
+    with pytest.raises(kin.KinematicsError, match="robot.source.text"):
+        arm.to_urdf()
+    assert arm.source.text == panda.to_urdf()
+    from kinematics.viewer import Viewer
+
+    from kinematics.viewer.scene import unpack
+
+    q = arm.random_q(3)
+    viewer = Viewer(arm, q, serve=False)  # the viewer draws a reduced robot from its source's visuals
+    node = viewer.window.node("/meshcat/robot/panda_leftfinger")
+    H = np.array(unpack(node.transform)["matrix"]).reshape(4, 4).T
+    np.testing.assert_allclose(H, panda.fk(np.concatenate([q, [0.02, 0.03]]), "panda_leftfinger"), atol=1e-12)

@@ -152,10 +152,14 @@ class Robot:
         return f"Robot({self.name!r}, dof={self.dof}, ee_frame={self.ee_frame!r})"
 
     def to_urdf(self) -> str:
-        """The URDF text this robot was built from (KinematicsError for a robot loaded from MJCF)."""
+        """The URDF text this robot was built from (without the frames of :meth:`add_frame`); a KinematicsError
+        for a robot loaded from MJCF or made by :meth:`reduced`, which no URDF text describes."""
         if self.source.kind != "urdf":
             raise KinematicsError(f"robot {self.name!r} was loaded from {self.source.kind.upper()}, not from URDF; "
                                   "its text is robot.source.text")
+        if any(isinstance(edit, Reduction) for edit in self._edits):
+            raise KinematicsError(f"robot {self.name!r} holds joints (robot.reduced); the URDF of the robot it was "
+                                  "made from is robot.source.text")
         return self._urdf
 
     def __reduce__(self) -> tuple[Callable[..., Robot], tuple[Any, ...]]:

@@ -288,7 +288,7 @@ def _planar_pose(x: float, y: float, theta: float) -> NDArray[np.float64]:
 def _visuals(robot: Robot) -> dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]]:
     """Link name → [(meshcat geometry, material, 4×4 pose in the link frame)] from the robot's URDF."""
     try:
-        urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False,
+        urdf = yourdfpy.URDF.load(io.BytesIO(robot.source.text.encode("utf-8")), load_meshes=False,
                                   build_scene_graph=False, build_collision_scene_graph=False)
     except Exception as error:  # yourdfpy raises assorted errors on what it cannot read
         raise URDFError(f"the visuals of robot {robot.name!r} cannot be read: {error}") from None

@@ -150,12 +150,12 @@ def test_the_default_end_effector_is_the_grippers_fixed_frame_not_the_moving_jaw
 
 
 def test_one_robot_from_four_threads_gives_each_call_its_serial_result():
-    """4 threads × 600 interleaved calls (fk, jacobian, fk_batch, ik) with a switch interval of 1 µs."""
+    """4 threads × 1000 interleaved calls (fk, jacobian, fk_batch, ik) with a switch interval of 1 µs."""
     robot = kin.load("panda")
     rng = np.random.default_rng(9)
-    Q = robot.random_q_batch(150, rng)
-    targets = robot.fk_batch(robot.random_q_batch(150, rng))
-    calls = [(kind, k) for k in range(150) for kind in ("fk", "jacobian", "fk_batch", "ik")]
+    Q = robot.random_q_batch(250, rng)
+    targets = robot.fk_batch(robot.random_q_batch(250, rng))
+    calls = [(kind, k) for k in range(250) for kind in ("fk", "jacobian", "fk_batch", "ik")]
 
     def call(kind, k):
         if kind == "fk":
@@ -198,11 +198,10 @@ def test_one_robot_from_four_threads_gives_each_call_its_serial_result():
 
 def test_to_urdf_of_a_reduced_or_mjcf_robot_says_where_the_text_is(panda):
     arm = panda.reduced(FINGERS)
-    with pytest.raises(kin.KinematicsError, match="robot.source.text"):
+    with pytest.raises(kin.KinematicsError, match=r"robot\.source\.text"):
         arm.to_urdf()
     assert arm.source.text == panda.to_urdf()
     from kinematics.viewer import Viewer
-
     from kinematics.viewer.scene import unpack
 
     q = arm.random_q(3)

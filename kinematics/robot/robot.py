@@ -33,12 +33,13 @@ from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacem
 from ..errors import KinematicsError, URDFError
 from ..ik import solve_ik
 from ..urdf import read_urdf, resolve_mesh
-from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
+from ..validation import check_array, check_choice, check_count, check_rng, check_transform
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
 from .chain_fk import ChainFK
 from .configuration_space import ConfigurationSpace
 from .coordinates import Coordinates
 from .frames import default_ee_frame, frame_ids
+from .joint_maps import held_joints, q_from_names
 from .source import AddedFrame, Edit, Reduction, Source, apply_edits
 
 if TYPE_CHECKING:
@@ -173,25 +174,8 @@ class Robot:
 
         The other joints keep their order, names and limits; every frame (``ee_frame`` included) stays.
         """
-        return type(self)(self.source, ee_frame=self.ee_frame, edits=(*self._edits, self._reduction(locked)))
-
-    def _reduction(self, locked: dict[str, Any]) -> Reduction:
-        if not isinstance(locked, dict) or not locked:
-            raise KinematicsError(f"locked must be a non-empty dict {{joint_name: value}}; got {locked!r:.80}")
-        joints = {joint.name: joint for joint in self.coordinates.joints}
-        pairs = []
-        for name, value in locked.items():
-            joint = joints.get(name) if isinstance(name, str) else None
-            if joint is None:
-                raise KinematicsError(f"locked joint must be one of {', '.join(joints)}; got {name!r:.80}")
-            values = (check_scalar(value, f"locked[{name!r}]") if joint.size == 1
-                      else check_array(value, f"locked[{name!r}]", (joint.size,), batch=False))
-            q = np.zeros(self.dof)
-            q[joint.idx_user:joint.idx_user + joint.size] = values
-            q_pin = self.coordinates.to_pinocchio(q)
-            nq = self.model.joints[self.model.getJointId(name)].nq
-            pairs.append((name, tuple(float(v) for v in q_pin[joint.idx_q:joint.idx_q + nq])))
-        return Reduction(tuple(pairs))
+        reduction = held_joints(self.model, self.coordinates, locked)
+        return type(self)(self.source, ee_frame=self.ee_frame, edits=(*self._edits, reduction))
 
     def q_from(self, values: dict[str, float], q0: ArrayLike | None = None,
                ignore_unknown: bool = False) -> NDArray[np.float64]:
@@ -200,21 +184,8 @@ class Robot:
         Names are those of ``joint_names``; a name left out takes its value in ``q0`` (without ``q0`` every
         name is needed); unknown names are an error unless ``ignore_unknown``.
         """
-        if not isinstance(values, dict):
-            raise KinematicsError(f"values must be a dict {{joint_name: value}}; got {type(values).__name__}")
-        index = {name: i for i, name in enumerate(self.coordinates.names)}
-        unknown = [name for name in values if name not in index]
-        if unknown and not ignore_unknown:
-            raise KinematicsError(f"values names unknown joint(s) {', '.join(map(repr, unknown))[:200]}; "
-                                  f"the joints are {', '.join(index)}")
-        missing = [name for name in index if name not in values]
-        if missing and q0 is None:
-            raise KinematicsError(f"values must give every joint (or pass q0); missing {', '.join(missing)}")
-        q = np.zeros(self.dof) if q0 is None else self.check_q(q0, "q0").copy()
-        for name, value in values.items():
-            if name in index:
-                q[index[name]] = check_scalar(value, f"values[{name!r}]")
-        return q
+        return q_from_names(self.coordinates.names, values, None if q0 is None else self.check_q(q0, "q0"),
+                            ignore_unknown)
 
     def q_to_dict(self, q: ArrayLike) -> dict[str, float]:
         """``{joint_name: value}`` of configuration ``q``, in ``joint_names`` order."""

@@ -161,3 +161,14 @@ def test_cli_takes_xacro_args_wherever_it_takes_a_robot(capsys):
     with pytest.raises(SystemExit) as exit_status:
         main(["info", str(ROBOT), "--xacro-arg", "prefix"])
     assert exit_status.value.code == 2 and "NAME:=VALUE" in capsys.readouterr().err
+
+
+def test_the_viewer_draws_the_package_meshes_of_a_xacro_robot():
+    from kinematics.viewer import Viewer
+    from kinematics.viewer.scene import unpack
+
+    robot = kin.load(ROBOT, xacro_args={"prefix": "v_"})
+    viewer = Viewer(robot, [0.1, 0.2, 0.3], serve=False)
+    for i in (1, 2, 3):
+        node = viewer.window.node(f"/meshcat/robot/v_link{i}/visual_0")
+        assert unpack(node.object)["object"]["geometries"][0]["type"] == "_meshfile"

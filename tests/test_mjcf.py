@@ -211,3 +211,20 @@ def test_a_missing_mjcf_file_is_an_error(tmp_path):
 def test_size_and_entity_caps_hold_before_pinocchio_sees_the_file(text, message):
     with pytest.raises(kin.URDFError, match=message):
         kin.load(text)
+
+
+def test_a_free_floating_root_matches_mujoco():
+    """User coordinates of a free joint (position, rotation vector) go to MuJoCo as qpos (position, w x y z)."""
+    text = arm('pos="0.1 0 0.3" quat="1 2 3 4"', root_joint='<freejoint name="float"/>')
+    robot = kin.load(text)
+    assert robot.joint_names[:6] == ["float_x", "float_y", "float_z", "float_rx", "float_ry", "float_rz"]
+    model = mujoco.MjModel.from_xml_string(text.replace(MESH_ASSET, "").replace(MESH_GEOM, ""))
+    data = mujoco.MjData(model)
+    for q in robot.random_q_batch(10, 0):
+        x = robot.pinocchio_q(q)  # Pinocchio's x y z qx qy qz qw, then the arm
+        data.qpos[:] = np.concatenate([x[:3], [x[6], *x[3:6]], x[7:]])
+        mujoco.mj_kinematics(model, data)
+        for i in range(1, model.nbody):
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i)
+            np.testing.assert_allclose(robot.fk(q, name)[:3, 3], data.xpos[i], atol=TOL)
+            np.testing.assert_allclose(robot.fk(q, name)[:3, :3], data.xmat[i].reshape(3, 3), atol=TOL)

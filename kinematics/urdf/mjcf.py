@@ -15,6 +15,9 @@ The prepared text differs from the file where Pinocchio 4.1 reads MJCF different
 * Pinocchio does not normalise an ``axisangle`` axis and ignores upper-case (extrinsic) ``eulerseq``
   letters: every orientation (``quat``, ``axisangle``, ``euler``, ``xyaxes``, ``zaxis``) of a body,
   site or geom is rewritten as the unit ``quat`` MuJoCo computes from it.
+* Pinocchio 4.1 offsets a free-floating body that gives both ``pos`` and ``quat``; in MuJoCo a free joint's
+  coordinates are the body's pose in the world (its ``pos``/``quat`` only give the initial ``qpos0``), so
+  they are left out of such a body.
 * Pinocchio scales slide ranges by the degree factor and reads ranges of unlimited joints: the joint
   limits are taken from the file here (:attr:`MJCF.limits`, MuJoCo's rules for ``limited``,
   ``autolimits`` and default classes) and set on the model after it is built.
@@ -174,8 +177,11 @@ def parse_mjcf(text: str) -> MJCF:
             counts["joint"] += 1
             if joint.get("name") is None:
                 joint.set("name", f"joint_{counts['joint']}")
-            counts["dof"] += _joint(joint, defaults.get(classes[joint], {}).get("joint", {}), to_rad, autolimits,
-                                    limits)
+            dof = _joint(joint, defaults.get(classes[joint], {}).get("joint", {}), to_rad, autolimits, limits)
+            if dof == 6:  # a free joint's coordinates are the body's pose in the world; pos and quat only give qpos0
+                body.attrib.pop("pos", None)
+                body.attrib.pop("quat", None)
+            counts["dof"] += dof
         for site in body.iter("site"):
             counts["site"] += 1
             if site.get("name") is None:

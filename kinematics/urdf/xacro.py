@@ -52,7 +52,11 @@ def expand_xacro(
     """
     path = Path(path)
     shown = repr(str(path))[:80]
-    if not path.is_file():
+    try:
+        is_file = path.is_file()
+    except (OSError, ValueError):  # a name too long, a NUL byte
+        is_file = False
+    if not is_file:
         raise URDFError(f"xacro file {shown} does not exist (or is not a file)")
     mappings = _checked_args(args)
     try:

@@ -19,6 +19,11 @@ import kinematics as kin
 from kinematics.cli import main
 from kinematics.robot.example_robot_data import ROBOTS
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = sorted(path.stem for path in (ROOT / "robots").glob("*.toml"))
 

@@ -14,7 +14,7 @@ The prepared text differs from the file where Pinocchio 4.1 reads MJCF different
   for its world body, which no other body may take), at the identity.
 * Pinocchio does not normalise an ``axisangle`` axis and ignores upper-case (extrinsic) ``eulerseq``
   letters: every orientation (``quat``, ``axisangle``, ``euler``, ``xyaxes``, ``zaxis``) of a body,
-  site or geom is rewritten as the unit ``quat`` MuJoCo computes from it.
+  site, geom, camera, light or inertial is rewritten as the unit ``quat`` MuJoCo computes from it.
 * Pinocchio 4.1 offsets a free-floating body that gives both ``pos`` and ``quat``; in MuJoCo a free joint's
   coordinates are the body's pose in the world (its ``pos``/``quat`` only give the initial ``qpos0``), so
   they are left out of such a body.
@@ -47,7 +47,7 @@ WORLD = "world"
 MAX_INCLUDES = 100
 """Most files an MJCF model may include (MuJoCo Menagerie's scenes include one or two)."""
 ORIENTATIONS = ("quat", "axisangle", "euler", "xyaxes", "zaxis")
-_FRAMED = ("body", "site", "geom", "camera", "light")
+_FRAMED = ("body", "site", "geom", "camera", "light", "inertial")
 _SIZES = {"pos": 3, "quat": 4, "axisangle": 4, "euler": 3, "xyaxes": 6, "zaxis": 3, "axis": 3, "range": 2}
 _UNSUPPORTED = ("frame", "replicate", "attach", "composite", "flexcomp")
 JOINT_TYPES = ("hinge", "slide", "free")

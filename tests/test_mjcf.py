@@ -228,3 +228,57 @@ def test_a_free_floating_root_matches_mujoco():
             name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i)
             np.testing.assert_allclose(robot.fk(q, name)[:3, 3], data.xpos[i], atol=TOL)
             np.testing.assert_allclose(robot.fk(q, name)[:3, :3], data.xmat[i].reshape(3, 3), atol=TOL)
+
+
+UR5E_LIKE = """<mujoco model="ur5e_like">
+  <compiler angle="radian" autolimits="true"/>
+  <default>
+    <default class="ur5e">
+      <joint axis="0 1 0" range="-6.28319 6.28319"/>
+      <geom type="capsule" size="0.04 0.05"/>
+      <default class="elbow"><joint range="-3.1415 3.1415"/></default>
+    </default>
+  </default>
+  <worldbody>
+    <light name="spotlight" mode="targetbodycom" target="wrist_2_link" pos="0 -1 2"/>
+    <body name="base" quat="1 0 0 1" childclass="ur5e">
+      <geom type="cylinder" size="0.06 0.04"/>
+      <body name="shoulder_link" pos="0 0 0.163">
+        <joint name="shoulder_pan_joint" axis="0 0 1"/>
+        <geom/>
+        <body name="upper_arm_link" pos="0 0.138 0" quat="1 0 1 0">
+          <joint name="shoulder_lift_joint"/>
+          <geom/>
+          <body name="forearm_link" pos="0 -0.131 0.425">
+            <joint name="elbow_joint" class="elbow"/>
+            <geom/>
+            <body name="wrist_1_link" pos="0 0 0.392" quat="1 0 1 0">
+              <joint name="wrist_1_joint"/>
+              <geom/>
+              <body name="wrist_2_link" pos="0 0.127 0">
+                <joint name="wrist_2_joint" axis="0 0 1"/>
+                <geom/>
+                <body name="wrist_3_link" pos="0 0 0.1">
+                  <joint name="wrist_3_joint"/>
+                  <geom/>
+                  <site name="attachment_site" pos="0 0.1 0" quat="-1 1 0 0"/>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>"""
+
+
+def test_a_menagerie_style_ur5e_matches_mujoco(tmp_path):
+    """The UR5e of MuJoCo Menagerie starts with <body name="base" quat="1 0 0 1"> (written here in its style):
+    Pinocchio 4.1 alone drops that turn (measured: its attachment site up to 1.24 m from MuJoCo's); load() does not."""
+    path = write(tmp_path, UR5E_LIKE)
+    robot = kin.load(path)
+    assert robot.joint_names[0] == "shoulder_pan_joint" and robot.dof == 6
+    assert_matches_mujoco(robot, UR5E_LIKE, n=50)
+    model = mujoco.MjModel.from_xml_string(UR5E_LIKE)
+    np.testing.assert_allclose(robot.lower, model.jnt_range[:, 0], atol=1e-12)

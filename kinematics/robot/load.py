@@ -41,15 +41,16 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
     :func:`kinematics.urdf.xacro.expand_xacro`).
     """
     folders = _folders(package_dirs)
-    is_path = isinstance(source, (str, os.PathLike)) and not str(source).lstrip("\ufeff \t\r\n").startswith("<")
-    if xacro_args is not None and not (is_path and str(source).endswith(XACRO_SUFFIXES)):
+    text = isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<")
+    path = Path(source) if isinstance(source, (str, os.PathLike)) and not text else None
+    if xacro_args is not None and (path is None or not path.name.endswith(XACRO_SUFFIXES)):
         raise KinematicsError(f"xacro_args apply to a .xacro file only; source is {str(source)!r:.80}")
     if isinstance(source, str) and source in ROBOTS:
         return Robot.from_urdf(urdf_path(source), package_dirs=[*folders, share_dir()], ee_frame=ee_frame)
     if isinstance(source, str) and source in shipped_names():
-        source = shipped_path(source)
-    if is_path and str(source).endswith(DESCRIPTION_SUFFIXES):
-        description = load_description(source)  # type: ignore[arg-type]  # a str or PathLike (is_path)
+        path = shipped_path(source)
+    if path is not None and path.name.endswith(DESCRIPTION_SUFFIXES):
+        description = load_description(path)
         if isinstance(description, DHTable):
             robot = Robot.from_dh(description)
         else:  # a mobile base or manipulator
@@ -57,18 +58,16 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
         if ee_frame is not None:
             robot.ee_frame = ee_frame
         return robot
-    if is_path and str(source).endswith(XACRO_SUFFIXES):
+    if path is not None and path.name.endswith(XACRO_SUFFIXES):
         from ..urdf.xacro import expand_xacro  # the xacro package: only for .xacro files
 
-        path = Path(source)  # type: ignore[arg-type]  # a str or PathLike (is_path)
-        text, searched = expand_xacro(path, xacro_args, folders)
-        return Robot(Source("urdf", read_urdf(text)[0], path, searched), ee_frame=ee_frame)
-    if isinstance(source, str) and not is_path and is_mjcf(source):
+        expanded, searched = expand_xacro(path, xacro_args, folders)
+        return Robot(Source("urdf", read_urdf(expanded)[0], path, searched), ee_frame=ee_frame)
+    if isinstance(source, str) and text and is_mjcf(source):
         return Robot(Source("mjcf", source, None, folders), ee_frame=ee_frame)
-    if is_path and _mjcf_file(source):  # type: ignore[arg-type]  # a str or PathLike (is_path)
-        path = Path(source)  # type: ignore[arg-type]
+    if path is not None and _mjcf_file(path):
         return Robot(Source("mjcf", read_mjcf(path), path, folders), ee_frame=ee_frame)
-    if isinstance(source, str) and is_path and not _exists(source):
+    if path is not None and isinstance(source, str) and not _exists(source):
         raise URDFError(
             f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), a shipped robot's name "
             f"({', '.join(shipped_names())}), a URDF, xacro, MJCF or description file, or URDF or MJCF text; "

@@ -66,6 +66,7 @@ _SUBMODULES = ("mobile", "viewer", "workspace", "ik")
 _LAZY = {
     "Robot": "robot",
     "load": "robot",
+    "robot_names": "robot",
     "dh_from_robot": "robot",
     "robot_to_dh": "robot",
     "IKResult": "ik",
@@ -122,6 +123,7 @@ __all__ = [
     "quat_to_axis_angle",
     "quat_to_matrix",
     "quat_to_xyzw",
+    "robot_names",
     "robot_to_dh",
     "rot_2d",
     "rot_x",

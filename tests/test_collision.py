@@ -194,8 +194,8 @@ def test_a_planar_3r_folded_back_collides_where_its_capsules_overlap():
     assert not robot.in_collision([0.0, theta2, 0.0])
 
 
-@pytest.mark.parametrize("source", ["robots/ur5.toml", "robots/puma560.toml", "robots/youbot_arm.toml",
-                                    "robots/panda.toml", "robots/stanford_arm.toml"])
+@pytest.mark.parametrize("source", ["robots/ur5_dh.toml", "robots/puma560.toml", "robots/youbot_arm.toml",
+                                    "robots/panda_mdh.toml", "robots/stanford_arm.toml"])
 def test_dh_primitives_collide_where_the_geometry_says(source):
     robot = kin.load(source)
     shapes = capsules(robot)
@@ -215,7 +215,7 @@ def test_dh_primitives_collide_where_the_geometry_says(source):
 
 
 def test_a_dh_robot_neutral_pose_stretched_upright_is_free():
-    for source in ("robots/ur5.toml", "robots/puma560.toml", "robots/scara.toml", "robots/youbot_like.toml"):
+    for source in ("robots/ur5_dh.toml", "robots/puma560.toml", "robots/scara.toml", "robots/youbot_like.toml"):
         robot = kin.load(source)
         assert not robot.in_collision(robot.neutral()), source
 

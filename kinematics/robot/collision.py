@@ -41,6 +41,7 @@ from ..spatial import quat_to_axis_angle
 from ..urdf import SRDF, parse_urdf, read_srdf
 from ..validation import check_array
 from .coordinates import Coordinates
+from .source import Source
 
 CACHE_KEY = "collision"
 """Key of the :class:`CollisionModel` in the robot's shared cache and of its GeometryData in each thread's."""
@@ -61,6 +62,7 @@ class Robot(Protocol):
     model: pin.Model
     coordinates: Coordinates
     srdf: SRDF | None
+    source: Source
     _same_q: bool
 
     @property
@@ -69,7 +71,6 @@ class Robot(Protocol):
     def dof(self) -> int: ...
     @property
     def data(self) -> pin.Data: ...
-    def to_urdf(self) -> str: ...
     def mesh_path(self, filename: str) -> Path: ...
     def neutral(self) -> NDArray[np.float64]: ...
     def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
@@ -183,11 +184,20 @@ def collision_pairs(robot: Robot, q: ArrayLike) -> list[LinkPair]:
 
 
 # -- the collision URDF: meshes resolved inside their packages, fallbacks for missing ones ----------
+def _urdf_text(robot: Robot) -> str:
+    """The URDF the robot was made from (also for a reduced robot: Pinocchio places the geometry on the
+    links of the model it is given); an MJCF robot has none."""
+    if robot.source.kind != "urdf":
+        raise KinematicsError(f"robot {robot.name!r} was loaded from {robot.source.kind.upper()}: self-collision "
+                              "checks need a URDF-based robot (URDF, xacro, DH or mobile descriptions)")
+    return robot.source.text
+
+
 def collision_urdf(robot: Robot, loader: coal.MeshLoader | None = None) -> str:
     """The robot's URDF with every collision mesh as an absolute path that resolved inside its package and
     loads (with ``loader``, which keeps it); a collision mesh that does not is replaced by the link's usable
     visual geometry (warning)."""
-    root = parse_urdf(robot.to_urdf())
+    root = parse_urdf(_urdf_text(robot))
     loader = coal.CachedMeshLoader() if loader is None else loader
     for link in root.findall("link"):
         replaced = False
@@ -335,7 +345,9 @@ def named_q(robot: Robot, name: str) -> NDArray[np.float64]:
 def _mimics(robot: Robot) -> dict[str, tuple[str, float, float]]:
     """joint → (the joint it mimics, multiplier, offset), from the robot's URDF."""
     out = {}
-    for joint in parse_urdf(robot.to_urdf()).findall("joint"):
+    if robot.source.kind != "urdf":
+        return {}
+    for joint in parse_urdf(robot.source.text).findall("joint"):
         mimic = joint.find("mimic")
         if mimic is not None:
             out[joint.attrib["name"]] = (mimic.attrib["joint"], float(mimic.get("multiplier", 1.0)),

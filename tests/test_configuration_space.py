@@ -17,20 +17,41 @@ def two_joint_robot(first: str, second: str, offset: str = "1 0 0", axis2: str =
 
 
 @pytest.mark.parametrize(
-    "first, second, offset, axis2, topology, text",
+    "first, second, offset, axis2, topology, text, pair",
     [
-        ("prismatic", "prismatic", "1 0 0", "1 0 0", "plane", "ℝ²"),
-        ("revolute", "prismatic", "1 0 0", "1 0 0", "cylinder", "𝕊 × ℝ"),
-        ("revolute", "revolute", "1 0 0", "0 0 1", "torus", "𝕊 × 𝕊"),  # planar 2R: parallel axes (Fig. 3.19)
-        ("revolute", "continuous", "0 0 1", "0 1 0", "sphere", "𝕊²"),  # axes meet at a point (Fig. 3.20)
-        ("revolute", "revolute", "1 0 0", "0 1 0", "torus", "𝕊 × 𝕊"),  # skew axes: no common point
+        ("prismatic", "prismatic", "1 0 0", "1 0 0", "plane", "ℝ²", False),
+        ("revolute", "prismatic", "1 0 0", "1 0 0", "cylinder", "𝕊 × ℝ", False),
+        ("prismatic", "revolute", "1 0 0", "0 0 1", "cylinder", "ℝ × 𝕊", False),
+        ("revolute", "revolute", "1 0 0", "0 0 1", "torus", "𝕊 × 𝕊", False),  # planar 2R: parallel axes (Fig. 3.19)
+        # a pan-tilt: the axes meet at a point, yet both angles wrap on their own — a torus, not a sphere
+        ("revolute", "continuous", "0 0 1", "0 1 0", "torus", "𝕊 × 𝕊", True),
+        ("revolute", "revolute", "1 0 0", "0 1 0", "torus", "𝕊 × 𝕊", False),  # skew axes: no common point
     ],
 )
-def test_two_joint_topologies(first, second, offset, axis2, topology, text):
+def test_two_joint_topologies(first, second, offset, axis2, topology, text, pair):
     space = two_joint_robot(first, second, offset, axis2).configuration_space()
     assert space.topology == topology
     assert str(space) == text
+    assert space.spherical_pair is pair
     assert space.dimension == 2 and space.external == ()
+
+
+def test_a_pan_tilt_is_a_torus_that_covers_the_sphere_of_directions_twice():
+    # T² = 𝕊 × 𝕊 → 𝕊²: (pan, tilt) ↦ the tilt link's x axis. Hand derivation for pan about z, tilt about the
+    # turned y: d = Rz(pan) Ry(tilt) e_x = (cos pan cos tilt, sin pan cos tilt, −sin tilt).
+    robot = two_joint_robot("continuous", "continuous", "0 0 1", "0 1 0")
+    assert robot.configuration_space().topology == "torus"
+    rng = np.random.default_rng(4)
+    for pan, tilt in rng.uniform(-np.pi, np.pi, (50, 2)):
+        d = np.array([np.cos(pan) * np.cos(tilt), np.sin(pan) * np.cos(tilt), -np.sin(tilt)])
+        np.testing.assert_allclose(robot.fk([pan, tilt], "l2")[:3, 0], d, atol=1e-12)
+        # a second, distinct point of the torus points the same way: the map is 2-to-1 (not a homeomorphism)
+        other = np.array([pan + np.pi, np.pi - tilt])
+        np.testing.assert_allclose(robot.fk(other, "l2")[:3, 0], d, atol=1e-12)
+        assert np.abs(kin.wrap_angle(other - [pan, tilt])).max() > 1e-3
+    # the whole circle tilt = π/2 (a loop on the torus that cannot shrink) goes to one point, the pole
+    poles = np.array([robot.fk([pan, np.pi / 2], "l2")[:3, 0] for pan in np.linspace(-np.pi, np.pi, 13)])
+    np.testing.assert_allclose(poles, np.tile([0, 0, -1], (13, 1)), atol=1e-12)
 
 
 def test_a_mobile_manipulator_has_external_and_internal_variables():

@@ -88,26 +88,28 @@ def test_bicycle_omega_is_eq_3_46_and_its_centre_is_the_wheels_icr(v, alpha, b):
 
 @settings(max_examples=200, deadline=None)
 @given(v=speeds, omega=speeds, b=tracks)
-def test_bicycle_steering_angle_is_eq_3_47_and_round_trips_also_in_reverse(v, omega, b):
+def test_bicycle_steering_angle_is_a_real_steering_angle_and_round_trips_also_in_reverse(v, omega, b):
     bike = Bicycle(b)
     alpha = bike.steering_angle(v, omega)
-    assert -np.pi < alpha <= np.pi
-    if np.hypot(v, b * omega) > 1e-300:  # α is the direction of (v, bω): atan2 up to the sign of zero
-        assert abs(kin.mobile.wrap_angle(alpha - np.arctan2(b * omega, v))) < 1e-15
+    assert -np.pi / 2 <= alpha <= np.pi / 2  # a steered wheel turns less than a quarter turn either way
     if abs(v) > 1e-3:
+        # Eq. 3.47's atan2(bω, v), brought into (−π/2, π/2] by a half turn (tan has period π): the same line
+        assert abs(np.tan(alpha) - b * omega / v) <= 1e-9 * max(1.0, abs(b * omega / v))
+        assert abs(np.sin(kin.mobile.wrap_angle(alpha - np.arctan2(b * omega, v)))) < 1e-12
         assert bike.omega(v, alpha) == pytest.approx(omega, rel=1e-9, abs=1e-9)
-        assert abs(alpha) < np.pi / 2 if v > 0 else abs(alpha) > np.pi / 2  # reversing: the wheel's line turned by π
 
 
 def test_bicycle_reversing_and_turning_on_the_spot():
     bike = Bicycle(2.0)
-    # reversing while turning left (ω > 0): atan2 puts α in the second quadrant
+    # reversing while turning left (ω > 0): the wheel turns right, α = atan(bω / v) = atan(−1) = −π/4
     alpha = bike.steering_angle(-1.0, 0.5)
-    assert np.pi / 2 < alpha < np.pi and bike.omega(-1.0, alpha) == pytest.approx(0.5)
-    # the same front-wheel line as α − π: ω agrees (tan has period π)
-    assert bike.omega(-1.0, alpha - np.pi) == pytest.approx(0.5)
+    assert alpha == pytest.approx(-np.pi / 4) and bike.omega(-1.0, alpha) == pytest.approx(0.5)
+    # Eq. 3.47 as printed, atan2(bω, v) = 3π/4: the same front-wheel line (tan has period π), but not a steering angle
+    assert np.arctan2(2.0 * 0.5, -1.0) == pytest.approx(alpha + np.pi)
     assert bike.steering_angle(0.0, 1.0) == pytest.approx(np.pi / 2)  # front wheel across, rear wheel as pivot
-    assert bike.steering_angle(2.0, 0.0) == 0.0 and bike.steering_angle(-2.0, 0.0) == np.pi
+    assert bike.steering_angle(0.0, -1.0) == pytest.approx(-np.pi / 2)
+    assert bike.steering_angle(2.0, 0.0) == 0.0 and bike.steering_angle(-2.0, 0.0) == 0.0
+    assert bike.steering_angle(0.0, 0.0) == 0.0
 
 
 def test_steering_response_of_fig_3_9_matches_finite_differences():

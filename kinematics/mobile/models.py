@@ -227,14 +227,17 @@ class Bicycle(Unicycle):
         return _out(v * np.tan(alpha) / self.b)
 
     def steering_angle(self, v: ArrayLike, omega: ArrayLike) -> _Real:
-        """α = atan2(bω, v) [rad] in (−π, π] (Eq. 3.47).
+        """The steering angle α [rad] in [−π/2, π/2] with ``omega(v, α) = ω``: α = atan(bω / v) (Eq. 3.47).
 
-        Reversing (v < 0) gives |α| > π/2: the front wheel's line of rolling is the same as for
-        α ∓ π, and ``omega(v, α)`` returns ω. Turning on the spot (v = 0, ω ≠ 0) gives ±π/2.
+        Eq. 3.47 writes atan2(bω, v), which for reversing (v < 0) gives |α| > π/2; a steered wheel
+        turns less than a quarter turn either way, and tan has period π, so the angle returned is the
+        one in (−π/2, π/2) — the same line of rolling, the same ω. Pivoting about the rear wheel
+        (v = 0, ω ≠ 0) is the limit ±π/2 (sign of ω); standing still (v = ω = 0) gives 0.
         """
         v, omega = _numbers(v, "v"), _numbers(omega, "omega")
-        alpha = np.arctan2(self.b * omega, v)
-        return _out(np.where(alpha == -np.pi, np.pi, alpha))  # atan2(−0, −1) = −π: the same angle as π
+        # atan2 of (bω, v) turned into the half plane v ≥ 0: the same tan, the steering range
+        alpha = np.arctan2(self.b * omega * np.where(v < 0, -1.0, 1.0), np.abs(v))
+        return _out(alpha + 0.0)  # + 0.0: −0.0 becomes 0.0
 
     def steering_response(self, v: ArrayLike, alpha: ArrayLike) -> _Real:
         """∂ω/∂α = v / (b cos²α) [rad/s per rad] (Fig. 3.9b): small near straight ahead, growing without

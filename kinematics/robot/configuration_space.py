@@ -37,14 +37,18 @@ class ConfigurationSpace:
     ``external`` coordinates place the robot as a whole (a planar base: ℝ² × 𝕊, Eq. 3.153;
     a free-flying base: ℝ³ × SO(3), Eq. 3.154, which the chapter writes ℝ³ × 𝕊³);
     ``internal`` ones are joint angles and displacements (Eq. 3.155). ``topology`` names the
-    surface of a two-joint robot (§3.6.5): plane (ℝ × ℝ), cylinder (ℝ × 𝕊), torus (𝕊 × 𝕊),
-    or sphere for two revolute joints whose axes meet in a point (a spherical pair); None otherwise.
+    surface of a two-joint robot (§3.6.5): plane (ℝ × ℝ), cylinder (ℝ × 𝕊) or torus (𝕊 × 𝕊); None
+    otherwise. Two revolute joints always give the torus T² = 𝕊 × 𝕊, also when their axes meet in a
+    point (a pan-tilt): both angles still wrap independently. ``spherical_pair`` marks that case —
+    the torus then maps onto the sphere of pointing directions (the chapter's Fig. 3.20 draws that
+    image, not the configuration space), two configurations to a direction away from the poles.
     """
 
     names: tuple[str, ...]
     factors: tuple[str, ...]
     external: tuple[str, ...]
     topology: str | None
+    spherical_pair: bool = False
 
     @property
     def dimension(self) -> int:
@@ -68,12 +72,11 @@ class ConfigurationSpace:
         return d
 
     def __str__(self) -> str:
-        """The chapter's notation: ℝⁿ for n lines, 𝕊 × 𝕊 for two circles (a superscript on 𝕊 names a sphere,
-        §3.6.1), 𝕊² for a spherical pair (Fig. 3.20), SO(3) for an orientation (the chapter's 𝕊³)."""
+        """The chapter's notation: ℝⁿ for n lines, 𝕊 × 𝕊 for two circles (never 𝕊²: a superscript on 𝕊 names
+        a sphere, §3.6.1 — a pan-tilt too is 𝕊 × 𝕊), SO(3) for an orientation (the chapter's 𝕊³, which is
+        ℝP³ = 𝕊³/±1: the unit quaternions cover it twice)."""
         if not self.factors:
             return "{point}"
-        if self.topology == "sphere":
-            return "𝕊²"
         groups: list[list] = []
         for factor in self.factors:
             if groups and groups[-1][0] == factor:
@@ -99,24 +102,27 @@ class ConfigurationSpace:
             if joint.kind in ("planar", "free") and robot.model.parents[_joint_id(robot.model, joint.name)] == 0
             for n in joint.coordinate_names
         )
-        return cls(tuple(coordinates.names), factors, external, _two_joint_topology(robot, factors))
+        topology = _two_joint_topology(factors) if len(coordinates.joints) == 2 else None
+        pair = topology == "torus" and _axes_meet(robot)
+        return cls(tuple(coordinates.names), factors, external, topology, pair)
 
 
 def _joint_id(model: pin.Model, name: str) -> int:
     return list(model.names).index(name)
 
 
-def _two_joint_topology(robot: _Robot, factors: tuple[str, ...]) -> str | None:
-    if len(robot.coordinates.joints) != 2 or len(factors) != 2:
+def _two_joint_topology(factors: tuple[str, ...]) -> str | None:
+    """plane, cylinder or torus for two one-coordinate joints (§3.6.5, Figs. 3.18–3.19); None otherwise."""
+    if len(factors) != 2 or "SO3" in factors:
         return None
-    count = factors.count("S")
-    if count < 2:
-        return ("plane", "cylinder")[count]
+    return ("plane", "cylinder", "torus")[factors.count("S")]
+
+
+def _axes_meet(robot: _Robot) -> bool:
+    """Whether the two joint axes are not parallel and meet in one point (a spherical pair, Fig. 3.20)."""
     (p1, d1), (p2, d2) = _joint_axes(robot)
     normal = np.cross(d1, d2)
-    if np.linalg.norm(normal) > 1e-9 and abs(np.dot(p2 - p1, normal)) / np.linalg.norm(normal) < 1e-9:
-        return "sphere"
-    return "torus"
+    return bool(np.linalg.norm(normal) > 1e-9 and abs(np.dot(p2 - p1, normal)) / np.linalg.norm(normal) < 1e-9)
 
 
 def _joint_axes(robot: _Robot) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:

@@ -53,7 +53,7 @@ from .velocity import inverse_velocity, null_space, point_velocity
 
 __version__ = "0.2.0"
 
-_SUBMODULES = ("mobile", "viewer", "workspace")
+_SUBMODULES = ("mobile", "viewer", "workspace", "plotting", "exercises")
 """Reachable as ``kin.<name>`` right after ``import kinematics``, imported on first use."""
 _LAZY = {
     "Robot": "robot",

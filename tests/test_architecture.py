@@ -24,7 +24,8 @@ LAYERS = [
     {"ik", "velocity", "closed_form"},  # algorithms: functions of a Robot's interface, or hand-derived closed forms
     {"robot"},  # Pinocchio: Robot (binding the algorithms as methods), load
     {"workspace", "mobile", "crosscheck"},  # built on robots
-    {"viewer"},
+    {"viewer", "plotting"},  # meshcat scenes; matplotlib figures and ipywidgets explorers
+    {"exercises"},  # teaching: exercise checkers and the student edition of the notebooks
     {"cli"},
 ]
 LAYER = {name: rank for rank, names in enumerate(LAYERS) for name in names}

@@ -1,0 +1,218 @@
+"""Kinematic chains: a robot's skeleton at q, a DH table's frames, and the four steps of one DH link (Fig. 3.21)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import KinematicsError
+from ..spatial import make_transform, rot_x, rot_z
+from ..validation import check_array, check_scalar
+from ._axes import axes_for, fit_3d, is_3d
+from .frames import plot_transform
+
+if TYPE_CHECKING:
+    from ..dh import DHTable
+    from ..robot import Robot
+
+
+def _points(points: ArrayLike, name: str = "points") -> NDArray[np.float64]:
+    """(n, 2) or (n, 3) points, or the origins of (n, 4, 4) transforms."""
+    array = np.asarray(points, dtype=float)
+    if array.ndim == 3 and array.shape[1:] == (4, 4):
+        return check_array(array, name, (None, 4, 4), batch=False)[:, :3, 3]
+    if array.ndim == 2 and array.shape[1] in (2, 3):
+        return check_array(array, name, (None, array.shape[1]), batch=False)
+    raise KinematicsError(f"{name} must be (n, 2) or (n, 3) points or (n, 4, 4) transforms; got shape {array.shape}")
+
+
+def plot_chain(
+    ax: Any = None,
+    points: ArrayLike = ((0.0, 0.0),),
+    color: str = "tab:orange",
+    lw: float = 3.0,
+    joints: bool = True,
+    alpha: float = 1.0,
+    label: str | None = None,
+    linestyle: str = "-",
+    gid: str = "chain",
+) -> Any:
+    """Draw a chain of links through ``points`` — (n, 2) or (n, 3) joint positions [m], or (n, 4, 4) frames
+    (their origins) — as one polyline with a dot at every joint. 2D points on 2D axes, 3D points on 3D axes
+    (a new figure of the right kind when ``ax`` is None; 3D points on 2D axes draw their x, y: a top view).
+    Artist ``gid``: the polyline. Returns the axes."""
+    P = _points(points)
+    ax = axes_for(ax, P.shape[1]) if ax is None else ax
+    marker = "o" if joints else None
+    if is_3d(ax):
+        P3 = np.column_stack([P, np.zeros(len(P))]) if P.shape[1] == 2 else P
+        ax.plot(*P3.T, linestyle, color=color, lw=lw, marker=marker, ms=2 * lw, alpha=alpha, label=label, gid=gid,
+                markerfacecolor="white", markeredgecolor="0.2")
+    else:
+        ax.plot(P[:, 0], P[:, 1], linestyle, color=color, lw=lw, marker=marker, ms=2 * lw, alpha=alpha, label=label,
+                gid=gid, markerfacecolor="white", markeredgecolor="0.2")
+    return ax
+
+
+def skeleton_points(robot: Robot, q: ArrayLike, frame: str | None = None) -> NDArray[np.float64]:
+    """(k, 3) [m]: the world origin, the origin of every joint on the path from the root to ``frame`` (default
+    ``robot.ee_frame``), and the origin of ``frame`` — the polyline a skeleton drawing of the robot follows."""
+    model = robot.model
+    frame = robot.ee_frame if frame is None else frame
+    fid = robot.frame_id(frame)
+    pin_frame = model.frames[fid]
+    joint = int(pin_frame.parentJoint if hasattr(pin_frame, "parentJoint") else pin_frame.parent)
+    path = []
+    while joint > 0:
+        path.append(joint)
+        joint = int(model.parents[joint])
+    poses = robot.fk_frames(q)
+    points = [np.zeros(3)]
+    for j in reversed(path):
+        name = str(model.names[j])
+        p = poses[name][:3, 3] if name in poses else robot.fk(q, name)[:3, 3]
+        points.append(p)
+    points.append(poses[frame][:3, 3])
+    out = [points[0]]
+    for p in points[1:]:
+        if np.linalg.norm(p - out[-1]) > 1e-12:  # coincident origins (a wrist's joints) drawn once
+            out.append(p)
+    return np.array(out)
+
+
+def plot_robot(
+    ax: Any = None,
+    robot: Robot | None = None,
+    q: ArrayLike | None = None,
+    frame: str | None = None,
+    triads: bool = True,
+    s: float | None = None,
+    color: str = "tab:orange",
+    lw: float = 3.0,
+    alpha: float = 1.0,
+    label: str | None = None,
+    gid: str = "robot",
+) -> Any:
+    """Draw ``robot`` at ``q`` (default ``robot.neutral()``) as a skeleton (:func:`skeleton_points`), with the
+    world and ``frame`` triads of length ``s`` [m] (default a tenth of the skeleton's length). On 3D axes
+    (default) in space; on 2D axes its top view (x, y). Artists: ``gid`` (the skeleton), ``f"{gid}:base:x"`` …,
+    ``f"{gid}:ee:x"`` …. Returns the axes."""
+    if robot is None:
+        raise KinematicsError("robot must be a kinematics Robot; got None")
+    q = robot.neutral() if q is None else q
+    P = skeleton_points(robot, q, frame)
+    ax = axes_for(ax, 3) if ax is None else ax
+    plot_chain(ax, P if is_3d(ax) else P[:, :2], color=color, lw=lw, alpha=alpha, label=label, gid=gid)
+    length = float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
+    s = check_scalar(s, "s", positive=True) if s is not None else max(0.1 * length, 1e-3)
+    if triads and is_3d(ax):
+        plot_transform(ax, np.eye(4), s=s, gid=f"{gid}:base", alpha=alpha)
+        plot_transform(ax, robot.fk(q, frame), s=s, gid=f"{gid}:ee", alpha=alpha)
+    if is_3d(ax) and ax.get_autoscale_on():
+        fit_3d(ax, np.vstack([P, P + s, P - s]))
+    return ax
+
+
+def plot_dh_frames(
+    ax: Any = None, table: DHTable | None = None, q: ArrayLike | None = None, s: float = 0.1,
+    names: bool = True, color: str = "tab:orange", gid: str = "dh",
+) -> Any:
+    """Draw the frames {0} … {n} of a DH table at ``q`` (default zeros) as triads of length ``s`` [m], joined by
+    the links (Eq. 3.159). Artists: ``gid`` (the chain of origins), ``f"{gid}:frame{i}:x"`` …. Returns the 3D axes."""
+    if table is None:
+        raise KinematicsError("table must be a DHTable; got None")
+    q = np.zeros(table.dof) if q is None else q
+    frames = table.frames(q)
+    ax = axes_for(ax, 3)
+    plot_chain(ax, np.array(frames), color=color, gid=gid, lw=2.0)
+    for i, H in enumerate(frames):
+        plot_transform(ax, H, s=s, name=f"{{{i}}}" if names else None, gid=f"{gid}:frame{i}")
+    if ax.get_autoscale_on():
+        P = np.array([H[:3, 3] for H in frames])
+        fit_3d(ax, np.vstack([P, P + s, P - s]))
+    return ax
+
+
+def dh_steps(a: float, alpha: float, d: float, theta: float) -> list[NDArray[np.float64]]:
+    """The five frames of the standard DH construction (Eq. 3.162), from frame {i−1} (the identity) to {i}:
+    ``[I, Rz(θ), Rz(θ)Tz(d), Rz(θ)Tz(d)Tx(a), Rz(θ)Tz(d)Tx(a)Rx(α)]`` — turn about z_{i−1} by θ, slide along it
+    by d, slide along the new x (the common normal) by a, turn about that x by α."""
+    a, alpha = check_scalar(a, "a"), check_scalar(alpha, "alpha")
+    d, theta = check_scalar(d, "d"), check_scalar(theta, "theta")
+    steps = [make_transform(rot_z(theta)), make_transform(p=[0.0, 0.0, d]), make_transform(p=[a, 0.0, 0.0]),
+             make_transform(rot_x(alpha))]
+    frames = [np.eye(4)]
+    for H in steps:
+        frames.append(frames[-1] @ H)
+    return frames
+
+
+def _arc(centre: NDArray[np.float64], u: NDArray[np.float64], w: NDArray[np.float64], angle: float,
+         radius: float, n: int = 40) -> NDArray[np.float64]:
+    """(n, 3) points of the arc centre + radius (cos t u + sin t w), t from 0 to angle (u ⟂ w unit vectors)."""
+    t = np.linspace(0.0, angle, n)[:, None]
+    return centre + radius * (np.cos(t) * u + np.sin(t) * w)
+
+
+def plot_dh_construction(
+    ax: Any = None, a: float = 0.4, alpha: float = 0.8, d: float = 0.3, theta: float = 0.6, s: float = 0.2,
+    upto: int = 4, intermediate: bool = True, gid: str = "dh",
+) -> Any:
+    """Draw one standard DH link (Fig. 3.21): the axes z_{i−1} and z_i of two joints (skew lines in general),
+    their common normal x_i, and the four parameters — θ (turn about z_{i−1} from x_{i−1} to x_i), d (slide along
+    z_{i−1}), a (length of the common normal) and α (turn about x_i from z_{i−1} to z_i) — with the frames {i−1}
+    and {i} as triads of length ``s`` [m] and, if ``intermediate``, the frames between the steps (thin).
+    ``upto`` (0–4) draws only the first steps of the construction (the last frame drawn is the current one).
+
+    Artists: ``f"{gid}:frame0:x"`` … ``f"{gid}:frame{upto}:z"`` (the frames of :func:`dh_steps`), ``f"{gid}:z_prev"``
+    and ``f"{gid}:z_next"`` (the joint axes; z_next once α is applied), ``f"{gid}:theta"``, ``f"{gid}:d"``,
+    ``f"{gid}:a"``, ``f"{gid}:alpha"`` (arcs and segments, each once its step is done), labels
+    ``f"{gid}:label:θ"`` …. Returns the 3D axes.
+    """
+    ax = axes_for(ax, 3)
+    if isinstance(upto, bool) or not isinstance(upto, (int, np.integer)) or not 0 <= upto <= 4:
+        raise KinematicsError(f"upto must be an integer step from 0 to 4; got {upto!r}")
+    frames = dh_steps(a, alpha, d, theta)
+    s = check_scalar(s, "s", positive=True)
+    reach = max(abs(a), abs(d), s, 0.2)
+    o0, o2, o4 = frames[0][:3, 3], frames[2][:3, 3], frames[4][:3, 3]
+    z0, z4, x4 = frames[0][:3, 2], frames[4][:3, 2], frames[4][:3, 0]
+    x_prev = frames[0][:3, 0]
+    r = 0.6 * s
+    ax.plot(*np.column_stack([o0 - 0.6 * reach * z0, o0 + (d + 0.8 * reach) * z0]), "--", color="0.35", lw=1.2,
+            gid=f"{gid}:z_prev")
+    ax.text(*(o0 + (d + 0.85 * reach) * z0), "joint i axis ($z_{i-1}$)", fontsize=8, color="0.3")
+    if upto >= 1:  # θ: about z_{i−1}, drawn at height d, from x_{i−1} to x_i
+        theta_arc = _arc(o2, x_prev, np.cross(z0, x_prev), theta, r)
+        ax.plot(*theta_arc.T, color="tab:olive", lw=2, gid=f"{gid}:theta")
+        ax.plot(*np.column_stack([o2, o2 + r * x_prev]), ":", color="tab:red", lw=1)
+        ax.text(*(theta_arc[len(theta_arc) // 2] + 0.15 * r * x_prev), "θ", color="tab:olive", fontsize=12,
+                gid=f"{gid}:label:θ")
+    if upto >= 2:
+        ax.plot(*np.column_stack([o0, o2]), color="tab:purple", lw=3, gid=f"{gid}:d")
+        ax.text(*(0.5 * (o0 + o2) + 0.05 * reach * x_prev), "d", color="tab:purple", fontsize=12,
+                gid=f"{gid}:label:d")
+    if upto >= 3:
+        ax.plot(*np.column_stack([o2, o4]), color="tab:brown", lw=3, gid=f"{gid}:a")
+        ax.text(*(0.5 * (o2 + o4) + 0.06 * reach * z0), "a", color="tab:brown", fontsize=12, gid=f"{gid}:label:a")
+    if upto >= 4:  # α: about x_i, at the origin of {i}, from z_{i−1} (carried along) to z_i
+        alpha_arc = _arc(o4, z0, np.cross(x4, z0), alpha, r)
+        ax.plot(*alpha_arc.T, color="tab:cyan", lw=2, gid=f"{gid}:alpha")
+        ax.plot(*np.column_stack([o4, o4 + r * z0]), ":", color="tab:blue", lw=1)
+        ax.text(*(alpha_arc[len(alpha_arc) // 2] + 0.15 * r * z0), "α", color="tab:cyan", fontsize=12,
+                gid=f"{gid}:label:α")
+        ax.plot(*np.column_stack([o4 - 1.0 * reach * z4, o4 + 1.0 * reach * z4]), "--", color="0.35", lw=1.2,
+                gid=f"{gid}:z_next")
+        ax.text(*(o4 + 1.05 * reach * z4), "joint i+1 axis ($z_i$)", fontsize=8, color="0.3")
+    for k, H in enumerate(frames[: upto + 1]):
+        if k in (0, upto):
+            name = "{i−1}" if k == 0 else ("{i}" if k == 4 else f"step {k}")
+            plot_transform(ax, H, s=s, name=name, gid=f"{gid}:frame{k}", labels=True)
+        elif intermediate:
+            plot_transform(ax, H, s=0.6 * s, lw=1.0, alpha=0.45, gid=f"{gid}:frame{k}")
+    if ax.get_autoscale_on():
+        P = np.array([H[:3, 3] for H in frames])
+        fit_3d(ax, np.vstack([P + reach * z0, P - 0.6 * reach * z0, o4 + reach * z4, o4 - reach * z4, P + s, P - s]))
+    return ax

@@ -91,7 +91,8 @@ def test_moving_a_slider_calls_the_callback_and_refreshes_the_picture():
     R = kin.euler_to_matrix([explorer.values["alpha"], 1.2, explorer.values["gamma"]], "ZYX")
     np.testing.assert_allclose(segment(explorer, "body:z")[1], R[:, 2], atol=1e-12)
     assert explorer.widget.children[2].value != before  # the PNG shown was redrawn
-    assert "σ_min" in explorer.widget.children[1].value
+    assert "Euler angles" in explorer.widget.children[1].value
+    assert "σ_min" in next(t.get_text() for t in explorer.figure.texts if t.get_gid() == "status")
     bundle = explorer._repr_mimebundle_()
     assert {"image/png", "text/plain", "application/vnd.jupyter.widget-view+json"} <= set(bundle)
 

@@ -5,9 +5,10 @@ default in two ways a generator can find:
 
 * a markdown block ``<details class="solution"><summary>Solution</summary> … </details>`` (collapsed on
   GitHub, in JupyterLab and in the docs);
-* code cells tagged ``solution`` (with ``"jupyter": {"source_hidden": true}`` and the tag ``hide-input``, so
-  JupyterLab and the docs show them collapsed). They end with ``assert kin.exercises.check("NN.k", answer)``,
-  so the test suite runs every solution and checks it against the hidden reference.
+* code cells tagged ``solution`` (with ``"jupyter": {"source_hidden": true, "outputs_hidden": true}`` and the
+  tag ``hide-cell``, so JupyterLab and the docs show them folded). They end with
+  ``assert kin.exercises.check("NN.k", answer)``, so the test suite runs every solution and checks it against
+  the hidden reference.
 
 :func:`student_edition` removes both and clears every output (students run the notebook themselves); the
 exercise headings, the prompts and the answer cells (which call ``kin.exercises.check`` on ``None`` until the
@@ -30,8 +31,10 @@ from ..errors import KinematicsError
 
 SOLUTION_TAG = "solution"
 """Tag of the code cells that hold a worked solution."""
-SOLUTION_METADATA: dict[str, Any] = {"tags": [SOLUTION_TAG, "hide-input"], "jupyter": {"source_hidden": True}}
-"""The metadata of a solution cell: tagged, and its source collapsed."""
+SOLUTION_METADATA: dict[str, Any] = {"tags": [SOLUTION_TAG, "hide-cell"],
+                                     "jupyter": {"source_hidden": True, "outputs_hidden": True}}
+"""The metadata of a solution cell: tagged, its source and outputs collapsed (JupyterLab, Notebook 7; the tag
+``hide-cell`` folds it in the docs)."""
 SOLUTION_BLOCK = re.compile(r"\s*<details class=\"solution\">.*?</details>[ \t]*\n?", re.DOTALL)
 """A collapsed worked solution in a markdown cell."""
 EXERCISE_HEADING = re.compile(r"^### Exercise (\d+)\b", re.MULTILINE)

@@ -102,6 +102,7 @@ class Explorer:
         self._widget: Any = None
         self._image: Any = None
         self._status: Any = None
+        self._status_artists: list[Any] = []
         self.update()
 
     def __repr__(self) -> str:
@@ -123,6 +124,14 @@ class Explorer:
         light, text = self.status(self.info) if self.status else ("", "")
         self.info.setdefault("light", light)
         self.info.setdefault("status", text)
+        for artist in self._status_artists:
+            artist.remove()
+        self._status_artists = []
+        if light in LIGHTS:  # the status line is part of the picture, so the static PNG shows it too
+            self._status_artists = [
+                self.figure.text(0.015, 0.01, "●", color=LIGHTS[light], fontsize=15, va="bottom", gid="light"),
+                self.figure.text(0.055, 0.018, text, fontsize=9, va="bottom", gid="status"),
+            ]
         if self.dim == 2:
             self.ax.grid(alpha=0.25)
         if self._image is not None:
@@ -148,13 +157,12 @@ class Explorer:
         return buffer.getvalue()
 
     def _status_html(self) -> str:
-        light, text = self.info.get("light", ""), self.info.get("status", "")
-        dot = f'<span style="color:{LIGHTS[light]};font-size:150%">●</span> ' if light in LIGHTS else ""
-        return f"<b>{self.title}</b> — {dot}{text}"
+        return f"<b>{self.title}</b>"
 
     @property
     def widget(self) -> Any:
-        """The ipywidgets box: one control per :attr:`controls`, the status line and the figure (built on first use)."""
+        """The ipywidgets box: the title, one control per :attr:`controls` and the figure with its status line
+        (built on first use)."""
         if self._widget is None:
             import ipywidgets as w
 
@@ -163,7 +171,7 @@ class Explorer:
                 rows.append(self._make_control(w, control))
             self._status = w.HTML(self._status_html())
             self._image = w.Image(value=self.png(), format="png", layout=w.Layout(max_width="100%"))
-            self._widget = w.VBox([w.VBox(rows), self._status, self._image])
+            self._widget = w.VBox([w.VBox(rows), self._status, self._image])  # controls, title, picture
         return self._widget
 
     def _make_control(self, w: Any, control: Control) -> Any:

@@ -304,3 +304,34 @@ def test_fig_3_8b_bicycle_triangle_follows_eqs_3_44_to_3_46():
     assert line_distance(centre, drawn(ax, "bicycle:front:axle")) < 1e-12
     with pytest.raises(kin.KinematicsError, match="steering angle"):
         plotting.plot_bicycle(None, b, v, 2.0)
+
+
+def arc_angle(arc, centre):
+    a, b = arc[0] - centre, arc[-1] - centre
+    return np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b)
+
+
+def test_figs_3_25_and_3_26_the_geometric_2r_solution():
+    l1, l2, x, y = 0.6, 0.4, 0.5, 0.55
+    ax = plotting.plot_2r_ik_geometry(None, l1, l2, x, y)
+    r = np.hypot(x, y)
+    for k in (0, 1):
+        base, elbow, hand = drawn(ax, f"ik:solution{k}")
+        np.testing.assert_allclose([base, hand], [[0, 0], [x, y]], atol=1e-12)
+        assert np.linalg.norm(elbow) == pytest.approx(l1) and np.linalg.norm(hand - elbow) == pytest.approx(l2)
+    beta_arc, psi_arc = drawn(ax, "ik:beta"), drawn(ax, "ik:psi")
+    assert arc_angle(beta_arc, np.zeros(2)) == pytest.approx(np.arctan2(y, x))  # Eq. 3.187 from the x axis
+    # Eq. 3.188 by hand: the law of cosines in the triangle base – elbow – hand
+    assert np.cos(arc_angle(psi_arc, np.zeros(2))) == pytest.approx((r**2 + l1**2 - l2**2) / (2 * l1 * r))
+    elbow = drawn(ax, "ik:solution0")[1]
+    inner = abs(arc_angle(drawn(ax, "ik:elbow"), elbow))
+    assert r**2 == pytest.approx(l1**2 + l2**2 - 2 * l1 * l2 * np.cos(inner))  # Eq. 3.185 with 180° + θ2
+    with pytest.raises(kin.UnreachableError):
+        plotting.plot_2r_ik_geometry(None, l1, l2, 1.5, 0.0)
+
+
+def test_plot_vector_2d_and_3d():
+    ax = plotting.plot_vector(None, (1.0, 2.0), (0.5, -0.5), scale=2.0, label="v")
+    np.testing.assert_allclose(drawn(ax, "vector"), [[1.0, 2.0], [2.0, 1.0]])
+    ax = plotting.plot_vector(axes3d(), (0.0, 0.0, 1.0), (0.0, 0.3, 0.0), label="ω × r")
+    np.testing.assert_allclose(drawn(ax, "vector"), [[0, 0, 1], [0, 0.3, 1]])

@@ -18,6 +18,7 @@ Artists carry a ``gid`` naming what they show, and :func:`drawn` reads the drawn
 * frames: :func:`plot_transform` (3D triad), :func:`plot_frame_2d`;
 * chains: :func:`plot_chain`, :func:`plot_robot` (a Robot's skeleton, :func:`skeleton_points`),
   :func:`plot_dh_frames`, :func:`plot_dh_construction` (Fig. 3.21, :func:`dh_steps`);
+* planar arms and vectors: :func:`plot_2r_ik_geometry` (Figs. 3.25–3.26, β and ψ), :func:`plot_vector`;
 * ellipses: :func:`ellipse_axes`, :func:`plot_ellipse`, :func:`plot_ellipsoid` (§3.9.3);
 * workspaces: :func:`plot_workspace` (points or a ReachabilityMap, with a colour bar), :func:`plot_annulus`;
 * wheeled robots (§3.2): :func:`plot_pose_2d`, :func:`plot_path`, :func:`plot_wheel`, :func:`plot_icr`
@@ -28,6 +29,7 @@ Artists carry a ``gid`` naming what they show, and :func:`drawn` reads the drawn
 """
 
 from ._axes import AXIS_COLORS, DPI, STYLE, drawn, gids, new_axes, set_axes_equal, use_style
+from .arms import plot_2r_ik_geometry, plot_vector
 from .chains import dh_steps, plot_chain, plot_dh_construction, plot_dh_frames, plot_robot, skeleton_points
 from .ellipses import ellipse_axes, plot_ellipse, plot_ellipsoid
 from .explorers import (
@@ -76,6 +78,7 @@ __all__ = [
     "icr_explorer",
     "ik_2r_explorer",
     "new_axes",
+    "plot_2r_ik_geometry",
     "plot_annulus",
     "plot_arc",
     "plot_bicycle",
@@ -91,6 +94,7 @@ __all__ = [
     "plot_pose_2d",
     "plot_robot",
     "plot_transform",
+    "plot_vector",
     "plot_wheel",
     "plot_workspace",
     "set_axes_equal",

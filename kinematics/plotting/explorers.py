@@ -147,13 +147,14 @@ class Explorer:
         return gids(self.ax)
 
     # -- output -------------------------------------------------------------------------------------
-    def png(self) -> bytes:
-        """The figure in its current state as PNG bytes (Agg, at the figure's dpi)."""
+    def png(self, tight: bool = True) -> bytes:
+        """The figure in its current state as PNG bytes (Agg, at the figure's dpi); ``tight`` trims the margins
+        (a second drawing pass: the live widget skips it, which halves the time a slider takes to redraw)."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         FigureCanvasAgg(self.figure)
         buffer = io.BytesIO()
-        self.figure.savefig(buffer, format="png", bbox_inches="tight")
+        self.figure.savefig(buffer, format="png", bbox_inches="tight" if tight else None)
         return buffer.getvalue()
 
     def _status_html(self) -> str:
@@ -170,7 +171,7 @@ class Explorer:
             for control in self.controls:
                 rows.append(self._make_control(w, control))
             self._status = w.HTML(self._status_html())
-            self._image = w.Image(value=self.png(), format="png", layout=w.Layout(max_width="100%"))
+            self._image = w.Image(value=self.png(tight=False), format="png", layout=w.Layout(max_width="100%"))
             self._widget = w.VBox([w.VBox(rows), self._status, self._image])  # controls, title, picture
         return self._widget
 
@@ -198,7 +199,7 @@ class Explorer:
         return {control.name: row for control, row in zip(self.controls, rows, strict=True)}
 
     def _refresh(self) -> None:
-        self._image.value = self.png()
+        self._image.value = self.png(tight=False)
         self._status.value = self._status_html()
 
     def _repr_mimebundle_(self, include: Any = None, exclude: Any = None) -> dict[str, Any]:

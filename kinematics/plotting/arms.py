@@ -1,0 +1,95 @@
+"""Planar arms: the geometric inverse kinematics of a 2R arm (Figs. 3.25–3.26) and vectors (velocities, Figs.
+3.27–3.29)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..closed_form import planar_2r_ik_geometric
+from ..validation import check_array, check_scalar
+from ._axes import axes_for, is_3d
+from .chains import plot_chain
+
+
+def _arc_2d(ax: Any, centre: np.ndarray, radius: float, start: float, turn: float, colour: str, gid: str) -> None:
+    t = start + np.linspace(0.0, turn, 40)
+    ax.plot(centre[0] + radius * np.cos(t), centre[1] + radius * np.sin(t), color=colour, lw=1.5, gid=gid)
+
+
+def plot_2r_ik_geometry(
+    ax: Any = None, l1: float = 0.5, l2: float = 0.5, x: float = 0.6, y: float = 0.4, gid: str = "ik",
+) -> Any:
+    """Figs. 3.25–3.26: the geometric inverse kinematics of a planar 2R arm reaching (x, y) [m] — both solutions
+    (the alternate one dashed), the triangle base – elbow – hand with sides l1, l2 and r = √(x² + y²), and the
+    angles of Eqs. 3.185–3.189: β = atan2(y, x) (3.187), ψ between link 1 and the line to the hand (3.188), and the
+    elbow's inner angle 180° + θ2 (3.185), so that θ1 = β ± ψ (3.189).
+
+    Artists: ``f"{gid}:solution0"`` (θ2 ≤ 0) and ``f"{gid}:solution1"`` (the base, elbow and hand of each
+    solution), ``f"{gid}:reach"`` (base → hand), ``f"{gid}:beta"`` and ``f"{gid}:psi"`` (arcs at the base, of the
+    solution drawn solid), labels ``f"{gid}:label:β"`` …. ``closed_form.planar_2r_ik_geometric`` gives the
+    angles; out of reach it raises UnreachableError. Returns the axes."""
+    l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
+    x, y = check_scalar(x, "x"), check_scalar(y, "y")
+    solutions = sorted(planar_2r_ik_geometric(l1, l2, x, y), key=lambda s: s[1])  # θ2 ≤ 0 first
+    ax = axes_for(ax, 2)
+    hand = np.array([x, y])
+    for k, (t1, t2) in enumerate(solutions):
+        elbow = l1 * np.array([np.cos(t1), np.sin(t1)])
+        plot_chain(ax, np.array([[0.0, 0.0], elbow, hand]), color="tab:orange", lw=3.0 if k == 0 else 2.0,
+                   linestyle="-" if k == 0 else "--", alpha=1.0 if k == 0 else 0.7, gid=f"{gid}:solution{k}",
+                   label=f"θ1 = {t1:.3f}, θ2 = {t2:.3f} rad" + (" (alternate)" if k else ""))
+    ax.plot([0.0, x], [0.0, y], ":", color="0.3", lw=1.2, gid=f"{gid}:reach")
+    r = float(np.hypot(x, y))
+    beta = float(np.arctan2(y, x))
+    t1, t2 = solutions[0]
+    psi = t1 - beta  # θ1 = β + ψ when θ2 < 0 (Eq. 3.189)
+    _arc_2d(ax, np.zeros(2), 0.25 * r, 0.0, beta, "tab:blue", f"{gid}:beta")
+    _arc_2d(ax, np.zeros(2), 0.4 * r, beta, psi, "tab:purple", f"{gid}:psi")
+    ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)
+    ax.text(0.3 * r * np.cos(beta / 2), 0.3 * r * np.sin(beta / 2), "β", color="tab:blue", fontsize=12,
+            gid=f"{gid}:label:β")
+    ax.text(0.47 * r * np.cos(beta + psi / 2), 0.47 * r * np.sin(beta + psi / 2), "ψ", color="tab:purple",
+            fontsize=12, gid=f"{gid}:label:ψ")
+    elbow = l1 * np.array([np.cos(t1), np.sin(t1)])
+    to_base, to_hand = -elbow, hand - elbow
+    start = float(np.arctan2(to_base[1], to_base[0]))
+    inner = float(np.arctan2(to_base[0] * to_hand[1] - to_base[1] * to_hand[0], to_base @ to_hand))
+    _arc_2d(ax, elbow, 0.18 * min(l1, l2), start, inner, "tab:green", f"{gid}:elbow")
+    ax.text(*(elbow + 0.3 * min(l1, l2) * np.array([np.cos(start + inner / 2), np.sin(start + inner / 2)])),
+            "180° + θ2", color="tab:green", fontsize=9, ha="center", gid=f"{gid}:label:elbow")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(xlabel="x [m]", ylabel="y [m]")
+    ax.legend(fontsize=8, loc="best")
+    return ax
+
+
+def plot_vector(
+    ax: Any = None, origin: ArrayLike = (0.0, 0.0), vector: ArrayLike = (1.0, 0.0), scale: float = 1.0,
+    color: str = "tab:red", label: str | None = None, lw: float = 2.0, gid: str = "vector",
+) -> Any:
+    """Draw ``vector`` (2 or 3 components: a velocity, an angular velocity, a force …) as an arrow from ``origin``,
+    ``scale`` × its length long; 3D on 3D axes. ``label`` is written at the tip. Artist ``gid``: the segment
+    origin → origin + scale·vector. Returns the axes."""
+    o = np.asarray(origin, dtype=float)
+    dim = 3 if o.shape == (3,) else 2
+    o = check_array(o, "origin", (dim,), batch=False)
+    v = check_array(vector, "vector", (dim,), batch=False)
+    scale = check_scalar(scale, "scale", positive=True)
+    ax = axes_for(ax, dim) if ax is None else ax
+    tip = o + scale * v
+    if is_3d(ax):
+        o3, tip3 = (np.append(o, 0.0), np.append(tip, 0.0)) if dim == 2 else (o, tip)
+        ax.plot(*np.column_stack([o3, tip3]), color=color, lw=lw, gid=gid)
+        ax.quiver(*(0.8 * tip3 + 0.2 * o3), *(0.2 * (tip3 - o3)), color=color, lw=lw, arrow_length_ratio=1.0)
+        if label:
+            ax.text(*tip3, label, color=color, fontsize=10)
+        return ax
+    ax.plot([o[0], tip[0]], [o[1], tip[1]], color=color, lw=lw, gid=gid)
+    ax.annotate("", xy=tuple(tip), xytext=tuple(o + 0.8 * (tip - o)),
+                arrowprops={"arrowstyle": "-|>", "color": color, "lw": lw})
+    if label:
+        ax.text(*tip, " " + label, color=color, fontsize=10, va="center")
+    return ax

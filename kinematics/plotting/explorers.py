@@ -99,6 +99,7 @@ class Explorer:
         self.values = {c.name: c.check(c.value) for c in self.controls}
         self.figure = detached_figure(self.figsize)
         self.ax = self.figure.add_subplot(projection="3d" if self.dim == 3 else None)
+        self.figure.subplots_adjust(bottom=0.15 if self.dim == 2 else 0.06)  # room for the status line
         self._widget: Any = None
         self._image: Any = None
         self._status: Any = None

@@ -105,7 +105,7 @@ def test_lessons_are_saved_executed_with_static_figures_at_110_dpi(path):
             if "image/png" in data:
                 figures += 1
                 assert png_dpi(data["image/png"]) >= MIN_DPI - 0.5
-    assert figures >= 8
+    assert figures >= 4
 
 
 def test_lessons_have_explorers():

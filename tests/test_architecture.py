@@ -25,7 +25,8 @@ LAYERS = [
     {"ik", "velocity", "jacobians", "closed_form"},
     {"robot"},  # Pinocchio: Robot (binding the algorithms as methods), load
     {"workspace", "mobile", "crosscheck"},  # built on robots
-    {"viewer"},
+    {"viewer", "plotting"},  # meshcat scenes; matplotlib figures and ipywidgets explorers
+    {"exercises"},  # teaching: exercise checkers and the student edition of the notebooks
     {"cli"},
 ]
 LAYER = {name: rank for rank, names in enumerate(LAYERS) for name in names}

@@ -9,7 +9,10 @@ import sys
 
 import kinematics as kin
 
-HEAVY = ("pinocchio", "matplotlib", "meshcat")
+HEAVY = ("pinocchio", "matplotlib", "meshcat", "yourdfpy", "trimesh", "scipy", "sympy", "dask", "distributed", "eaik",
+         "mujoco", "coal", "ipywidgets", "xacro", "tornado", "zmq", "eigenpy")
+"""Packages that ``import kinematics`` must not load (each costs 0.1–1 s, or starts threads): the names that
+need them load them on first use. How long the import takes is measured by benchmarks/import_time.py."""
 
 
 def run_fresh(code):
@@ -19,19 +22,21 @@ def run_fresh(code):
     return result.stdout
 
 
-def test_import_is_fast_and_light():
+def test_import_is_light():
     code = (
-        "import json, sys, time\n"
-        "start = time.perf_counter()\n"
+        "import json, sys\n"
+        "before = set(sys.modules)\n"
         "import kinematics\n"
-        "elapsed = time.perf_counter() - start\n"
-        f"heavy = sorted(m for m in sys.modules if m.split('.')[0] in {HEAVY!r})\n"
-        "print(json.dumps({'elapsed': elapsed, 'heavy': heavy}))\n"
+        "new = sorted(set(sys.modules) - before)\n"
+        f"heavy = sorted(m for m in new if m.split('.')[0] in {HEAVY!r})\n"
+        "threads = __import__('threading').active_count()\n"
+        "roots = sorted({m.split('.')[0] for m in new})\n"
+        "print(json.dumps({'heavy': heavy, 'threads': threads, 'third_party': roots}))\n"
     )
-    reports = [json.loads(run_fresh(code)) for _ in range(3)]  # best of three: the machine is shared
-    assert reports[0]["heavy"] == []
-    fastest = min(r["elapsed"] for r in reports)
-    assert fastest < 0.5, f"import kinematics took {fastest:.2f} s"
+    report = json.loads(run_fresh(code))
+    assert report["heavy"] == [], report["heavy"]
+    assert report["threads"] == 1  # no server, no pool started
+    assert set(report["third_party"]) - set(sys.stdlib_module_names) <= {"kinematics", "numpy"}, report["third_party"]
 
 
 def test_star_import_matches_all():

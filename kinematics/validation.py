@@ -95,7 +95,8 @@ def check_name(value: object, name: str) -> str:
     """Return ``value`` if it matches :data:`NAME_PATTERN`, else raise naming the argument ``name``."""
     if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
         raise KinematicsError(
-            f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; got {value!r}"
+            f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; "
+            f"got {value!r:.80}"
         )
     return value
 

@@ -15,6 +15,7 @@ ROOT = Path(kinematics.__file__).parent
 
 LAYERS = [
     {"errors"},  # foundation: the exception types,
+    {"files"},  # reading untrusted files: regular files only, bounded, never blocking,
     {"_layout"},  # the array layout of batch conversions,
     {"validation"},  # the check_* validators
     {"spatial"},  # rotations, Euler angles, quaternions, transforms, angle wrapping: pure numpy

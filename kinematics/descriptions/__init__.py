@@ -39,7 +39,7 @@ def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | Mob
             return base_from_description(data)
         if kind == "mobile_manipulator":
             return manipulator_from_description(data, path.parent)
-        raise KinematicsError(f"kind must be one of {', '.join(KINDS)}; got {kind!r}")
+        raise KinematicsError(f"kind must be one of {', '.join(KINDS)}; got {kind!r:.80}")
     except KinematicsError as error:
         raise KinematicsError(f"{path}: {error}") from None
 

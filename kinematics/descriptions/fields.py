@@ -6,17 +6,19 @@ Every problem is a :class:`~kinematics.errors.KinematicsError` that names the ke
 from __future__ import annotations
 
 import math
+import os
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any, TypeAlias, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import KinematicsError
+from ..files import read_bounded
 from ..spatial.euler import euler_to_matrix
 from ..spatial.transforms import make_transform
+from .toml_limits import MAX_TOML_BYTES, check_numbers, check_structure
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -24,31 +26,50 @@ else:  # pragma: no cover
     import tomli as tomllib  # type: ignore[import-not-found]  # installed only on Python < 3.11 (mypy checks as 3.10)
 
 ANGLE_UNITS = ("rad", "deg")
+MAX_EXACT_INT = 2**53
+"""Largest integer magnitude a number field takes: beyond it an integer does not become the same float."""
 POSE_KEYS = ("xyz", "rpy")
 
 ToRadians: TypeAlias = Callable[[float], float]
 """An angle in the file's ``angle_unit`` to radians (see :func:`angle_unit`)."""
 
 
-def read_toml(path: Path, what: str = "description file") -> dict[str, Any]:
-    """The parsed TOML of the file at ``path``; ``what`` names it in messages."""
+def read_toml(path: str | os.PathLike[str], what: str = "description file") -> dict[str, Any]:
+    """The parsed TOML of the file at ``path``; ``what`` names it in messages.
+
+    The one reader of every description file (and of the files a description refers to): a regular
+    file of at most :data:`~.toml_limits.MAX_TOML_BYTES`, read without blocking
+    (:func:`kinematics.files.read_bounded`), nesting and key lengths checked before parsing and every
+    integer after (:mod:`.toml_limits`).
+    """
+    if not _exists(path):
+        raise KinematicsError(f"{what} not found: {os.fspath(path)!s:.200}")
+    data = read_bounded(path, MAX_TOML_BYTES, f"{what} {str(path)!r:.200}")
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise KinematicsError(f"{what} not found: {path}") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise KinematicsError(f"cannot read {what} {path}: {error}") from None
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise KinematicsError(f"cannot read {what} {path}: not UTF-8 text ({error})") from None
+    check_structure(text, str(path))
     try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise KinematicsError(f"{path}: not valid TOML: {error}") from None
+        parsed = tomllib.loads(text)
+    except (ValueError, RecursionError) as error:  # TOMLDecodeError is a ValueError; so is int()'s digit limit
+        raise KinematicsError(f"{path}: not valid TOML: {' '.join(str(error).split())[:300]}") from None
+    check_numbers(parsed, str(path))
+    return parsed
+
+
+def _exists(path: str | os.PathLike[str]) -> bool:
+    try:
+        return os.path.lexists(path)
+    except (OSError, ValueError):  # a NUL byte: read_bounded says what is wrong
+        return True
 
 
 def angle_unit(data: dict[str, Any]) -> ToRadians:
     """The converter to radians for the file's ``angle_unit`` (``"rad"``, the default, or ``"deg"``)."""
     unit = string(data.get("angle_unit", "rad"), "angle_unit")
     if unit not in ANGLE_UNITS:
-        raise KinematicsError(f"angle_unit must be one of {', '.join(ANGLE_UNITS)}; got {unit!r}")
+        raise KinematicsError(f"angle_unit must be one of {', '.join(ANGLE_UNITS)}; got {unit!r:.80}")
     return math.radians if unit == "deg" else float
 
 
@@ -82,14 +103,18 @@ def check_keys(table: dict[str, Any], required: Sequence[str], optional: Sequenc
 
 
 def describe(value: object) -> str:
-    """The type and value of ``value``, for messages."""
-    return f"{type(value).__name__} {value!r}"
+    """The type and value of ``value``, for messages (cut to 100 characters: a hostile value stays short)."""
+    text = repr(value)
+    return f"{type(value).__name__} {text if len(text) <= 100 else text[:96] + ' ...'}"
 
 
 def number(value: object, where: str) -> float:
     """``value`` as a float: a finite TOML integer or float (not a bool)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise KinematicsError(f"{where} must be a number; got {describe(value)}")
+    if isinstance(value, int) and not -MAX_EXACT_INT <= value <= MAX_EXACT_INT:
+        raise KinematicsError(f"{where} must be a number within ±2**53 if an integer; got one of "
+                              f"{value.bit_length()} bits")
     if not math.isfinite(value):
         raise KinematicsError(f"{where} must be finite; got {value}")
     return float(value)

@@ -14,6 +14,7 @@ frames (x rolling, y along the axle). A mobile manipulator mounts an arm — a D
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +25,7 @@ from numpy.typing import NDArray
 
 from ..dh import DHTable
 from ..errors import KinematicsError
+from ..files import is_inside
 from ..urdf import parse_urdf, read_urdf
 from ..validation import check_name
 from .dh import table_from_description
@@ -144,6 +146,8 @@ class MobileManipulator:
     prefix: str = ""
     arm_table: DHTable | None = None
     description: str = ""
+    arm_path: Path | None = None
+    """The arm's URDF file, when the arm is one: its relative and ``package://`` mesh paths resolve from there."""
 
     @property
     def ee_frame(self) -> str | None:
@@ -184,7 +188,7 @@ def base_from_description(data: dict[str, Any]) -> MobileBase:
     to_rad = angle_unit(data)
     drive = string(data["drive"], "drive")
     if drive not in DRIVES:
-        raise KinematicsError(f"drive must be one of {', '.join(DRIVES)}; got {drive!r}")
+        raise KinematicsError(f"drive must be one of {', '.join(DRIVES)}; got {drive!r:.80}")
     footprint = data["footprint"]
     if not isinstance(footprint, dict):
         raise KinematicsError(f"footprint must be a table with keys size and xyz; got {describe(footprint)}")
@@ -211,7 +215,7 @@ def _wheel(row: dict[str, Any], where: str, to_rad: ToRadians) -> Wheel:
     check_keys(row, WHEEL_REQUIRED, WHEEL_OPTIONAL, where)
     kind = string(row["type"], f"{where}.type")
     if kind not in WHEEL_TYPES:
-        raise KinematicsError(f"{where}.type must be one of {', '.join(WHEEL_TYPES)}; got {kind!r}")
+        raise KinematicsError(f"{where}.type must be one of {', '.join(WHEEL_TYPES)}; got {kind!r:.80}")
     radius = _numbers([row["radius"]], 1, f"{where}.radius", positive=True)[0]
     width = _numbers([row.get("width", radius / 2)], 1, f"{where}.width", positive=True)[0]
     return Wheel(
@@ -229,7 +233,7 @@ def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileMa
     base and arm are read relative to ``folder``."""
     check_keys(data, MANIPULATOR_REQUIRED, MANIPULATOR_OPTIONAL, "the top level")
     to_rad = angle_unit(data)
-    base_path = folder / string(data["base"], "base")
+    base_path = referenced_path(folder, data["base"], "base")
     base = _referenced(base_path, "base", "mobile_base", base_from_description)
     arm = data["arm"]
     if not isinstance(arm, dict):
@@ -237,13 +241,14 @@ def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileMa
             f"arm must be a table with keys {', '.join(ARM_REQUIRED + ARM_OPTIONAL)}; got {describe(arm)}"
         )
     check_keys(arm, ARM_REQUIRED, ARM_OPTIONAL, "arm")
-    arm_path = folder / string(arm["description"], "arm.description")
+    arm_path = referenced_path(folder, arm["description"], "arm.description")
     prefix = string(arm.get("prefix", ""), "arm.prefix")
     if prefix:
         check_name(prefix, "arm.prefix")
     mount = pose({k: arm[k] for k in ("xyz", "rpy") if k in arm}, "arm", to_rad)
+    urdf_file = None
     if arm_path.suffix == ".urdf":
-        text, _ = read_urdf(arm_path)
+        text, urdf_file = read_urdf(arm_path)
         parse_urdf(text)
         table = None
     elif arm_path.suffix == ".toml":
@@ -251,12 +256,26 @@ def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileMa
         text = table.to_urdf()
     else:
         raise KinematicsError(
-            f"arm.description must be a .toml (kind = \"dh\") description or a .urdf file; got {arm_path.name!r}"
+            f"arm.description must be a .toml (kind = \"dh\") description or a .urdf file; got {arm_path.name!r:.80}"
         )
     manipulator = MobileManipulator(check_name(string(data["name"], "name"), "name"), base, text, mount, prefix, table,
-                                    string(data.get("description", ""), "description"))
+                                    string(data.get("description", ""), "description"), urdf_file)
     manipulator.to_urdf()  # name clashes between base and arm surface here, at load time
     return manipulator
+
+
+def referenced_path(folder: Path, value: object, key: str) -> Path:
+    """The file that ``value`` (the string under ``key``) names, relative to the description's ``folder``; it must
+    stay inside that folder once every symbolic link is followed (no absolute paths, no ``..`` out of it)."""
+    name = string(value, key)
+    if not name or "\x00" in name or os.path.isabs(name) or name.startswith("~"):
+        raise KinematicsError(f"{key} must be a path relative to the description's folder; got {name!r:.80}")
+    path = folder / name
+    if not is_inside(path, folder):
+        raise KinematicsError(
+            f"{key} must name a file inside the description's folder {str(folder)!r:.200}; {name!r:.80} lies outside it"
+        )
+    return path
 
 
 def _referenced(path: Path, key: str, kind: str, build: Callable[[dict[str, Any]], _Description]) -> _Description:
@@ -267,7 +286,7 @@ def _referenced(path: Path, key: str, kind: str, build: Callable[[dict[str, Any]
         raise KinematicsError(f"{key}: {error}") from None
     if data.get("kind") != kind:
         raise KinematicsError(
-            f"{key} must name a kind = \"{kind}\" description; {path} has kind {data.get('kind')!r}"
+            f"{key} must name a kind = \"{kind}\" description; {path} has kind {data.get('kind')!r:.80}"
         )
     try:
         return build(data)

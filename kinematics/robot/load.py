@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from ..descriptions import load_description
+from ..descriptions import MobileManipulator, load_description
 from ..dh import DHTable
 from ..errors import URDFError
 from .example_robot_data import ROBOTS, share_dir, urdf_path
@@ -26,7 +26,9 @@ def load(source: str | os.PathLike[str] | bytes) -> Robot:
         description = load_description(source)
         if isinstance(description, DHTable):
             return Robot.from_dh(description)
-        return Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame)  # a mobile base or manipulator
+        # a mobile base or manipulator; an arm's meshes resolve from the arm's URDF file
+        arm_path = description.arm_path if isinstance(description, MobileManipulator) else None
+        return Robot(description.to_urdf(), ee_frame=description.ee_frame, urdf_path=arm_path)
     if isinstance(source, str) and not source.lstrip("\ufeff \t\r\n").startswith("<") and not _exists(source):
         raise URDFError(
             f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), "

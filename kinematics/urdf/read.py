@@ -20,6 +20,8 @@ from pathlib import Path
 from typing import cast
 
 from ..errors import URDFError
+from ..files import read_bounded
+from .depth import stack_bytes, tree_depth_limit
 
 MAX_URDF_BYTES = 16 * 2**20
 """Largest URDF accepted [bytes]; the biggest robot in example-robot-data (tiago_dual) has 0.2 MiB."""
@@ -30,7 +32,8 @@ MAX_DEPTH = 64
 MAX_ATTRIBUTES = 64
 """Most attributes on one element (URDF uses at most 12); urdfdom's XML parser is quadratic in them."""
 MAX_LINKS = 10_000
-"""Most links (and so joints) accepted; Pinocchio's frame lookup is quadratic in their number."""
+"""Most links (and so joints) accepted; Pinocchio's frame lookup is quadratic in their number. How deep the
+tree may be is :func:`kinematics.urdf.depth.tree_depth_limit` (Pinocchio's parser recurses per joint)."""
 MAX_DOF = 128
 """Most degrees of freedom accepted: Pinocchio's Data holds tensors of nv³ numbers (128 DOF ≈ 130 MB)."""
 MAX_MAGNITUDE = 1e9
@@ -74,17 +77,8 @@ def read_urdf(source: str | os.PathLike[str] | bytes) -> tuple[str, Path | None]
     if not isinstance(source, (str, os.PathLike)):
         raise URDFError(f"source must be a URDF path or URDF XML text; got {type(source).__name__}")
     path, shown = Path(source), _short(str(source))
-    try:
-        is_file = path.is_file()
-        size = path.stat().st_size if is_file else 0
-        data = path.read_bytes() if is_file and size <= MAX_URDF_BYTES else b""
-    except (OSError, ValueError) as error:  # a name too long, a NUL byte, no permission
-        raise URDFError(f"cannot read URDF file {shown}: {getattr(error, 'strerror', None) or error}") from None
-    if not is_file:
-        raise URDFError(f"URDF file {shown} does not exist (or is not a file)")
-    if size > MAX_URDF_BYTES:
-        raise URDFError(f"URDF file {shown} is {size} bytes; at most {MAX_URDF_BYTES} are accepted")
-    return _decoded(_checked_size(data, f"URDF file {shown}"), f"URDF file {shown}").lstrip("\ufeff"), path
+    data = read_bounded(path, MAX_URDF_BYTES, f"URDF file {shown}", URDFError)  # regular files only, never blocking
+    return _decoded(data, f"URDF file {shown}").lstrip("\ufeff"), path
 
 
 def _checked_size(data: bytes, what: str) -> bytes:
@@ -270,18 +264,28 @@ def _check_joint(joint: ET.Element, links: set[str], joints: set[str], parent_of
 
 
 def _check_acyclic(links: list[str], parent_of: dict[str, tuple[str, str]], root: str) -> None:
-    """Every link must hang from ``root``; a link that does not lies on (or below) a cycle."""
+    """Every link must hang from ``root`` (a link that does not lies on, or below, a cycle), and no path
+    from the root may be deeper than :func:`~kinematics.urdf.depth.tree_depth_limit` joints."""
     children: dict[str, list[str]] = {}
     for child, (parent, _) in parent_of.items():
         children.setdefault(parent, []).append(child)
-    reached, stack = {root}, [root]
+    depth, stack = {root: 0}, [root]
     while stack:
-        for child in children.get(stack.pop(), ()):
-            reached.add(child)
+        parent = stack.pop()
+        for child in children.get(parent, ()):
+            depth[child] = depth[parent] + 1
             stack.append(child)
-    if len(reached) < len(links):
-        link, path = next(name for name in links if name not in reached), set()
+    if len(depth) < len(links):
+        link, path = next(name for name in links if name not in depth), set()
         while link not in path:
             path.add(link)
             link = parent_of[link][0]
         raise URDFError(f"URDF joints form a cycle through link {_short(link)}")
+    deepest = max(depth, key=depth.__getitem__)
+    limit = tree_depth_limit()
+    if depth[deepest] > limit:
+        raise URDFError(
+            f"URDF tree is {depth[deepest]} joints deep (from link {_short(root)} to {_short(deepest)}); at most "
+            f"{limit} are accepted: Pinocchio's parser recurses once per joint, fixed ones included, and overflows "
+            f"the stack on deep trees (this thread's is {stack_bytes() / 2**20:.3g} MiB; see kinematics.urdf.depth)"
+        )

@@ -5,7 +5,10 @@ its server running when the owner forgets ``close()``. :class:`Server` starts th
 instead (``python -m kinematics.viewer.server``): it serves on ``127.0.0.1`` from port
 ``DEFAULT_PORT`` upward, or on exactly the port asked for; it is in a process group of its own,
 which :meth:`Server.close` and an ``atexit`` hook end; and it exits by itself once its parent
-process is gone (even after ``kill -9``).
+process is gone (even after ``kill -9``). Only the process that started a server stops it: a child
+made by ``os.fork()`` inherits the ``Server`` and its ``atexit`` hook, and leaves the server alone.
+Every request must name a loopback host and come from the server's own origin
+(:mod:`kinematics.viewer.security`), so a page whose DNS name rebinds to 127.0.0.1 gets nothing.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from typing import TYPE_CHECKING
 from ..errors import KinematicsError
 
 if TYPE_CHECKING:
+    import tornado.httputil
     import tornado.web
 
 HOST = "127.0.0.1"
@@ -42,6 +46,8 @@ class Server:
     """A running meshcat server: ``url`` (the page) and ``zmq_url`` (the command socket)."""
 
     def __init__(self, port: int | None = None) -> None:
+        self.owner = os.getpid()
+        """The process that started the server: the only one that may stop it."""
         command = [sys.executable, "-u", "-m", "kinematics.viewer.server", "--parent", str(os.getpid())]
         if port is not None:
             command += ["--port", str(port)]
@@ -82,8 +88,11 @@ class Server:
         return fields
 
     def close(self) -> None:
-        """End the server and everything in its process group; safe to call twice."""
+        """End the server and everything in its process group; safe to call twice. In any process but the one
+        that started the server (a child made by ``os.fork()``) it does nothing."""
         atexit.unregister(self.close)
+        if os.getpid() != self.owner:
+            return
         if self.process.poll() is None:
             _signal_group(self.process.pid, signal.SIGTERM)
             with contextlib.suppress(subprocess.TimeoutExpired):
@@ -93,6 +102,32 @@ class Server:
             self.process.wait()
         if self.process.stdout and not self.process.stdout.closed:
             self.process.stdout.close()
+
+
+def guard_tornado(app: tornado.web.Application) -> tornado.web.Application:
+    """``app`` with a first route that answers 403 to every request :func:`kinematics.viewer.security.refusal`
+    refuses (a Host that is no loopback name, a foreign Origin), whatever its path; returns ``app``."""
+    import tornado.routing
+    import tornado.web
+
+    from .security import refusal
+
+    def reason(request: tornado.httputil.HTTPServerRequest) -> str | None:
+        return refusal(request.headers.get("Host"), request.headers.get("Origin"))
+
+    class Refused(tornado.routing.Matcher):
+        def match(self, request: tornado.httputil.HTTPServerRequest) -> dict[str, object] | None:
+            return None if reason(request) is None else {}
+
+    class Forbidden(tornado.web.RequestHandler):
+        def prepare(self) -> None:
+            self.set_status(403)
+            self.set_header("Content-Type", "text/plain; charset=utf-8")
+            self.finish(f"403 Forbidden: {reason(self.request)}\n")
+
+    router = app.default_router
+    router.rules.insert(0, router.process_rule(tornado.routing.Rule(Refused(), Forbidden)))
+    return app
 
 
 def _signal_group(pgid: int, sig: int) -> None:
@@ -108,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     class LocalBridge(ZMQWebSocketBridge):
         def make_app(self) -> tornado.web.Application:
             app = super().make_app()
+            guard_tornado(app)  # loopback Host names and same-origin requests only
             app.listen = functools.partial(app.listen, address=HOST)  # meshcat listens on every interface
             return app
 

@@ -7,6 +7,12 @@ At many random configurations within the limits, compare
   from DH frames where there is a table and from the joint axes otherwise;
 * Pinocchio's Jacobian with finite differences on the manifold (``pin.integrate``), and
   the user-coordinate Jacobian with central differences in user coordinates.
+
+Long chains. yourdfpy computes a pose as a product over the path (through numpy's
+``multi_dot``, whose ordering step is cubic in the path length): 0.06 s for 64 joints, 42 s for
+500, a RecursionError near 1,000. Its row is therefore skipped, with the reason in the table,
+for frames more than :data:`YOURDFPY_MAX_DEPTH` joints below the root; yourdfpy's model is built once
+per robot and thread.
 """
 
 from __future__ import annotations
@@ -29,6 +35,9 @@ if TYPE_CHECKING:
 
 FD_STEP = 1e-6
 """Finite-difference step [rad or m]."""
+YOURDFPY_MAX_DEPTH = 64
+"""Deepest frame (joints from the root, fixed ones included) compared with yourdfpy; deeper ones skip the row."""
+YOURDFPY_ROW = "FK vs yourdfpy"
 
 
 @dataclass(frozen=True)
@@ -39,10 +48,12 @@ class CheckRow:
     samples: int
     deviation: float
     tolerance: float
+    skipped: str = ""
+    """Why the comparison was not made (empty when it was)."""
 
     @property
     def ok(self) -> bool:
-        return self.deviation <= self.tolerance
+        return bool(self.skipped) or self.deviation <= self.tolerance
 
 
 def check_robot(robot: Robot, samples: int = 100, rng: int | np.random.Generator | None = 0, frame: str | None = None,
@@ -60,10 +71,13 @@ def check_robot(robot: Robot, samples: int = 100, rng: int | np.random.Generator
         rows.append(CheckRow(
             "Jacobian vs DH construction (Eqs. 3.213-3.217)", samples,
             _max(lambda q: robot.jacobian(q) - dh_geometric_jacobian(dh, q), Q), exact_tol))
-    urdf_fk = _yourdfpy_fk(robot)
-    if urdf_fk is not None:
+    depth = frame_depth(robot, frame)
+    if depth > YOURDFPY_MAX_DEPTH:
+        rows.append(CheckRow(YOURDFPY_ROW, 0, 0.0, exact_tol, skipped=(
+            f"{frame} is {depth} joints deep; yourdfpy's FK is cubic in the depth (limit {YOURDFPY_MAX_DEPTH})")))
+    elif (urdf_fk := robot.thread_cache(("crosscheck", "yourdfpy"), _yourdfpy_fk, robot)[0]) is not None:
         rows.append(CheckRow(
-            "FK vs yourdfpy", samples, _max(lambda q: robot.fk(q, frame) - urdf_fk(q, frame), Q), exact_tol))
+            YOURDFPY_ROW, samples, _max(lambda q: robot.fk(q, frame) - urdf_fk(q, frame), Q), exact_tol))
     rows.append(CheckRow(
         "Jacobian vs joint-axis construction (Eq. 3.217)", samples,
         _max(lambda q: robot.jacobian(q, frame) - axis_jacobian(robot, q, frame), Q), exact_tol))
@@ -77,7 +91,19 @@ def check_robot(robot: Robot, samples: int = 100, rng: int | np.random.Generator
 
 
 def _max(deviation: Callable[[NDArray[np.float64]], NDArray[np.float64]], Q: NDArray[np.float64]) -> float:
-    return float(max((np.abs(deviation(q)).max() for q in Q), default=0.0))
+    """The largest |entry| of ``deviation(q)`` over the rows of Q (0 for empty ones: a robot without joints)."""
+    return float(max((np.abs(d).max(initial=0.0) for d in map(deviation, Q)), default=0.0))
+
+
+def frame_depth(robot: Robot, frame: str) -> int:
+    """Joints (fixed ones included) on the path from the root to ``frame``."""
+    model = robot.model
+    f, depth = robot.frame_id(frame), 0
+    joint_types = (pin.FrameType.JOINT, pin.FrameType.FIXED_JOINT)
+    while f > 0:
+        depth += model.frames[f].type in joint_types
+        f = model.frames[f].parentFrame
+    return depth
 
 
 def axis_jacobian(robot: Robot, q: NDArray[np.float64], frame: str) -> NDArray[np.float64]:
@@ -146,16 +172,16 @@ def user_fd_jacobian(robot: Robot, q: NDArray[np.float64], frame: str) -> NDArra
     return J
 
 
-def _yourdfpy_fk(robot: Robot) -> Callable[[ArrayLike, str], NDArray[np.float64]] | None:
-    """FK by yourdfpy on the same URDF text, or None where yourdfpy cannot model the robot."""
+def _yourdfpy_fk(robot: Robot) -> tuple[Callable[[ArrayLike, str], NDArray[np.float64]] | None]:
+    """(FK by yourdfpy on the same URDF text,), or (None,) where yourdfpy cannot model the robot."""
     try:
         urdf = yourdfpy.URDF.load(
             io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False, build_collision_scene_graph=False
         )
     except Exception:  # yourdfpy raises assorted errors on URDF features it lacks
-        return None
+        return (None,)
     if any(j.type in ("planar", "floating") for j in urdf.robot.joints):
-        return None
+        return (None,)
     index = {name: i for i, name in enumerate(robot.joint_names)}
     actuated = [name for name in urdf.actuated_joint_names if name in index]
     mimic = {j.name: j.mimic for j in urdf.robot.joints if j.mimic is not None and j.name in index}
@@ -168,7 +194,7 @@ def _yourdfpy_fk(robot: Robot) -> Callable[[ArrayLike, str], NDArray[np.float64]
         urdf.update_cfg({name: q[index[name]] for name in actuated})
         return urdf.get_transform(frame, root)
 
-    return fk
+    return (fk,)
 
 
 def format_rows(rows: list[CheckRow]) -> str:
@@ -176,6 +202,9 @@ def format_rows(rows: list[CheckRow]) -> str:
     width = max(len(r.name) for r in rows)
     lines = [f"{'comparison':<{width}}  samples  max deviation  tolerance  result"]
     for r in rows:
+        if r.skipped:
+            lines.append(f"{r.name:<{width}}  skipped: {r.skipped}")
+            continue
         lines.append(
             f"{r.name:<{width}}  {r.samples:7d}  {r.deviation:13.3e}  {r.tolerance:9.1e}  "
             f"{'ok' if r.ok else 'MISMATCH'}"

@@ -297,7 +297,7 @@ def check(args: argparse.Namespace) -> int:
             n = min(CHECK_CHUNK, args.samples - start)
             for row in check_robot(robot, samples=n, rng=rng, frame=args.frame):
                 old = rows.get(row.name)
-                rows[row.name] = row if old is None else CheckRow(
+                rows[row.name] = row if old is None or row.skipped else CheckRow(
                     row.name, old.samples + n, max(old.deviation, row.deviation), row.tolerance)
             bar.update(n)
     results = list(rows.values())

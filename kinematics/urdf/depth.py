@@ -20,12 +20,16 @@ STACK_PER_JOINT = 4096
 UNLIMITED_MAIN_STACK = 64 * 2**20
 """[bytes] Stack assumed for the main thread when its limit (``ulimit -s``) is unlimited."""
 DEFAULT_THREAD_STACK = 2 * 2**20
-"""[bytes] glibc's stack for a new thread when ``ulimit -s`` is unlimited (else it is that limit)."""
+"""[bytes] glibc's stack for a new thread when ``ulimit -s`` is unlimited (else it is that limit); used only
+where the C library cannot be asked."""
 
 
 def stack_bytes() -> int:
-    """The calling thread's stack size [bytes], as far as it can be known: the main thread's limit
-    (``RLIMIT_STACK``), else the size ``threading.stack_size`` set, else glibc's default for new threads."""
+    """The calling thread's stack size [bytes]: what the C library says (``pthread_getattr_np``), or, where it
+    cannot be asked, the main thread's limit (``RLIMIT_STACK``) and glibc's default for other threads."""
+    size = _pthread_stack_size()
+    if size:
+        return size
     try:
         import resource
     except ImportError:  # pragma: no cover  (not a Unix): nothing better to go on than the usual size
@@ -34,7 +38,28 @@ def stack_bytes() -> int:
     unlimited = soft == resource.RLIM_INFINITY or soft < 0
     if threading.current_thread() is threading.main_thread():
         return UNLIMITED_MAIN_STACK if unlimited else soft
-    return threading.stack_size() or (DEFAULT_THREAD_STACK if unlimited else soft)
+    return DEFAULT_THREAD_STACK if unlimited else soft  # (threading.stack_size() cannot be read without resetting it)
+
+
+def _pthread_stack_size() -> int:
+    """The calling thread's stack size from glibc's ``pthread_getattr_np``, or 0 where that is not available."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None)
+        libc.pthread_self.restype = ctypes.c_ulong
+        attributes = ctypes.create_string_buffer(256)  # a pthread_attr_t: 56 bytes on x86-64, 64 on arm64
+        if libc.pthread_getattr_np(ctypes.c_ulong(libc.pthread_self()), attributes) != 0:
+            return 0
+        try:
+            base, size = ctypes.c_void_p(), ctypes.c_size_t()
+            if libc.pthread_attr_getstack(attributes, ctypes.byref(base), ctypes.byref(size)) != 0:
+                return 0
+            return int(size.value)
+        finally:
+            libc.pthread_attr_destroy(attributes)
+    except (OSError, AttributeError, ValueError):  # no C library to ask, or no such function in it
+        return 0
 
 
 def tree_depth_limit() -> int:

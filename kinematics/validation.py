@@ -80,10 +80,13 @@ def check_scalar(value: object, name: str, positive: bool = False, nonnegative: 
     return number
 
 
-def check_count(value: object, name: str, minimum: int = 1) -> int:
-    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum``."""
+def check_count(value: object, name: str, minimum: int = 1, maximum: int | None = None) -> int:
+    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum`` (and at most
+    ``maximum``, if given)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise KinematicsError(f"{name} must be an integer >= {minimum}; got {_describe(value)}")
+    if maximum is not None and value > maximum:
+        raise KinematicsError(f"{name} must be an integer in {minimum}..{maximum}; got {_describe(value)}")
     return int(value)
 
 

@@ -17,6 +17,7 @@ import argparse
 import atexit
 import contextlib
 import functools
+import numbers
 import os
 import selectors
 import signal
@@ -42,10 +43,20 @@ PARENT_POLL = 0.5
 """[s] How often the server checks that its parent process still exists."""
 
 
+def check_port(port: object) -> int | None:
+    """``port`` as an int in 1..65535 (a numpy integer too, never a bool), or None."""
+    if port is None:
+        return None
+    if isinstance(port, bool) or not isinstance(port, numbers.Integral) or not 0 < int(port) < 65536:
+        raise KinematicsError(f"port must be an integer in 1..65535 or None; got {port!r:.40}")
+    return int(port)
+
+
 class Server:
     """A running meshcat server: ``url`` (the page) and ``zmq_url`` (the command socket)."""
 
     def __init__(self, port: int | None = None) -> None:
+        port = check_port(port)
         self.owner = os.getpid()
         """The process that started the server: the only one that may stop it."""
         command = [sys.executable, "-u", "-m", "kinematics.viewer.server", "--parent", str(os.getpid())]

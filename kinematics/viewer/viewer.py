@@ -23,6 +23,7 @@ from __future__ import annotations
 import html
 import io
 import os
+import warnings
 import webbrowser
 from collections.abc import Sequence
 
@@ -35,10 +36,11 @@ from meshcat.animation import Animation
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError, URDFError
-from ..robot import Robot
-from ..validation import check_array, check_count, check_scalar
+from ..robot import Robot, load
+from ..validation import check_array, check_choice, check_count, check_scalar
+from .meshes import BAD_MESH, STAND_IN_SIZE, MeshBudget, MeshWarning, mesh_geometry
 from .scene import Window
-from .server import Server
+from .server import Server, check_port
 
 FRAME_SCALE = 0.1
 """[m] Length of the axes of a frame triad in a scene without a robot."""
@@ -56,7 +58,10 @@ CAMERA_MIN_SIZE = 0.3
 """[m] Smallest robot size the first camera position assumes."""
 HEADINGS = 10
 """Largest number of heading triads drawn along a planar path."""
-MESH_FORMATS = {".stl": g.StlMeshGeometry, ".dae": g.DaeMeshGeometry, ".obj": g.ObjMeshGeometry}
+MAX_REPETITIONS = 2**31 - 1
+"""Most repetitions of an animation (the browser's animation player counts them in 32 bits)."""
+MAX_HEIGHT = 100_000
+"""[px] Tallest inline view."""
 # meshcat's cylinders stand on their y axis, URDF's on z: turn y onto z
 _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
@@ -68,17 +73,27 @@ class Viewer:
     (default ``robot.neutral()``); ``serve``: start a server (False: record the scene only, for
     :meth:`static_html`); ``port``: the HTTP port (default: the first free one from 7000; a port
     given but taken is an error); ``open_browser``: open the page in the default browser;
-    ``frame_scale`` [m]: the length of the triad axes (default: a tenth of the robot's reach, 2 to 10 cm).
+    ``frame_scale`` [m]: the length of the triad axes (default: a tenth of the robot's reach, 2 to 10 cm);
+    ``bad_mesh``: what a mesh file that cannot be read does (missing, too large, not what its suffix
+    says; see :mod:`kinematics.viewer.meshes`) — ``"raise"`` a URDFError (the default) or ``"warn"``
+    (a :class:`~kinematics.viewer.meshes.MeshWarning`) and draw a 5 cm box in its place.
+    A ``robot`` given as a string or path is loaded with :func:`kinematics.load` (``Viewer("panda")``).
     """
 
-    def __init__(self, robot: Robot | None = None, q: ArrayLike | None = None, *, serve: bool = True,
-                 port: int | None = None, open_browser: bool = False, frame_scale: float | None = None) -> None:
+    def __init__(self, robot: Robot | str | os.PathLike[str] | None = None, q: ArrayLike | None = None, *,
+                 serve: bool = True, port: int | None = None, open_browser: bool = False,
+                 frame_scale: float | None = None, bad_mesh: str = "raise") -> None:
+        if isinstance(robot, (str, os.PathLike)):
+            robot = load(robot)
+        elif robot is not None and not isinstance(robot, Robot):
+            raise KinematicsError(f"robot must be a Robot, anything kinematics.load takes (a name, a path) or None; "
+                                  f"got {type(robot).__name__}")
         self.robot = robot
         self.frame_scale = None if frame_scale is None else check_scalar(frame_scale, "frame_scale", positive=True)
+        self._bad_mesh = check_choice(bad_mesh, "bad_mesh", BAD_MESH)
+        port = check_port(port)
         self.server: Server | None = None
         if serve:
-            if port is not None and (not isinstance(port, int) or not 0 < port < 65536):
-                raise KinematicsError(f"port must be an integer in 1..65535; got {port!r}")
             self.server = Server(port)
         self.window = Window(self.server.zmq_url if self.server else None)
         self.vis = meshcat.Visualizer(window=self.window)
@@ -108,7 +123,7 @@ class Viewer:
             self.vis["frames/world"].set_object(g.triad(self.frame_scale))
             return
         model = self.robot.model
-        visuals = _visuals(self.robot)
+        visuals = _visuals(self.robot, self._bad_mesh)
         self._links: dict[str, int | None] = {}
         for link in visuals:
             fid = model.getFrameId(link, pin.FrameType.BODY)
@@ -189,13 +204,16 @@ class Viewer:
             path[k] = poses["frames/ee"][:3, 3]
         self.display(Q[-1])
         self.show_line("path/ee", path)
-        self.vis.set_animation(animation, play=play, repetitions=check_count(repetitions, "repetitions"))
+        self.vis.set_animation(animation, play=play,
+                               repetitions=check_count(repetitions, "repetitions", maximum=MAX_REPETITIONS))
         return path
 
     def show_line(self, name: str, points: ArrayLike, color: int = PATH_COLOR) -> None:
-        """A polyline through ``points`` (N, 3) [m] at scene path ``name``."""
+        """A polyline through ``points`` (N, 3) [m] at scene path ``name``; ``color`` is 0xRRGGBB."""
         points = check_array(points, "points", (None, 3), batch=False)
-        line = g.Line(g.PointsGeometry(points.T.astype(np.float32)), g.LineBasicMaterial(color=color))
+        if isinstance(color, (bool, np.bool_)) or not isinstance(color, (int, np.integer)) or not 0 <= color < 2**24:
+            raise KinematicsError(f"color must be an integer 0xRRGGBB in 0..0xFFFFFF; got {color!r:.40}")
+        line = g.Line(g.PointsGeometry(points.T.astype(np.float32)), g.LineBasicMaterial(color=int(color)))
         self.vis[name].set_object(line)
 
     def show_points(
@@ -252,10 +270,13 @@ class Viewer:
             raise KinematicsError(f"path: cannot write {str(path)!r}: {error.strerror or error}") from None
 
     def inline_html(self, height: int = 400) -> str:
-        """The static page in an ``<iframe srcdoc>``: shows in a notebook cell, and in a saved notebook, without
-        a server."""
+        """The static page in an ``<iframe srcdoc>`` ``height`` pixels tall: shows in a notebook cell, and in a saved
+        notebook, without a server."""
+        pixels = check_scalar(height, "height", positive=True)
+        if pixels > MAX_HEIGHT:
+            raise KinematicsError(f"height must be at most {MAX_HEIGHT} pixels; got {pixels:g}")
         return (f'<iframe srcdoc="{html.escape(self.static_html(), quote=True)}" '
-                f'style="width: 100%; height: {int(height)}px; border: none"></iframe>')
+                f'style="width: 100%; height: {max(round(pixels), 1)}px; border: none"></iframe>')
 
     def _repr_html_(self) -> str:
         return self.inline_html()
@@ -278,27 +299,31 @@ def _planar_pose(x: float, y: float, theta: float) -> NDArray[np.float64]:
     return np.array([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1.0]])
 
 
-def _visuals(robot: Robot) -> dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]]:
-    """Link name → [(meshcat geometry, material, 4×4 pose in the link frame)] from the robot's URDF."""
+def _visuals(
+    robot: Robot, bad_mesh: str = "raise"
+) -> dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]]:
+    """Link name → [(meshcat geometry, material, 4×4 pose in the link frame)] from the robot's URDF; an unreadable
+    mesh raises URDFError (``bad_mesh="raise"``) or becomes a box with a MeshWarning (``"warn"``)."""
     try:
         urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode("utf-8")), load_meshes=False,
                                   build_scene_graph=False, build_collision_scene_graph=False)
     except Exception as error:  # yourdfpy raises assorted errors on what it cannot read
         raise URDFError(f"the visuals of robot {robot.name!r} cannot be read: {error}") from None
     colors = {m.name: m.color.rgba for m in urdf.robot.materials if m.color is not None}
-    meshes: dict[str, str | bytes] = {}
+    meshes: dict[str, g.MeshGeometry] = {}
+    budget = MeshBudget()
     out: dict[str, list[tuple[g.Geometry, g.Material, NDArray[np.float64]]]] = {}
     for link in urdf.robot.links:
         out[link.name] = []
         for visual in link.visuals:
-            geometry, H_shape = _geometry(visual.geometry, robot, meshes)
+            geometry, H_shape = _geometry(visual.geometry, robot, meshes, budget, bad_mesh)
             origin = np.eye(4) if visual.origin is None else np.asarray(visual.origin, dtype=float)
             out[link.name].append((geometry, _material(visual.material, colors), origin @ H_shape))
     return out
 
 
 def _geometry(
-    geometry: yourdfpy.Geometry, robot: Robot, meshes: dict[str, str | bytes]
+    geometry: yourdfpy.Geometry, robot: Robot, meshes: dict[str, g.MeshGeometry], budget: MeshBudget, bad_mesh: str
 ) -> tuple[g.Geometry, NDArray[np.float64]]:
     """A meshcat geometry for a URDF geometry, and the shape's pose (and scale) in the visual frame."""
     if geometry.box is not None:
@@ -308,15 +333,20 @@ def _geometry(
     if geometry.sphere is not None:
         return g.Sphere(float(geometry.sphere.radius)), np.eye(4)
     if geometry.mesh is not None:
-        path = robot.mesh_path(geometry.mesh.filename)
-        kind = MESH_FORMATS.get(path.suffix.lower())
-        if kind is None:
-            raise URDFError(f"mesh {geometry.mesh.filename!r}: the viewer reads {', '.join(MESH_FORMATS)} files")
-        if str(path) not in meshes:
-            meshes[str(path)] = kind.from_file(str(path)).contents
+        filename = geometry.mesh.filename
+        try:
+            path = robot.mesh_path(filename)
+            if str(path) not in meshes:
+                meshes[str(path)] = mesh_geometry(path, f"{filename!r:.80}", budget)
+        except URDFError as error:
+            if bad_mesh == "raise":
+                raise
+            warnings.warn(MeshWarning(f"{error}; drawn as a {STAND_IN_SIZE:g} m box instead"), stacklevel=5)
+            return g.Box([STAND_IN_SIZE] * 3), np.eye(4)
         given = geometry.mesh.scale
         scale = np.ones(3) if given is None else np.broadcast_to(np.asarray(given, float), (3,))
-        return g.MeshGeometry(meshes[str(path)], path.suffix.lower()[1:]), np.diag([*scale, 1.0])
+        cached = meshes[str(path)]  # one contents object per file, a new uuid per visual
+        return g.MeshGeometry(cached.contents, cached.mesh_format), np.diag([*scale, 1.0])
     raise URDFError("a visual has no box, cylinder, sphere or mesh geometry")
 
 
@@ -327,6 +357,6 @@ def _material(material: yourdfpy.Material | None, colors: dict[str, NDArray[np.f
             rgba = material.color.rgba
         elif material.name in colors:
             rgba = colors[material.name]
-    r, gr, b, a = (float(v) for v in rgba)
+    r, gr, b, a = (min(max(float(v), 0.0), 1.0) for v in rgba)  # URDF colours outside [0, 1] clipped
     color = (round(255 * r) << 16) + (round(255 * gr) << 8) + round(255 * b)
     return g.MeshPhongMaterial(color=color, opacity=a, transparent=a < 1.0)

@@ -8,6 +8,7 @@ MeshWarning and a stand-in box (``bad_mesh="warn"``); memory stays bounded (a su
 
 import json
 import shutil
+import socket
 import subprocess
 import sys
 import textwrap
@@ -160,8 +161,11 @@ def test_a_robot_name_or_path_is_loaded_and_a_numpy_port_is_a_port():
     path = str(ROOT / "robots" / "planar_2r.toml")
     viewer = Viewer(path, serve=False)
     assert viewer.robot is not None and viewer.robot.dof == 2
-    with Viewer(path, port=np.int64(7311)) as served:  # np.int64 used to be rejected
-        assert served.url == "http://127.0.0.1:7311/static/"
+    with socket.socket() as probe:  # a port free right now
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    with Viewer(path, port=np.int64(port)) as served:  # np.int64 used to be rejected
+        assert served.url == f"http://127.0.0.1:{port}/static/"
 
 
 def test_a_mobile_manipulator_whose_arm_urdf_has_meshes_can_be_viewed(tmp_path):

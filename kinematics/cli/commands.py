@@ -24,6 +24,7 @@ from ..robot import Robot, load
 from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_matrix
 from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
+from .encoding import tolerant_streams
 from .tables import format_matrix, format_table, number
 
 EXAMPLES = """examples:
@@ -401,6 +402,7 @@ def build_parser() -> Parser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``kinematics`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    tolerant_streams()  # an ASCII terminal shows "w" for "ω" instead of a UnicodeEncodeError
     args = build_parser().parse_args(shield_negative_numbers(argv))
     try:
         return args.run(args)
@@ -410,6 +412,10 @@ def main(argv: list[str] | None = None) -> int:
     except (KinematicsError, OSError) as error:
         message = " ".join(str(error).split())
         print(f"kinematics {args.command}: error: {message}", file=sys.stderr)
+        return 2
+    except (RecursionError, MemoryError) as error:  # a last guard: input beyond what the checks foresaw
+        what = "nests too deeply" if isinstance(error, RecursionError) else "needs more memory than there is"
+        print(f"kinematics {args.command}: error: the input {what} ({type(error).__name__})", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(file=sys.stderr)

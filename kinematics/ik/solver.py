@@ -52,7 +52,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
-from math import ceil, inf, pi, sqrt
+from math import ceil, hypot, inf, pi, sqrt
 from operator import gt, lt
 from typing import Any, NamedTuple, Protocol, TypeVar
 
@@ -101,6 +101,9 @@ SEED_TABLE_RNG = 20240615
 """Seed of the generator that draws the seed table, so that solves are reproducible."""
 TABLE_STARTS = 2
 """Starts taken from the seed table before random ones; ``q0`` counts as one."""
+FAR_TARGET = 1e15
+"""[m] A target position farther from the origin than this is solved for in its direction at this distance
+(squares of 1e200 overflow, and the seed table holds float32), and its errors measured against the real one."""
 _TWO_PI = 2.0 * pi
 _POSE_MASK = (True,) * 6
 _POSITION_MASK = (True, True, True, False, False, False)
@@ -374,21 +377,51 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
         pose = mask == _POSE_MASK
 
     ik_chain = chain(robot, fid)
-    if pose:
-        goal: PoseGoal | MaskedGoal = PoseGoal(pin.SE3(target))
-    else:
-        assert mask is not None  # checked above whenever the target is not a full pose
-        rows = [k for k in range(6) if mask[k]]
-        p = target[:3, 3].copy() if target.shape == (4, 4) else target.copy()
-        R = target[:3, :3].copy() if target.shape == (4, 4) else None
-        goal = MaskedGoal(p, R, rows, sum(mask[:3]))
+    far, given = _distance(target), target
+    if far > FAR_TARGET:  # solve towards it at FAR_TARGET, where every square stays finite; report the true errors
+        target = _scaled(given, FAR_TARGET / far)
+    goal = _goal(target, pose, mask)
     settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits),
                         callback, tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])
-    return _solve(
+    result = _solve(
         ik_chain, goal, settings, target, mask,
         q0,  # type: ignore[arg-type]  # None or check_q's copy (ndarray.copy() is Any to mypy on Python 3.10)
         max_iter, restarts, solutions, rng,
     )
+    if far <= FAR_TARGET:
+        return result
+    errors = _errors(ik_chain, robot.data, _goal(given, pose, mask), ik_chain.to_pin(result.q))
+    success = errors[0] <= tol_p and errors[1] <= tol_o
+    return IKResult(result.q, success, result.iterations, *errors,
+                    f"the target lies {far:.3g} m from the origin: solved towards it at {FAR_TARGET:g} m; "
+                    f"position error {errors[0]:.3g} m")
+
+
+def _distance(target: NDArray[np.float64]) -> float:
+    """[m] The target position's distance from the world origin, without overflow (math.hypot)."""
+    x, y, z = (target[:3, 3] if target.shape == (4, 4) else target).tolist()
+    return hypot(x, y, z)
+
+
+def _scaled(target: NDArray[np.float64], factor: float) -> NDArray[np.float64]:
+    """A copy of ``target`` (4×4 or a position) with its position scaled by ``factor``."""
+    out = target.copy()
+    if out.shape == (4, 4):
+        out[:3, 3] *= factor
+    else:
+        out *= factor
+    return out
+
+
+def _goal(target: NDArray[np.float64], pose: bool, mask: tuple[bool, ...] | None) -> PoseGoal | MaskedGoal:
+    """The goal of a checked target: a full pose, or a masked target in world axes."""
+    if pose:
+        return PoseGoal(pin.SE3(target))
+    assert mask is not None  # checked whenever the target is not a full pose
+    rows = [k for k in range(6) if mask[k]]
+    p = target[:3, 3].copy() if target.shape == (4, 4) else target.copy()
+    R = target[:3, :3].copy() if target.shape == (4, 4) else None
+    return MaskedGoal(p, R, rows, sum(mask[:3]))
 
 
 def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target: NDArray[np.float64],
@@ -481,7 +514,7 @@ def _errors(chain: Chain, data: pin.Data, goal: PoseGoal | MaskedGoal, q: NDArra
         rotation = pin.log3(goal.rotation @ H.rotation.T) if goal.rotation is not None else np.zeros(3)
         e = np.concatenate([goal.position - H.translation, rotation])[goal.rows]
         dp, dr = e[:goal.split], e[goal.split:]
-    return sqrt(dp.dot(dp)), sqrt(dr.dot(dr))
+    return hypot(*dp.tolist()), hypot(*dr.tolist())  # no overflow for a far target
 
 
 def _descend(chain: Chain, work: Workspace, goal: PoseGoal | MaskedGoal, settings: Settings, q: NDArray[np.float64],

@@ -117,7 +117,7 @@ class Coordinates:
                     lo, hi = model.lowerPositionLimit[joint.idx_q + k], model.upperPositionLimit[joint.idx_q + k]
                     lower[joint.idx_user + k] = lo if abs(lo) < NO_LIMIT_READ else -np.inf
                     upper[joint.idx_user + k] = hi if abs(hi) < NO_LIMIT_READ else np.inf
-        return lower, upper
+        return lower + 0.0, upper + 0.0  # -0.0 + 0.0 is +0.0: upper="-0" must not read as below lower="0"
 
     def check(self, q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
         """Validate user coordinates: ``(dof,)`` or ``(N, dof)``, finite."""

@@ -49,7 +49,9 @@ def resolve_mesh(
     else:
         if urdf_path is None:
             raise URDFError(
-                f"mesh {filename!r:.80} is relative, but the URDF was given as text: pass package_dirs or a file"
+                f"mesh {filename!r:.80} is relative, but the URDF was given as text, which has no folder to resolve "
+                "it from: load the URDF from its file (kinematics.load(path)), or write the mesh as package://PKG/... "
+                "and pass package_dirs"
             )
         relative = os.path.relpath(urdf_path.parent / filename, _package_root(urdf_path))
         roots = [_package_root(urdf_path)]

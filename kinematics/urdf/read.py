@@ -140,7 +140,42 @@ def parse_urdf(text: str) -> ET.Element:
 
 
 def _parse_xml(data: bytes) -> ET.Element:
-    """Parse ``data`` incrementally, stopping at the first element beyond the limits on count, depth and attributes."""
+    """Parse ``data`` incrementally, stopping at the first element beyond the limits on count, depth and attributes.
+
+    Namespace prefixes that the document uses without declaring them (``<sensor:camera>`` in old Gazebo
+    tags, ``<xacro:include>`` in a file that forgot ``xmlns:xacro``) are declared on the root for the parse,
+    each as ``urn:kinematics:undeclared:PREFIX``: urdfdom, which knows no namespaces, reads such files, and
+    so must this check (an undeclared ``xacro:`` element is still refused as unexpanded xacro).
+    """
+    try:
+        return _parse_events(data)
+    except URDFError as error:
+        if "unbound prefix" not in str(error):
+            raise
+        declared = _declare_prefixes(data)
+        if declared is None:
+            raise
+        return _parse_events(declared)
+
+
+_PREFIXED = re.compile(rb"(?:</?|\s)([A-Za-z_][A-Za-z0-9_.\-]*):[A-Za-z_]")
+_PROLOG = re.compile(rb"(?:\s+|<\?.*?\?>|<!--.*?-->)*", re.DOTALL)
+_ROOT_NAME = re.compile(rb"<[A-Za-z_][A-Za-z0-9_.:\-]*")
+
+
+def _declare_prefixes(data: bytes) -> bytes | None:
+    """``data`` with ``xmlns:P="urn:kinematics:undeclared:P"`` on its root element for every prefix P used in it
+    (a later declaration in the document still wins where it applies); None if no root start tag is found."""
+    prefixes = sorted({p for p in _PREFIXED.findall(data) if p.lower() not in (b"xml", b"xmlns")})
+    prolog = _PROLOG.match(data)  # it matches the empty prolog too
+    root = _ROOT_NAME.match(data, prolog.end()) if prolog else None
+    if root is None or not prefixes:
+        return None
+    declarations = b"".join(b' xmlns:%s="urn:kinematics:undeclared:%s"' % (p, p) for p in prefixes[:MAX_ATTRIBUTES])
+    return data[: root.end()] + declarations + data[root.end():]
+
+
+def _parse_events(data: bytes) -> ET.Element:
     parser: ET.XMLPullParser[ET.Element] = ET.XMLPullParser(events=("start", "end"))
     root, depth, count = None, 0, 0
     try:

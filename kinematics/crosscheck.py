@@ -145,7 +145,7 @@ def _manifold_fd_error(robot: Robot, q: NDArray[np.float64], frame: str) -> NDAr
     model, data = robot.model, robot.data
     fid = robot.frame_id(frame)
     q_pin = robot.pinocchio_q(q)
-    J = np.asarray(pin.computeFrameJacobian(model, data, q_pin, fid, pin.LOCAL))
+    J = np.asarray(pin.computeFrameJacobian(model, data, q_pin, fid, pin.LOCAL)).reshape(6, -1)  # (6,) for nv = 1
     pin.forwardKinematics(model, data, q_pin)
     M0 = pin.updateFramePlacement(model, data, fid).copy()
     J_fd = np.empty_like(J)

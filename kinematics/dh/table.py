@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
+from ..urdf.read import MAX_MAGNITUDE
 from ..validation import check_array, check_choice, check_name, check_scalar, check_transform
 from .transform import CONVENTIONS, dh_rows_transform
 from .urdf import table_to_urdf
@@ -30,7 +31,7 @@ JOINT_TYPES = ("revolute", "prismatic", "fixed")
 
 def _number(value: object, field: str) -> float:
     if isinstance(value, (bool, str, bytes)):
-        raise KinematicsError(f"DHLink {field} must be a real number, got {type(value).__name__} {value!r}")
+        raise KinematicsError(f"DHLink {field} must be a real number, got {type(value).__name__} {value!r:.80}")
     return check_scalar(value, f"DHLink {field}")
 
 
@@ -55,7 +56,10 @@ class DHLink:
 
     def __post_init__(self) -> None:
         for field in ("a", "alpha", "d", "theta", "offset"):
-            object.__setattr__(self, field, _number(getattr(self, field), field))
+            value = _number(getattr(self, field), field)
+            if abs(value) > MAX_MAGNITUDE:  # the URDF it becomes would be refused, with a message naming no field
+                raise KinematicsError(f"DHLink {field} must lie within ±{MAX_MAGNITUDE:g} [m or rad]; got {value:g}")
+            object.__setattr__(self, field, value)
         check_choice(self.joint, "DHLink joint", JOINT_TYPES)
         for field in ("lower", "upper"):
             value = getattr(self, field)

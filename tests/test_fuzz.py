@@ -19,6 +19,7 @@ import io
 import math
 import os
 import re
+import resource
 import sys
 import warnings
 from collections import Counter
@@ -48,6 +49,11 @@ CASE_SECONDS = 10.0
 """Wall-clock limit of one generated case: a case that takes longer counts as a hang."""
 CASES: Counter = Counter()
 """Generated cases run, per category of the issue's table."""
+PROBLEMS: dict[str, Counter] = {}
+"""Per category: "crashes" (a process the case ran died of a signal), "hangs" (a case beyond CASE_SECONDS) and
+"foreign" (an exception outside the package's own types and the test's assertions)."""
+PEAKS: dict[str, float] = {}
+"""Per category, the largest growth of this process's peak resident memory during one case [MiB]."""
 
 
 def examples(ci: int, fuzz: int):
@@ -55,19 +61,55 @@ def examples(ci: int, fuzz: int):
     return settings(PROFILE, max_examples=fuzz if FUZZ else ci)
 
 
+def _peak_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
 @contextlib.contextmanager
 def case(category: str):
-    """Count one case of ``category`` and fail it if it runs longer than CASE_SECONDS."""
+    """Count one case of ``category``, fail it if it runs longer than CASE_SECONDS, and file what went wrong."""
     CASES[category] += 1
-    with time_limit(CASE_SECONDS, f"{category} case"):
-        yield
+    problems = PROBLEMS.setdefault(category, Counter())
+    before = _peak_mb()
+    try:
+        with time_limit(CASE_SECONDS, f"{category} case"):
+            yield
+    except TimeoutError:
+        problems["hangs"] += 1
+        raise
+    except BaseException as error:
+        if not isinstance(error, (AssertionError, kin.KinematicsError, pytest.fail.Exception, pytest.skip.Exception,
+                                  KeyboardInterrupt)) and not type(error).__module__.startswith("hypothesis"):
+            problems["foreign"] += 1
+        raise
+    finally:
+        PEAKS[category] = max(PEAKS.get(category, 0.0), _peak_mb() - before)
+
+
+def crashed(category: str, status: int | None) -> bool:
+    """File a process of ``category`` that died of a signal (negative status); True if it did."""
+    if status is not None and status < 0:
+        PROBLEMS.setdefault(category, Counter())["crashes"] += 1
+        return True
+    return False
 
 
 @atexit.register
 def _report():
     if FUZZ and CASES:
-        lines = [f"{'category':<24}{'cases':>8}"] + [f"{c:<24}{n:>8}" for c, n in sorted(CASES.items())]
-        sys.__stdout__.write("\ngenerated cases\n" + "\n".join(lines) + f"\n{'total':<24}{sum(CASES.values()):>8}\n")
+        head = f"{'category':<24}{'cases':>8}{'crashes':>9}{'hangs':>7}{'foreign':>9}{'peak +MiB':>11}"
+        lines = [head] + [
+            f"{c:<24}{n:>8}{PROBLEMS.get(c, Counter())['crashes']:>9}{PROBLEMS.get(c, Counter())['hangs']:>7}"
+            f"{PROBLEMS.get(c, Counter())['foreign']:>9}{PEAKS.get(c, 0.0):>11.1f}" for c, n in sorted(CASES.items())
+        ]
+        total = sum((PROBLEMS.get(c, Counter()) for c in CASES), Counter())
+        lines.append(f"{'total':<24}{sum(CASES.values()):>8}{total['crashes']:>9}{total['hangs']:>7}"
+                     f"{total['foreign']:>9}")
+        worst = max(PEAKS, key=PEAKS.__getitem__) if PEAKS else "-"
+        children = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        memory = (f"peak resident memory: this process {_peak_mb():.0f} MiB (the worst case, in {worst}, grew it by "
+                  f"{PEAKS.get(worst, 0.0):.1f} MiB); the largest child process {children:.0f} MiB")
+        sys.__stdout__.write("\ngenerated cases\n" + "\n".join(lines) + f"\n{memory}\n")
 
 
 def assert_rejected(call, *names: str):
@@ -777,3 +819,204 @@ def test_the_valid_calls_of_the_tables_succeed_with_finite_results(name):
     with case(category):
         result = function(**valid)
         assert_finite(_numbers(result))
+
+
+# -- issue 18: description files, meshes, threads, server headers ------------------------------------------------
+
+import base64  # noqa: E402  (the imports of the issue-18 categories, kept with them)
+import socket  # noqa: E402
+import threading  # noqa: E402
+
+import strategies_io as SIO  # noqa: E402
+
+CORPUS_TOML = ROOT / "tests" / "data" / "hostile" / "toml"
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory):
+    """A folder for the generated files (hypothesis runs many examples in one test function)."""
+    folder = tmp_path_factory.mktemp("fuzz18")
+    for name in SIO.DESCRIPTIONS:  # the files a mobile manipulator names, next to the mutated ones
+        (folder / name).write_bytes((ROOT / "robots" / name).read_bytes())
+    return folder
+
+
+@examples(25, 1500)
+@given(mutated=SIO.mutated_descriptions(), n=st.integers(0, 10**6))
+def test_a_mutated_description_file_loads_or_raises_a_kinematics_error(scratch, mutated, n):
+    """Shipped robots/*.toml files with hostile values, paths, lines and bytes: ``load`` gives a robot that
+    computes, or a KinematicsError with a short message; the command line exits 0 or 2 with one line."""
+    name, mutations, data = mutated
+    path = scratch / f"m{n}_{name}"
+    path.write_bytes(data)
+    with case("TOML descriptions"):
+        try:
+            robot = kin.load(str(path))
+        except kin.KinematicsError as error:
+            assert len(str(error)) < 2000, (name, mutations, len(str(error)))
+        else:
+            q = robot.random_q(0)
+            assert_finite(robot.fk(q), robot.jacobian(q))
+        if n % 5 == 0:
+            status, _, err = run_cli(["info", str(path)])
+            assert status in (0, 2) and "Traceback" not in err, (name, mutations, err[-500:])
+            assert status == 0 or err.count("\n") == 1, err[-500:]
+    path.unlink()
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in CORPUS_TOML.glob("*.toml") if p.name != "EXPECTED.toml"))
+def test_the_hostile_description_corpus_through_the_command_line(name):
+    with case("TOML descriptions"):
+        status, _, err = run_cli(["info", str(CORPUS_TOML / name)])
+        assert status in (0, 2) and "Traceback" not in err and err.count("\n") <= 1, (name, err[-500:])
+
+
+@examples(30, 1500)
+@given(mesh=SIO.mesh_files(), choice=st.sampled_from(["raise", "warn"]), n=st.integers(0, 10**6))
+def test_a_mesh_file_of_any_content_is_drawn_refused_with_urdf_error_or_replaced_by_a_box(scratch, mesh, choice, n):
+    from kinematics.viewer import MeshWarning, Viewer
+
+    suffix, data = mesh
+    folder = scratch / f"mesh{n}"
+    folder.mkdir(exist_ok=True)
+    (folder / f"m{suffix}").write_bytes(data)
+    urdf = folder / "r.urdf"
+    urdf.write_text(f'<robot name="r"><link name="a"><visual><geometry><mesh filename="m{suffix}"/></geometry>'
+                    "</visual></link></robot>")
+    with case("meshes"):
+        robot = kin.load(str(urdf))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                viewer = Viewer(robot, serve=False, bad_mesh=choice)
+            except kin.URDFError as error:
+                assert choice == "raise" and "m" + suffix in str(error) and len(str(error)) < 1000, str(error)
+                return
+        assert all(issubclass(w.category, MeshWarning) for w in caught), [str(w.message) for w in caught]
+        geometry = viewer.window.node("/meshcat/robot/a/visual_0")
+        assert geometry is not None and geometry.object is not None
+        if caught:  # the stand-in
+            assert choice == "warn"
+        assert "<title>kinematics viewer: r</title>" in viewer.static_html()  # the scene exports
+
+
+@examples(6, 200)
+@given(robot_name=st.sampled_from(["planar_2r", "ur5", "mobile"]), seed=st.integers(0, 2**32 - 1),
+       threads=st.integers(2, 6))
+def test_one_robot_shared_by_threads_answers_each_call_as_alone(robots, robot_name, seed, threads):
+    robot = robots[robot_name]
+    Q = robot.random_q_batch(40, seed)
+    frames = [None, *robot.frame_names[:: max(len(robot.frame_names) // 3, 1)]]
+    alone = [(robot.fk(q, frames[k % len(frames)]), robot.jacobian(q, frames[k % len(frames)]),
+              robot.fk_frames(q)) for k, q in enumerate(Q)]
+    wrong, start = [], threading.Barrier(threads)
+
+    def work(offset: int) -> None:
+        start.wait()
+        for step in range(len(Q)):
+            k = (offset * 7 + step) % len(Q)
+            frame = frames[k % len(frames)]
+            H, J, all_frames = robot.fk(Q[k], frame), robot.jacobian(Q[k], frame), robot.fk_frames(Q[k])
+            if not (np.array_equal(H, alone[k][0]) and np.array_equal(J, alone[k][1])
+                    and all(np.array_equal(all_frames[f], alone[k][2][f]) for f in all_frames)):
+                wrong.append(k)
+
+    with case("threads"):
+        workers = [threading.Thread(target=work, args=(i,)) for i in range(threads)]
+        for worker in workers:
+            worker.start()
+        for worker in workers:
+            worker.join()
+        assert wrong == [], f"{len(wrong)} answers were another thread's"
+
+
+@examples(3, 60)
+@given(threads=st.integers(2, 8), loads=st.integers(1, 6))
+def test_loading_from_threads_keeps_stderr_and_urdfdoms_messages(threads, loads):
+    good = (ROOT / "urdf" / "planar_2r.urdf").read_text()
+    bad = (ROOT / "tests" / "data" / "hostile" / "robot_without_name.urdf").read_text()
+    messages, start = [], threading.Barrier(threads)
+
+    def work() -> None:
+        start.wait()
+        for _ in range(loads):
+            kin.Robot.from_urdf(good)
+            try:
+                kin.Robot.from_urdf(bad)
+            except kin.URDFError as error:
+                messages.append(str(error))
+
+    with case("threads"):
+        before = os.fstat(2)
+        workers = [threading.Thread(target=work) for _ in range(threads)]
+        for worker in workers:
+            worker.start()
+        for worker in workers:
+            worker.join()
+        after = os.fstat(2)
+        assert (before.st_dev, before.st_ino) == (after.st_dev, after.st_ino), "fd 2 moved"
+        assert len(messages) == threads * loads and all("No name given" in m for m in messages)
+
+
+@examples(40, 3000)
+@given(data=st.data())
+def test_the_server_rule_accepts_exactly_loopback_hosts_and_same_origin_requests(data):
+    from kinematics.viewer.security import refusal
+
+    host, host_ok, parts = data.draw(SIO.host_headers())
+    origin, origin_ok = data.draw(SIO.origin_headers(parts))
+    with case("server headers"):
+        reason = refusal(host, origin)
+        assert (reason is None) == (host_ok and origin_ok), (host, origin, reason)
+        assert reason is None or len(reason) < 400
+
+
+@pytest.fixture(scope="module")
+def live_server():
+    from kinematics.viewer.server import Server
+
+    server = Server()
+    yield server, int(server.url.rsplit(":", 1)[1].split("/")[0])
+    server.close()
+
+
+def _raw_status(port: int, lines: list[str]) -> int:
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as connection:
+        connection.sendall(("\r\n".join(lines) + "\r\n\r\n").encode("latin-1"))
+        reply = b""
+        while b"\r\n" not in reply:
+            part = connection.recv(4096)
+            if not part:
+                break
+            reply += part
+    return int(reply.split(b" ", 2)[1]) if reply.startswith(b"HTTP/1.") else 0
+
+
+@examples(12, 600)
+@given(data=st.data(), websocket=st.booleans(),
+       path=st.sampled_from(["/static/", "/", "/static/main.min.js", "/x"]))
+def test_the_live_server_answers_only_loopback_same_origin_requests(live_server, data, websocket, path):
+    """Raw requests with drawn Host and Origin headers: 200 or 101 exactly when the rule allows, else 403 (or
+    tornado's own 400 for a Host it cannot parse); the server never dies."""
+    server, port = live_server
+    host, host_ok, parts = data.draw(SIO.host_headers())
+    origin, origin_ok = data.draw(SIO.origin_headers(parts))
+    if websocket:
+        path = "/"
+    lines = [f"GET {path} HTTP/1.1"] + ([f"Host: {host}"] if host is not None else [])
+    lines += [f"Origin: {origin}"] if origin is not None else []
+    if websocket:
+        key = base64.b64encode(os.urandom(16)).decode()
+        lines += ["Upgrade: websocket", "Connection: Upgrade", "Sec-WebSocket-Version: 13", f"Sec-WebSocket-Key: {key}",
+                  "Sec-Fetch-Site: same-origin"]
+    else:
+        lines.append("Connection: close")
+    with case("server headers"):
+        status = _raw_status(port, lines)
+        if crashed("server headers", server.process.poll()):
+            pytest.fail("the server died")
+        if host_ok and origin_ok:
+            expected = 101 if websocket else {"/": 400, "/x": 404}.get(path, 200)  # "/" is the websocket's only
+            assert status == expected, (host, origin, status)
+        else:
+            assert status in (400, 403), (host, origin, status)

@@ -10,6 +10,7 @@ deeper than :data:`MAX_NESTING` and dotted keys of more than :data:`MAX_KEY_PART
 
 from __future__ import annotations
 
+import functools
 import re
 from typing import Any
 
@@ -24,7 +25,7 @@ MAX_KEY_PARTS = 32
 INT_RANGE = (-(2**63), 2**63 - 1)
 """TOML's integers: 64-bit signed (the standard says a parser must refuse what it cannot hold exactly)."""
 
-_TOKEN = re.compile(
+_TOKEN_PATTERN = (
     r'''(?P<string>"""(?:[^\\"]|\\.|"(?!""))*"{3,5}   # multi-line basic string (with up to 2 quotes at its end)
         |\'\'\'(?:[^']|'(?!''))*'{3,5}                  # multi-line literal string
         |"(?:[^"\\\n]|\\.)*"?                          # basic string (an unclosed one ends at the line)
@@ -33,8 +34,7 @@ _TOKEN = re.compile(
        |(?P<open>[\[{])
        |(?P<close>[\]}])
        |(?P<separator>[=,\n])
-       |(?P<dot>\.)''',
-    re.VERBOSE | re.DOTALL,
+       |(?P<dot>\.)'''
 )
 
 
@@ -46,7 +46,7 @@ def check_structure(text: str, where: str) -> None:
     between two separators (``=``, ``,``, a bracket, a line end) count the parts of a dotted key.
     """
     depth = dots = 0
-    for match in _TOKEN.finditer(text):
+    for match in _token().finditer(text):
         kind = match.lastgroup
         if kind == "dot":
             dots += 1
@@ -75,6 +75,12 @@ def check_numbers(data: Any, where: str, key: str = "") -> None:
     elif isinstance(data, int) and not isinstance(data, bool) and not INT_RANGE[0] <= data <= INT_RANGE[1]:
         raise KinematicsError(f"{where}: {key or 'a value'} is an integer of {data.bit_length()} bits; TOML "
                               "integers are 64-bit (from -2**63 to 2**63 - 1)")
+
+
+@functools.cache
+def _token() -> re.Pattern[str]:
+    """The scanner's pattern, compiled on first use (``import kinematics`` stays light)."""
+    return re.compile(_TOKEN_PATTERN, re.VERBOSE | re.DOTALL)
 
 
 def _line(text: str, index: int) -> int:

@@ -11,8 +11,6 @@ thread's stack holds fewer levels of :data:`STACK_PER_JOINT` bytes (twice the me
 
 from __future__ import annotations
 
-import threading
-
 MAX_TREE_DEPTH = 1000
 """Most joints on one path from the root (the deepest robots of example-robot-data, tiago and tiago_dual, have 21)."""
 STACK_PER_JOINT = 4096
@@ -34,6 +32,8 @@ def stack_bytes() -> int:
         import resource
     except ImportError:  # pragma: no cover  (not a Unix): nothing better to go on than the usual size
         return 8 * 2**20
+    import threading
+
     soft = resource.getrlimit(resource.RLIMIT_STACK)[0]
     unlimited = soft == resource.RLIM_INFINITY or soft < 0
     if threading.current_thread() is threading.main_thread():

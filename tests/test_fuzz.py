@@ -1020,3 +1020,23 @@ def test_the_live_server_answers_only_loopback_same_origin_requests(live_server,
             assert status == expected, (host, origin, status)
         else:
             assert status in (400, 403), (host, origin, status)
+
+
+CORPUS_MESHES = ROOT / "tests" / "data" / "hostile" / "meshes"
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in CORPUS_MESHES.iterdir() if p.name != "EXPECTED.toml"))
+def test_the_hostile_mesh_corpus_raises_urdf_error_or_draws_a_box(scratch, name):
+    from kinematics.viewer import MeshWarning, Viewer
+
+    folder = scratch / f"corpus_{name}"
+    folder.mkdir(exist_ok=True)
+    (folder / name).write_bytes((CORPUS_MESHES / name).read_bytes())
+    (folder / "r.urdf").write_text(f'<robot name="r"><link name="a"><visual><geometry><mesh filename="{name}"/>'
+                                   "</geometry></visual></link></robot>")
+    with case("meshes"):
+        robot = kin.load(str(folder / "r.urdf"))
+        with pytest.raises(kin.URDFError, match=re.escape(name)):
+            Viewer(robot, serve=False)
+        with pytest.warns(MeshWarning):
+            Viewer(robot, serve=False, bad_mesh="warn")

@@ -10,6 +10,7 @@ memory limit, so that a hang or a blow-up fails the test instead of the machine.
 from __future__ import annotations
 
 import json
+import os
 import re
 import resource
 import secrets
@@ -160,8 +161,10 @@ for name, path in cases:
                 kin.load(str(path))
             elif route == "from_urdf(Path)":
                 kin.Robot.from_urdf(path)
-            else:
+            elif path.is_file() and not str(path.resolve()).startswith(("/proc/", "/sys/")):  # text of what is a file
                 kin.Robot.from_urdf(path.read_bytes().decode("utf-8", errors="surrogateescape"))
+            else:
+                continue
             results.append([route, None, ""])
         except BaseException as error:
             results.append([route, type(error).__name__, str(error)])
@@ -244,6 +247,37 @@ def very_long_name(path: Path, secret: Path) -> None:
 def lone_surrogate(path: Path, secret: Path) -> None:
     """A name with the UTF-8-like bytes of a lone surrogate (U+DCFF), which no valid UTF-8 holds."""
     path.write_bytes(_robot('<link name="a\xed\xb3\xbf"/>').encode("latin-1"))
+
+
+def _chain(n: int, moving: int = 0) -> str:
+    """A chain of n joints, ``moving`` of them revolute (spread along it), the rest fixed."""
+    period = max(n // moving, 1) if moving else n + 1
+    joints = "".join(
+        _revolute(i, f"l{i}", f"l{i + 1}") if moving and i % period == 0 and i // period < moving
+        else f'<joint name="j{i}" type="fixed"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
+        for i in range(n))
+    return _robot("".join(_link(i) for i in range(n + 1)) + joints)
+
+
+def deep_fixed_chain(path: Path, secret: Path) -> None:
+    """The issue's 515 KB file: 4,000 links joined by fixed joints (under the 10,000-link cap)."""
+    path.write_text(_chain(4000))
+
+
+def deep_mixed_chain(path: Path, secret: Path) -> None:
+    path.write_text(_chain(3800, moving=120))
+
+
+def fifo(path: Path, secret: Path) -> None:
+    os.mkfifo(path)
+
+
+def symlink_to_dev_zero(path: Path, secret: Path) -> None:
+    path.symlink_to("/dev/zero")
+
+
+def symlink_to_proc_kmsg(path: Path, secret: Path) -> None:
+    path.symlink_to("/proc/kmsg")  # reading it blocks (for root): the name alone must be enough to refuse it
 
 
 def test_every_generated_case_has_a_generator():

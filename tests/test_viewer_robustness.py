@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import tomllib
 
 import kinematics as kin
 from kinematics.viewer import MeshWarning, Viewer
@@ -46,26 +47,27 @@ def geometry(viewer: Viewer) -> dict:
     return unpack(viewer.window.node("/meshcat/robot/a/visual_0").object)["object"]["geometries"][0]
 
 
-HOSTILE_MESHES = {  # file name -> (contents or a sparse size, fragment of the error)
-    "huge.stl": (200 * 2**20, "is 209715200 bytes; at most 67108864"),
-    "sparse_3gib.stl": (3 * 2**30, "at most 67108864"),
-    "zeros.stl": (1000, "neither a binary STL"),
-    "garbage.stl": (b"\x00\x01binary, but no STL" * 10, "neither a binary STL"),
-    "binary.obj": (b"v 0 0 0\n\x00\x00\x00\x01\xff\xfe", "not an OBJ text file"),
-    "latin1_undeclared.dae": ('<?xml version="1.0"?><COLLADA><asset><contributor>Fran\xe7ois</contributor>'
-                              '</asset></COLLADA>'.encode("latin-1"), "not utf-8 text"),
-    "unknown_encoding.dae": (b'<?xml version="1.0" encoding="x-no-such"?><COLLADA/>', "unknown encoding"),
-    "not_xml.dae": (b"solid t\nendsolid t\n", "not a COLLADA"),
-    "empty.obj": (b"", "is empty"),
+CORPUS = ROOT / "tests" / "data" / "hostile" / "meshes"
+EXPECTED = tomllib.loads((CORPUS / "EXPECTED.toml").read_text(encoding="utf-8"))
+GENERATED = {  # file name -> (a sparse size or None for no file, fragment of the error): too big to commit
+    "huge.stl": (200 * 2**20, "is 209715200 bytes; at most 67108864"),  # used to take 780 MiB
+    "sparse_3gib.stl": (3 * 2**30, "at most 67108864"),  # used to end in MemoryError
     "missing.stl": (None, "not found"),
-    "mesh.ply": (b"ply\n", "the viewer reads .stl, .dae, .obj"),
 }
 
 
-@pytest.mark.parametrize("name", sorted(HOSTILE_MESHES))
+def test_every_mesh_of_the_corpus_has_an_expectation():
+    assert sorted(p.name for p in CORPUS.iterdir() if p.name != "EXPECTED.toml") == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED) + sorted(GENERATED))
 def test_an_unreadable_mesh_raises_naming_it_or_warns_and_draws_a_box(tmp_path, name):
-    contents, fragment = HOSTILE_MESHES[name]
-    robot = robot_with_mesh(tmp_path, name, *((None, contents) if isinstance(contents, int) else (contents,)))
+    if name in GENERATED:
+        size, fragment = GENERATED[name]
+        robot = robot_with_mesh(tmp_path, name, size=size) if size else robot_with_mesh(tmp_path, name)
+    else:
+        fragment = EXPECTED[name]["match"]
+        robot = robot_with_mesh(tmp_path, name, (CORPUS / name).read_bytes())
     with pytest.raises(kin.URDFError, match=fragment) as error:
         Viewer(robot, serve=False)
     assert name in str(error.value) and len(str(error.value)) < 600

@@ -121,7 +121,7 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
 def check_choice(value: object, name: str, choices: Collection[str]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise listing the valid ones."""
     if not isinstance(value, str) or value not in choices:
-        raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r}")
+        raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r:.80}")
     return value
 
 

@@ -164,7 +164,7 @@ def task_rows(J: NDArray[np.float64], rows: Sequence[int] | None = None) -> NDAr
     except (TypeError, ValueError):
         valid = False
     if not valid:
-        raise KinematicsError(f"rows must be distinct row indices in 0..5 (e.g. (0, 1) for vx, vy); got {rows!r}")
+        raise KinematicsError(f"rows must be distinct row indices in 0..5 (e.g. (0, 1) for vx, vy); got {rows!r:.80}")
     return J[..., index, :]
 
 

@@ -117,7 +117,8 @@ def mesh_files(draw) -> tuple[str, bytes]:
 LOOPBACK_NAMES = ["127.0.0.1", "localhost", "LOCALHOST", "LocalHost", "[::1]"]
 OTHER_NAMES = ["attacker.example", "127.0.0.1.attacker.example", "localhost.attacker.example", "localhost.",
                "127.1", "127.0.0.2", "0.0.0.0", "0x7f000001", "2130706433", "[::ffff:127.0.0.1]", "[0:0:0:0:0:0:0:1]",
-               "::1", "[::1", "xn--lcalhost-v2a", "localhost\t", "local host", "", "evil.com#localhost", "[::2]"]
+               "::1", "[::1", "xn--lcalhost-v2a", "local host", "local\thost", "", "evil.com#localhost", "[::2]"]
+"""(Whitespace around a value is no part of it, RFC 9110 §5.5: "localhost\t" is "localhost".)"""
 
 
 @st.composite

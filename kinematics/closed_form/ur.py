@@ -43,7 +43,7 @@ def _ur_parameters(arm: str | ArrayLike) -> tuple[float, ...]:
     if isinstance(arm, str):
         if arm not in UR_PARAMETERS:
             raise KinematicsError(
-                f"arm must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {arm!r}"
+                f"arm must be one of {', '.join(UR_PARAMETERS)} or (d1, a2, a3, d4, d5, d6); got {arm!r:.80}"
             )
         return UR_PARAMETERS[arm]
     values = check_array(arm, "arm", (6,), batch=False)

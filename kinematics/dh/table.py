@@ -108,7 +108,7 @@ class DHTable:
             raise KinematicsError("links must hold at least one DHLink, got an empty sequence")
         for i, link in enumerate(links):
             if not isinstance(link, DHLink):
-                raise KinematicsError(f"links[{i}] must be a DHLink, got {type(link).__name__} {link!r}")
+                raise KinematicsError(f"links[{i}] must be a DHLink, got {type(link).__name__} {link!r:.80}")
         self._links = links
         self._convention = check_choice(convention, "convention", CONVENTIONS)
         self._name = check_name(name, "name")
@@ -252,10 +252,10 @@ def _check_unique_names(table: DHTable) -> None:
                 "base_link, tool, tool_joint, frame_<k>, frame_<k>_joint, link_<k>"
             )
         if link.name in seen:
-            raise KinematicsError(f"links[{i}] name {link.name!r} is used twice; joint names must be unique")
+            raise KinematicsError(f"links[{i}] name {link.name!r:.80} is used twice; joint names must be unique")
         seen.add(link.name)
     movable = [link for link in table.links if link.movable]
     defaults = {f"joint{k + 1}" for k, link in enumerate(movable) if link.name is None}
     clash = sorted(defaults & seen)
     if clash:
-        raise KinematicsError(f"link name {clash[0]!r} clashes with the default name of another movable link")
+        raise KinematicsError(f"link name {clash[0]!r:.80} clashes with the default name of another movable link")

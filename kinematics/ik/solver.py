@@ -319,7 +319,7 @@ def _check_mask(mask: ArrayLike | None, pose: bool) -> tuple[bool, ...]:
     if values.shape != (6,) or not all(
         isinstance(v, (bool, np.bool_, int, np.integer)) and v in (0, 1) for v in values
     ):
-        raise KinematicsError(f"mask must be 6 booleans [x, y, z, rx, ry, rz]; got {mask!r}")
+        raise KinematicsError(f"mask must be 6 booleans [x, y, z, rx, ry, rz]; got {mask!r:.80}")
     mask = tuple(bool(v) for v in values)
     if not any(mask):
         raise KinematicsError("mask must constrain at least one axis; got all False")
@@ -363,9 +363,9 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     if type(solutions) is not int or solutions != 1:
         solutions = check_count(solutions, "solutions", 1)
     if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
-        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r}")
+        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r:.80}")
     if callback is not None and not callable(callback):
-        raise KinematicsError(f"callback must be callable or None; got {callback!r}")
+        raise KinematicsError(f"callback must be callable or None; got {callback!r:.80}")
     if q0 is not None:
         q0 = robot.check_q(q0, "q0").copy()
     elif solutions > 1:

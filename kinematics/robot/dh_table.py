@@ -132,10 +132,10 @@ def _chain(model: pin.Model, base_id: int | None, tip_id: int, base: str | None,
     path = list(model.supports[model.frames[tip_id].parentJoint])  # root (0) … tip joint
     base_joint = 0 if base_id is None else model.frames[base_id].parentJoint
     if base_joint not in path:
-        raise KinematicsError(f"base must be a frame on the path from the root to tip {tip!r}; got {base!r}")
+        raise KinematicsError(f"base must be a frame on the path from the root to tip {tip!r:.80}; got {base!r:.80}")
     chain = path[path.index(base_joint) + 1:]
     if not chain:
-        raise KinematicsError(f"there is no movable joint between base {base!r} and tip {tip!r}")
+        raise KinematicsError(f"there is no movable joint between base {base!r:.80} and tip {tip!r:.80}")
     return chain
 
 

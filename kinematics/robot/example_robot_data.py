@@ -88,6 +88,6 @@ def urdf_path(name: str) -> Path:
     """Path of the URDF of example-robot-data robot ``name``; unknown names list the valid ones."""
     if name not in ROBOTS:
         raise KinematicsError(
-            f"robot name must be one of the example-robot-data robots {', '.join(sorted(ROBOTS))}; got {name!r}"
+            f"robot name must be one of the example-robot-data robots {', '.join(sorted(ROBOTS))}; got {name!r:.80}"
         )
     return share_dir() / "example-robot-data" / "robots" / ROBOTS[name]

@@ -80,10 +80,13 @@ def check_scalar(value: object, name: str, positive: bool = False, nonnegative: 
     return number
 
 
-def check_count(value: object, name: str, minimum: int = 1) -> int:
-    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum``."""
+def check_count(value: object, name: str, minimum: int = 1, maximum: int | None = None) -> int:
+    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum`` (and at most
+    ``maximum``, if given)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise KinematicsError(f"{name} must be an integer >= {minimum}; got {_describe(value)}")
+    if maximum is not None and value > maximum:
+        raise KinematicsError(f"{name} must be an integer in {minimum}..{maximum}; got {_describe(value)}")
     return int(value)
 
 
@@ -95,7 +98,8 @@ def check_name(value: object, name: str) -> str:
     """Return ``value`` if it matches :data:`NAME_PATTERN`, else raise naming the argument ``name``."""
     if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
         raise KinematicsError(
-            f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; got {value!r}"
+            f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; "
+            f"got {value!r:.80}"
         )
     return value
 
@@ -117,7 +121,7 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
 def check_choice(value: object, name: str, choices: Collection[str]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise listing the valid ones."""
     if not isinstance(value, str) or value not in choices:
-        raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r}")
+        raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r:.80}")
     return value
 
 

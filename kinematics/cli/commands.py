@@ -26,6 +26,7 @@ from ..robot.load import robot_sources
 from ..spatial import euler_to_matrix, make_transform, matrix_to_quat, quat_to_matrix
 from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
+from .encoding import tolerant_streams
 from .tables import format_matrix, format_table, number
 from .units import add_degrees_argument, angle_unit, angular, for_display, to_radians
 
@@ -349,7 +350,7 @@ def check(args: argparse.Namespace) -> int:
             n = min(CHECK_CHUNK, args.samples - start)
             for row in check_robot(robot, samples=n, rng=rng, frame=args.frame):
                 old = rows.get(row.name)
-                rows[row.name] = row if old is None else CheckRow(
+                rows[row.name] = row if old is None or row.skipped else CheckRow(
                     row.name, old.samples + n, max(old.deviation, row.deviation), row.tolerance)
             bar.update(n)
     results = list(rows.values())
@@ -468,6 +469,7 @@ def build_parser() -> Parser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``kinematics`` console script; returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    tolerant_streams()  # an ASCII terminal shows "w" for "ω" instead of a UnicodeEncodeError
     args = build_parser().parse_args(shield_negative_numbers(argv))
     try:
         return args.run(args)
@@ -477,6 +479,10 @@ def main(argv: list[str] | None = None) -> int:
     except (KinematicsError, OSError) as error:
         message = " ".join(str(error).split())
         print(f"kinematics {args.command}: error: {message}", file=sys.stderr)
+        return 2
+    except (RecursionError, MemoryError) as error:  # a last guard: input beyond what the checks foresaw
+        what = "nests too deeply" if isinstance(error, RecursionError) else "needs more memory than there is"
+        print(f"kinematics {args.command}: error: the input {what} ({type(error).__name__})", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(file=sys.stderr)

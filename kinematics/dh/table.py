@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
+from ..urdf.read import MAX_MAGNITUDE
 from ..validation import check_array, check_choice, check_name, check_scalar, check_transform
 from .transform import CONVENTIONS, dh_rows_transform
 from .urdf import table_to_urdf
@@ -30,7 +31,7 @@ JOINT_TYPES = ("revolute", "prismatic", "fixed")
 
 def _number(value: object, field: str) -> float:
     if isinstance(value, (bool, str, bytes)):
-        raise KinematicsError(f"DHLink {field} must be a real number, got {type(value).__name__} {value!r}")
+        raise KinematicsError(f"DHLink {field} must be a real number, got {type(value).__name__} {value!r:.80}")
     return check_scalar(value, f"DHLink {field}")
 
 
@@ -55,7 +56,10 @@ class DHLink:
 
     def __post_init__(self) -> None:
         for field in ("a", "alpha", "d", "theta", "offset"):
-            object.__setattr__(self, field, _number(getattr(self, field), field))
+            value = _number(getattr(self, field), field)
+            if abs(value) > MAX_MAGNITUDE:  # the URDF it becomes would be refused, with a message naming no field
+                raise KinematicsError(f"DHLink {field} must lie within ±{MAX_MAGNITUDE:g} [m or rad]; got {value:g}")
+            object.__setattr__(self, field, value)
         check_choice(self.joint, "DHLink joint", JOINT_TYPES)
         for field in ("lower", "upper"):
             value = getattr(self, field)
@@ -104,7 +108,7 @@ class DHTable:
             raise KinematicsError("links must hold at least one DHLink, got an empty sequence")
         for i, link in enumerate(links):
             if not isinstance(link, DHLink):
-                raise KinematicsError(f"links[{i}] must be a DHLink, got {type(link).__name__} {link!r}")
+                raise KinematicsError(f"links[{i}] must be a DHLink, got {type(link).__name__} {link!r:.80}")
         self._links = links
         self._convention = check_choice(convention, "convention", CONVENTIONS)
         self._name = check_name(name, "name")
@@ -248,10 +252,10 @@ def _check_unique_names(table: DHTable) -> None:
                 "base_link, tool, tool_joint, frame_<k>, frame_<k>_joint, link_<k>"
             )
         if link.name in seen:
-            raise KinematicsError(f"links[{i}] name {link.name!r} is used twice; joint names must be unique")
+            raise KinematicsError(f"links[{i}] name {link.name!r:.80} is used twice; joint names must be unique")
         seen.add(link.name)
     movable = [link for link in table.links if link.movable]
     defaults = {f"joint{k + 1}" for k, link in enumerate(movable) if link.name is None}
     clash = sorted(defaults & seen)
     if clash:
-        raise KinematicsError(f"link name {clash[0]!r} clashes with the default name of another movable link")
+        raise KinematicsError(f"link name {clash[0]!r:.80} clashes with the default name of another movable link")

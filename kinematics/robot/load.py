@@ -13,12 +13,14 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-from ..descriptions import load_description
+from ..descriptions import MobileManipulator, load_description
 from ..descriptions.shipped import shipped_names, shipped_path
 from ..dh import DHTable
 from ..errors import KinematicsError, URDFError
+from ..files import read_bounded
 from ..urdf import read_urdf
 from ..urdf.mjcf import is_mjcf, read_mjcf
+from ..urdf.read import MAX_URDF_BYTES
 from .example_robot_data import ROBOTS, share_dir, srdf_path, urdf_path
 from .robot import PackageDirs, Robot, _folders
 from .source import Source
@@ -57,8 +59,9 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
         description = load_description(path)
         if isinstance(description, DHTable):
             robot = Robot.from_dh(description, srdf=srdf)
-        else:  # a mobile base or manipulator
-            robot = Robot.from_urdf(description.to_urdf(), ee_frame=description.ee_frame, srdf=srdf)
+        else:  # a mobile base or manipulator; an arm's meshes resolve from the arm's URDF file
+            arm_path = description.arm_path if isinstance(description, MobileManipulator) else None
+            robot = Robot(description.to_urdf(), ee_frame=description.ee_frame, urdf_path=arm_path, srdf=srdf)
         if ee_frame is not None:
             robot.ee_frame = ee_frame
         return robot
@@ -96,11 +99,10 @@ def robot_sources() -> dict[str, str]:
 
 def _mjcf_file(path: str | os.PathLike[str]) -> bool:
     """Whether the file at ``path`` exists and its root element is ``<mujoco>``."""
-    try:
-        with open(path, "rb") as file:
-            head = file.read(MJCF_PEEK)
-    except (OSError, ValueError):
-        return False
+    try:  # the one reader of untrusted files: regular files only, bounded, never blocking
+        head = read_bounded(path, MAX_URDF_BYTES, "robot file")[:MJCF_PEEK]
+    except KinematicsError:
+        return False  # the URDF path says what is wrong with it
     return is_mjcf(head.decode("utf-8", errors="replace"))
 
 

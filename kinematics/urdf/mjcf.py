@@ -38,6 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import URDFError
+from ..files import read_bounded
 from ..spatial.axis_angle import axis_angle_to_matrix
 from ..spatial.quaternions import matrix_to_quat
 from .read import MAX_DOF, MAX_LINKS, MAX_MAGNITUDE, MAX_URDF_BYTES, parse_xml
@@ -88,15 +89,7 @@ def is_mjcf(text: str) -> bool:
 
 def _read_file(path: Path, folder: Path, depth: int, count: list[int]) -> ET.Element:
     shown = repr(str(path))[:80]
-    try:
-        size = path.stat().st_size if path.is_file() else -1
-        if size > MAX_URDF_BYTES:
-            raise URDFError(f"MJCF file {shown} is {size} bytes; at most {MAX_URDF_BYTES} are accepted")
-        data = path.read_bytes() if size >= 0 else None
-    except (OSError, ValueError) as error:
-        raise URDFError(f"cannot read MJCF file {shown}: {getattr(error, 'strerror', None) or error}") from None
-    if data is None:
-        raise URDFError(f"MJCF file {shown} does not exist (or is not a file)")
+    data = read_bounded(path, MAX_URDF_BYTES, f"MJCF file {shown}", URDFError)
     root = parse_xml(data, "MJCF")
     if root.tag != "mujoco":
         raise URDFError(f"MJCF root element must be <mujoco>; got <{root.tag[:40]}> in {shown}")

@@ -61,6 +61,7 @@ _LAZY = {
     "dh_from_robot": "robot",
     "robot_to_dh": "robot",
     "IKResult": "ik",
+    "IKBatchResult": "ik",
 }
 """Names whose modules import Pinocchio: imported on first use, so that ``import kinematics`` stays light."""
 
@@ -77,6 +78,7 @@ __all__ = [
     "DHLink",
     "DHTable",
     "GimbalLockWarning",
+    "IKBatchResult",
     "IKResult",
     "KinematicsError",
     "Robot",

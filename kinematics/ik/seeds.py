@@ -202,6 +202,60 @@ class SeedTable:
             yield np.array(q)
             distances[k] = inf  # the next seed is the next nearest
 
+    def nearest(self, targets: NDArray[np.float64], position: bool = True, rotation: bool = True,
+                window: int | None = None) -> NDArray[np.float64]:
+        """The first seed :meth:`seeds` gives, for N targets at once: user configurations ``(N, dof)``.
+
+        ``targets`` (N, 4, 4) poses or (N, 3) positions. The same features, symmetries and distance, vectorised
+        over the targets; each target scans the ``window`` entries (default the table's) nearest it in the
+        first feature.
+        """
+        n, dof = len(targets), self._dof
+        if targets.ndim == 3:
+            p, R = targets[:, :3, 3], targets[:, :3, :3]
+        else:
+            p, R, rotation = targets, np.broadcast_to(np.eye(3), (n, 3, 3)), False
+        if self.roll is not None:
+            V = np.stack([p, R @ np.asarray(self._b), R @ np.asarray(self._e)], axis=1)
+        else:
+            V = np.concatenate([p[:, None], R.transpose(0, 2, 1)], axis=1)
+        azimuth = np.zeros(n)
+        if self.base is not None:
+            B, c, _ = self.base
+            V = V.copy()
+            V[:, 0] -= c
+            V = V @ B
+            azimuth = np.arctan2(V[:, 0, 1], V[:, 0, 0])
+            cs, sn = np.cos(azimuth)[:, None], np.sin(azimuth)[:, None]
+            x, y = V[:, :, 0].copy(), V[:, :, 1].copy()
+            V[:, :, 0], V[:, :, 1] = cs * x + sn * y, cs * y - sn * x
+        compared = V[:, 1:2] if self.roll is not None else V[:, 1:4]
+        f = np.concatenate([V[:, 0, self._position], self.length * compared.reshape(n, -1), np.ones((n, 1))], axis=1)
+        scorer = self._pose_scorer if position and rotation else self._scorer(position, rotation)
+        window = min(self.window if window is None else window, len(self.Q))
+        if position:
+            bins = np.clip(((f[:, 0] - self._key0) * self._key_scale).astype(np.intp), 0, RANK_BINS - 1)
+            starts = np.minimum(np.asarray(self._starts)[bins], len(self.Q) - window)
+        else:
+            starts, window = np.zeros(n, dtype=np.intp), len(self.Q)
+        best = np.empty(n, dtype=np.intp)
+        f32 = f.astype(np.float32)
+        block = max(1, 2_000_000 // max(window * scorer.shape[1], 1))
+        for lo in range(0, n, block):
+            part = slice(lo, lo + block)
+            index = starts[part, None] + np.arange(window)
+            distances = (scorer[index] @ f32[part, :, None])[..., 0]
+            best[part] = starts[part] + distances.argmin(axis=1)
+        rows = self._rows[best]
+        Q = rows[:, :dof].copy()
+        if self.base is not None:
+            Q[:, self.base[2]] += azimuth - rows[:, dof]
+        if self.roll is not None and rotation:
+            d, cc, t = rows[:, dof + 1:dof + 4], rows[:, dof + 4:dof + 7], V[:, 2]
+            cross = np.einsum("ni,ni->n", d, np.cross(cc, t))
+            Q[:, self.roll[1]] += np.arctan2(cross, np.einsum("ni,ni->n", cc, t))
+        return Q
+
     def _normalise(self, vectors: list[list[float]]) -> tuple[list[list[float]], float]:
         """Vectors of a target (its position first) in the base axis basis, turned back to azimuth 0; the azimuth."""
         if not self._world_z:

@@ -50,8 +50,7 @@ the short way round and returned within π of ``q0``).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable
-from dataclasses import dataclass
+from collections.abc import Callable, Hashable, Mapping
 from math import ceil, inf, pi, sqrt
 from operator import gt, lt
 from typing import Any, NamedTuple, Protocol, TypeVar
@@ -65,9 +64,12 @@ from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, 
 from ..errors import KinematicsError
 from ..spatial.angles import wrap_array
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
+from .nearest import analytic_ik
+from .result import IKResult
 from .seeds import SeedCoordinates, SeedRobot, SeedTable
 
 METHODS = ("dls", "pinv", "transpose")
+"""The numerical methods; ``"analytic"`` is also accepted (see :func:`solve_ik`)."""
 MAX_ITER = {"dls": 100, "pinv": 100, "transpose": 5000}
 """Default step limit per start."""
 RESTARTS = 100
@@ -146,24 +148,6 @@ class RobotLike(SeedRobot, Protocol):
     def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
 
     def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-
-@dataclass(frozen=True)
-class IKResult:
-    """The outcome of :func:`solve_ik`.
-
-    ``q`` (dof,) user coordinates — the best configuration found when ``success`` is False, within
-    the limits whenever they are respected; ``iterations`` steps over all starts;
-    ``position_error`` [m] and ``orientation_error`` [rad] at ``q``; ``message`` says how the solve
-    went and, on failure, why.
-    """
-
-    q: NDArray[np.float64]
-    success: bool
-    iterations: int
-    position_error: float
-    orientation_error: float
-    message: str
 
 
 class PoseGoal(NamedTuple):
@@ -330,7 +314,7 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
              respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
              orientation_tol: float | None = None, mask: ArrayLike | None = None, step: float = 1.0,
              damping: float | None = None, patience: int | None = None, solutions: int = 1,
-             callback: Callback | None = None) -> IKResult:
+             callback: Callback | None = None, fixed: Mapping[str, float] | None = None) -> IKResult:
     """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at ``target``.
 
     ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
@@ -342,11 +326,19 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     coordinates). ``max_iter`` counts steps per start, ``restarts`` extra starts; ``rng`` draws the
     random starts. An unreachable target gives ``success=False`` and a message, never an exception;
     bad arguments raise :class:`~kinematics.KinematicsError`. The algorithm is in the module docstring.
+
+    ``method="analytic"``: the analytic branch nearest ``q0`` (:func:`kinematics.ik.nearest.analytic_ik`),
+    with ``fixed`` = {joint name: value} holding joints of a redundant arm; the numerical keywords do not apply.
     """
+    if method == "analytic":
+        return analytic_ik(robot, target, frame, q0, fixed, tol)  # type: ignore[arg-type]  # a Robot is both
+    if fixed is not None:
+        raise KinematicsError("fixed applies to method='analytic' only (robot.ik_batch takes it for every method); got "
+                              f"fixed={fixed!r:.80}")
     fid = robot.frame_id(frame)
     target, pose = _check_target(target)
     if type(method) is not str or method not in METHODS:
-        check_choice(method, "method", METHODS)
+        check_choice(method, "method", (*METHODS, "analytic"))
     tol_p = _positive(tol, "tol")
     tol_o = tol_p if orientation_tol is None else _positive(orientation_tol, "orientation_tol")
     if type(step) not in (float, int) or step != 1.0:

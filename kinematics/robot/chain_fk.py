@@ -99,19 +99,25 @@ class ChainFK:
 
     def jacobians(self, Q: NDArray[np.float64], chunk: int = CHUNK) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """World-axes geometric Jacobians ``(N, 6, dof)`` of the frame (Pinocchio ``LOCAL_WORLD_ALIGNED``,
-        columns ∂/∂ user coordinates), and the frame's rotations ``(N, 3, 3)`` from the same pass: a
+        columns ∂/∂ user coordinates), and the frame's rotations ``(N, 3, 3)`` from the same pass (see
+        :meth:`poses_and_jacobians`)."""
+        H, J = self.poses_and_jacobians(Q, chunk)
+        return J, H[:, :3, :3]
+
+    def poses_and_jacobians(self, Q: NDArray[np.float64],
+                            chunk: int = CHUNK) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The frame's poses ``(N, 4, 4)`` and world-axes geometric Jacobians ``(N, 6, dof)`` in one pass: a
         joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per
         unit rate (Eq. 3.216); a slide along a moves it at a. Chains with a free-flying joint are not
         covered (see :attr:`has_jacobians`)."""
         J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
-        R = np.empty((len(Q), 3, 3))
+        H = np.empty((len(Q), 4, 4))
         columns: list[_Column]
         for start in range(0, len(Q), chunk):
             part = slice(start, start + chunk)
-            H, columns = np.empty((len(Q[part]), 4, 4)), []
-            self._fill(Q[part], H, columns)
-            R[part] = H[:, :3, :3]
-            p = H[:, :3, 3].T
+            columns = []
+            self._fill(Q[part], H[part], columns)
+            p = H[part, :3, 3].T
             for index, a, origin in columns:
                 if origin is None:
                     J[:3, index, part] = a
@@ -121,7 +127,7 @@ class ChainFK:
                 J[1, index, part] = a[2] * r[0] - a[0] * r[2]
                 J[2, index, part] = a[0] * r[1] - a[1] * r[0]
                 J[3:, index, part] = a
-        return np.ascontiguousarray(J.transpose(2, 0, 1)), R
+        return H, np.ascontiguousarray(J.transpose(2, 0, 1))
 
     def _fill(self, Q: NDArray[np.float64], H: NDArray[np.float64], columns: list[_Column] | None = None) -> None:
         """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,

@@ -28,6 +28,9 @@ from pinocchio import computeFrameJacobian, forwardKinematics, updateFramePlacem
 
 from ..errors import KinematicsError, URDFError
 from ..ik import solve_ik
+from ..ik.analytic import ik_solutions
+from ..ik.batch import solve_ik_batch
+from ..ik.path import solve_ik_path
 from ..urdf import read_urdf, resolve_mesh
 from ..validation import check_array, check_choice, check_count, check_rng
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
@@ -313,7 +316,20 @@ class Robot:
     ik = solve_ik
     """``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``: joint coordinates that put
     ``frame`` at ``target`` (a 4×4 pose or a 3-vector position), an ``IKResult`` — :func:`kinematics.ik.solve_ik`
-    with the robot first (the method itself, so a solve pays for no extra call)."""
+    with the robot first (the method itself, so a solve pays for no extra call). ``method="analytic"``
+    (with ``fixed``) gives the analytic branch nearest ``q0``."""
+
+    ik_solutions = ik_solutions
+    """``robot.ik_solutions(target, frame=None, fixed=None)``: every analytic solution ``(k, dof)`` of a 4×4
+    target — :func:`kinematics.ik.analytic.ik_solutions` (EAIK, verified by forward kinematics)."""
+
+    ik_batch = solve_ik_batch
+    """``robot.ik_batch(targets, frame=None, q0=None, method="dls", tol=1e-6, ...)``: N targets at once, vectorised
+    over N, an ``IKBatchResult`` of arrays — :func:`kinematics.ik.batch.solve_ik_batch`."""
+
+    ik_path = solve_ik_path
+    """``robot.ik_path(poses, frame=None, q0=None, method="auto", ...)``: a continuous joint path through N poses,
+    with a report of unreachable, singular and discontinuous stretches — :func:`kinematics.ik.path.solve_ik_path`."""
 
 
 def _folders(package_dirs: PackageDirs) -> tuple[Path, ...]:

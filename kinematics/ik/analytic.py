@@ -1,0 +1,425 @@
+"""Analytic inverse kinematics: every solution branch, by geometric decomposition (EAIK).
+
+The solver is EAIK (Ostermeier, Külz and Althoff, "Automatic Geometric Decomposition for
+Analytical Inverse Kinematics", RA-L 2025). It reads an arm as the product of exponentials of
+its joint screws at the zero configuration — joint axes ``H`` (n, 3) and the offsets ``P``
+(n + 1, 3) between consecutive points on them — and splits the pose equation into the
+subproblems of Paden and Kahan when the axes intersect or are parallel in one of the patterns it
+knows: 1R–3R chains, and 6R arms with a spherical wrist or three parallel axes (the UR family,
+PUMA 560, SO-100/101, the Kinova j2s6s200 ...). The chapter's closed forms (§3.8.2, the planar 2R of
+Eqs. 3.170–3.189) are the simplest of them; the hand-derived UR solution in
+:mod:`kinematics.closed_form.ur` is the cross-check the tests compare with.
+
+Here ``H`` and ``P`` are read from the robot's Pinocchio model at the zero configuration, in
+world axes, so any source works (example-robot-data, DH tables, xacro, MJCF) and the base and
+tool transforms are part of the model: ``P[0]`` runs from the world origin to the first axis,
+``P[n]`` from the last axis to the frame, and EAIK is given the frame's rotation at q = 0 (its
+``R6T``). The target is therefore the frame's pose in the world, for every frame rigidly attached
+to the last moving link of a chain of revolute (or continuous) joints.
+
+Joints. The chain is the joints from the root to ``frame``. Joints off the chain (fingers, other
+branches) do not move the frame: they are held at the value within their limits nearest 0
+(:func:`hold_value`). Chain joints named in ``fixed`` are held at the given value (EAIK's
+``fixed_axes``); more than six free chain joints, a prismatic, planar or free-flying joint on the
+chain, or an axis pattern EAIK does not know raise :class:`~kinematics.KinematicsError`.
+
+Rows. EAIK returns one row per branch, some flagged least squares (``is_LS``: the target is not
+reached exactly, e.g. out of reach). Each row is processed as the contract asks: least-squares
+rows whose residual is small (below :data:`POLISH_BELOW`) are polished by Gauss–Newton steps, the
+others dropped; each angle becomes its representative (mod 2π) within the limits nearest 0 (or
+nearest a given ``centre``), rows that cannot be brought into the limits are dropped; every row is
+verified by forward kinematics (Pinocchio) to :data:`FK_TOL` on every entry of the 4×4 pose; rows
+equal mod 2π (within :data:`DUPLICATE_TOL`) are kept once. An unreachable target gives ``k = 0``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Mapping, Sequence
+from math import dist, pi, tau
+from typing import Any, Protocol, TypeVar
+
+import numpy as np
+import pinocchio as pin
+from eaik.pybindings import EAIK
+from numpy.typing import ArrayLike, NDArray
+from pinocchio import forwardKinematics, updateFramePlacement
+
+from ..errors import KinematicsError
+from ..validation import check_array, check_scalar, check_transform
+
+FK_TOL = 1e-9
+"""Every returned row reproduces the target to this, on every entry of the 4×4 pose [m or 1]."""
+POLISH_BELOW = 1e-4
+"""A least-squares row whose pose residual (largest |ΔH| entry) is below this is polished; above, dropped."""
+POLISH_STEPS = 6
+"""Gauss–Newton steps at most per polished row."""
+DUPLICATE_TOL = 1e-7
+"""[rad] Rows whose angles all agree mod 2π within this are one branch."""
+MAX_JOINTS = 6
+"""EAIK solves chains of 1 to 6 revolute joints; longer chains need joints held."""
+BATCH_THREADS = 2
+"""Worker threads EAIK's batched call uses (this machine's cores)."""
+_SOLVER_CACHE = 64
+"""Solvers kept per chain for distinct values of the held joints."""
+_T = TypeVar("_T")
+
+
+class JointLike(Protocol):
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def idx_user(self) -> int: ...
+
+    @property
+    def idx_q(self) -> int: ...
+
+
+class CoordinatesLike(Protocol):
+    @property
+    def joints(self) -> Sequence[JointLike]: ...
+
+    @property
+    def lower(self) -> NDArray[np.float64]: ...
+
+    @property
+    def upper(self) -> NDArray[np.float64]: ...
+
+    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+
+class AnalyticRobot(Protocol):
+    """What the analytic solver uses of a :class:`~kinematics.robot.Robot` (it never imports the robot package)."""
+
+    @property
+    def model(self) -> pin.Model: ...
+
+    @property
+    def data(self) -> pin.Data: ...
+
+    @property
+    def coordinates(self) -> CoordinatesLike: ...
+
+    @property
+    def dof(self) -> int: ...
+
+    @property
+    def name(self) -> str: ...
+
+    def frame_id(self, frame: str | None = ..., name: str = ...) -> int: ...
+
+    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+
+    def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
+
+
+def hold_value(lower: float, upper: float) -> float:
+    """The value within [lower, upper] nearest 0: where a joint that does not move the frame is held."""
+    return min(max(0.0, lower), upper)
+
+
+def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
+                    centre: NDArray[np.float64] | float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Each angle of ``Q`` (..., n) moved by whole turns to the representative within [lower, upper] nearest
+    ``centre`` (0, or angles that broadcast with ``Q``); and per row whether every angle could be brought inside.
+
+    The representative nearest the centre is c + wrap(θ − c); if it lies below the limits, every one inside
+    lies above it and the first turn up that enters is the nearest (likewise from above).
+    """
+    w = np.remainder(Q - centre + pi, tau)
+    w += centre - pi
+    fits = (w >= lower) & (w <= upper)
+    if fits.all():
+        return w, np.asarray(fits.all(axis=-1))
+    below, above = w < lower, w > upper
+    w = np.where(below, w + tau * np.ceil((lower - w) / tau), w)
+    w = np.where(above, w - tau * np.ceil((w - upper) / tau), w)
+    return w, np.all((w >= lower) & (w <= upper), axis=-1)
+
+
+def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[np.float64]:
+    """``rows`` (k, n) without those within ``tol`` (Euclidean) of an earlier row.
+
+    Rows made of representatives (:func:`representatives`, one per angle mod 2π for a given centre) are equal
+    mod 2π exactly when they are equal, so plain distances suffice (for a dozen rows, on Python floats).
+    """
+    kept: list[list[float]] = []
+    keep = []
+    for row in rows.tolist():
+        fresh = all(dist(row, other) >= tol for other in kept)
+        keep.append(fresh)
+        if fresh:
+            kept.append(row)
+    return rows if len(kept) == len(rows) else rows[keep]
+
+
+def check_fixed(robot: AnalyticRobot, fixed: Mapping[str, float] | None) -> tuple[tuple[int, float], ...]:
+    """``fixed`` ({joint name: value}) as sorted (user index, value) pairs; names must be one-number joints."""
+    if fixed is None:
+        return ()
+    if not isinstance(fixed, Mapping):
+        raise KinematicsError(f"fixed must be a dict {{joint name: value}} or None; got {fixed!r:.80}")
+    index = {joint.name: joint.idx_user for joint in robot.coordinates.joints
+             if joint.kind in ("revolute", "continuous", "prismatic")}
+    pairs = []
+    for name, value in fixed.items():
+        if name not in index:
+            raise KinematicsError(
+                f"fixed must name joints of {robot.name} ({', '.join(index)}); got {name!r:.80}"
+            )
+        pairs.append((index[name], check_scalar(value, f"fixed[{name!r}]")))
+    return tuple(sorted(pairs))
+
+
+class AnalyticChain:
+    """The geometry of the chain to one frame, read once from the Pinocchio model, with the EAIK solvers for
+    the values of its held joints (built on demand). Kept in the robot's cache."""
+
+    def __init__(self, robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> None:
+        model = robot.model
+        self.robot, self.fid, self.model = robot, fid, model
+        self.frame = model.frames[fid].name
+        coordinates = robot.coordinates
+        self.lower, self.upper = coordinates.lower.copy(), coordinates.upper.copy()
+        self.dof = robot.dof
+        self.same_q = model.nq == robot.dof and all(j.kind in ("revolute", "prismatic") for j in coordinates.joints)
+        joints = coordinates.joints
+        support = list(model.supports[model.frames[fid].parentJoint])[1:]
+        data = model.createData()
+        q_zero = pin.neutral(model)
+        pin.forwardKinematics(model, data, q_zero)
+        pin.updateFramePlacements(model, data)
+        axes, points, chain = [], [], []
+        for j in support:
+            joint = joints[j - 1]
+            if joint.kind not in ("revolute", "continuous"):
+                raise KinematicsError(
+                    f"{robot.name}: no analytic solution is known for {self.frame!r}: joint {joint.name!r} on its "
+                    f"chain is {joint.kind} (the geometric decomposition covers revolute joints only)"
+                )
+            S = np.asarray(data.joints[j].S).reshape(6, -1)[:, 0]
+            axes.append(data.oMi[j].rotation @ S[3:])
+            points.append(data.oMi[j].translation.copy())
+            chain.append(joint.idx_user)
+        if not chain:
+            raise KinematicsError(f"{robot.name}: frame {self.frame!r} is moved by no joint")
+        self.chain = chain
+        """User indices of the chain joints, root first."""
+        self.names = [joints[j - 1].name for j in support]
+        self.held = held
+        free = [u for u in chain if u not in held]
+        if len(free) > MAX_JOINTS:
+            raise KinematicsError(
+                f"{robot.name}: {len(free)} joints move {self.frame!r} ({', '.join(self.names)}); the analytic "
+                f"solver takes at most {MAX_JOINTS}: hold the others with fixed={{joint name: value}}, "
+                f"e.g. fixed={{{self.names[-1]!r}: 0.0}}"
+            )
+        frame_zero = data.oMf[fid]
+        self.H = np.array(axes)
+        self.P = np.vstack([points[0], np.diff(np.array(points), axis=0), frame_zero.translation - points[-1]])
+        self.R_tool = frame_zero.rotation.copy()
+        self.base_row = np.array([hold_value(lo, hi) for lo, hi in zip(self.lower, self.upper, strict=True)])
+        """A full configuration with every off-chain joint at its hold value (chain entries overwritten)."""
+        self.chain_lower, self.chain_upper = self.lower[chain], self.upper[chain]
+        self._solvers: dict[tuple[float, ...], Any] = {}
+        self._position_of = {u: k for k, u in enumerate(chain)}
+        self._whole = chain == list(range(self.dof)) and not held
+
+    def solver(self, values: tuple[float, ...]) -> Any:
+        """The EAIK robot with the held chain joints at ``values`` (in the order of ``self.held``)."""
+        solver = self._solvers.get(values)
+        if solver is None:
+            fixed_axes = [(self._position_of[u], v) for u, v in zip(self.held, values, strict=True)
+                          if u in self._position_of]
+            try:
+                solver = EAIK.Robot(self.H.T, self.P.T, self.R_tool, fixed_axes, True)
+            except RuntimeError as error:
+                raise KinematicsError(f"{self.robot.name}: no analytic solution for {self.frame!r}: {error}") from None
+            if not solver.has_known_decomposition():
+                held = [self.names[self._position_of[u]] for u in self.held if u in self._position_of]
+                raise KinematicsError(
+                    f"{self.robot.name}: no analytic solution is known for {self.frame!r}: its joint axes "
+                    f"({len(self.chain)} on the chain{', ' + ', '.join(held) + ' held' if held else ''}) match no "
+                    f"geometric decomposition (EAIK: {solver.get_kinematic_family()}); use the numerical robot.ik"
+                )
+            if len(self._solvers) >= _SOLVER_CACHE:
+                self._solvers.pop(next(iter(self._solvers)))
+            self._solvers[values] = solver
+        return solver
+
+    @property
+    def family(self) -> str:
+        """EAIK's name of the decomposition (with the held joints at 0 if they are not given)."""
+        return str(self.solver(tuple(0.0 for _ in self.held)).get_kinematic_family())
+
+    def rows(self, Q_chain: NDArray[np.float64], values: tuple[float, ...]) -> NDArray[np.float64]:
+        """Full configurations (k, dof) from chain angles (k, len(chain)): held and off-chain joints filled in."""
+        rows = np.repeat(self.base_row[None], len(Q_chain), axis=0)
+        rows[:, self.chain] = Q_chain
+        for u, v in zip(self.held, values, strict=True):
+            rows[:, u] = v
+        return rows
+
+    def residual(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> float:
+        """Largest |ΔH| entry between the frame's pose at user ``q`` and ``T`` (Pinocchio forward kinematics)."""
+        q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
+        pin.forwardKinematics(self.model, data, q_pin)
+        H = pin.updateFramePlacement(self.model, data, self.fid).homogeneous
+        return float(np.abs(H - T).max())
+
+    def polish(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> NDArray[np.float64] | None:
+        """Gauss–Newton steps on the free chain joints from ``q`` until ``q`` reproduces ``T`` to FK_TOL; None if
+        it does not within POLISH_STEPS."""
+        free = [u for u in self.chain if u not in self.held]
+        target = pin.SE3(T)
+        q = q.copy()
+        for _ in range(POLISH_STEPS):
+            q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
+            pin.forwardKinematics(self.model, data, q_pin)
+            M = pin.updateFramePlacement(self.model, data, self.fid)
+            if float(np.abs(M.homogeneous - T).max()) <= FK_TOL:
+                return q
+            e = pin.log6(M.actInv(target)).vector
+            J = pin.computeFrameJacobian(self.model, data, q_pin, self.fid, pin.LOCAL).reshape(6, -1)
+            columns = [self._velocity_index(u) for u in free]
+            q[free] += np.linalg.lstsq(J[:, columns], e, rcond=None)[0]
+        return q if self.residual(q, T, data) <= FK_TOL else None
+
+    def _velocity_index(self, u: int) -> int:
+        for joint in self.robot.coordinates.joints:
+            if joint.idx_user == u:
+                return int(self.model.joints[self.model.getJointId(joint.name)].idx_v)
+        raise KinematicsError(f"no joint at coordinate {u}")  # pragma: no cover - chain indices come from the model
+
+    def solve(self, T: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None = None,
+              data: pin.Data | None = None) -> NDArray[np.float64]:
+        """Every verified branch (k, dof) for the frame pose ``T`` (4×4, world) with the held joints at ``values``;
+        angles the representatives within the limits nearest 0, or nearest ``centre`` (dof,)."""
+        solution = self.solver(values).calculate_IK(T)
+        Q = np.asarray(solution.Q)
+        k = len(Q)
+        if k == 0:
+            return np.empty((0, self.dof))
+        if data is None:
+            data = self.robot.data
+        if self._whole:  # the chain is the robot, nothing held
+            rows = Q
+        else:
+            rows = np.empty((k, self.dof))
+            rows[:] = self.base_row
+            rows[:, self.chain] = Q
+            for u, v in self._held_values(values):
+                rows[:, u] = v
+        centre_row = 0.0 if centre is None else centre
+        rows, inside = representatives(rows, self.lower, self.upper, centre_row)
+        least_squares = solution.is_LS
+        model, fid, same_q = self.model, self.fid, self.same_q
+        H = np.empty((k, 4, 4))
+        keep = inside.tolist()
+        for i in range(k):
+            if least_squares[i]:  # polished (then checked again) or dropped
+                keep[i] = False
+                if self.residual(rows[i], T, data) <= POLISH_BELOW:
+                    polished = self.polish(rows[i], T, data)
+                    if polished is not None:
+                        row, ok = representatives(polished, self.lower, self.upper, centre_row)
+                        rows[i], keep[i] = row, bool(ok)
+            if keep[i]:
+                forwardKinematics(model, data, rows[i] if same_q else self.robot.coordinates.to_pinocchio(rows[i]))
+                H[i] = updateFramePlacement(model, data, fid).homogeneous
+            else:
+                H[i] = np.inf
+        good = np.abs(H.reshape(k, 16) - T.reshape(16)).max(axis=1) <= FK_TOL
+        rows = rows[good]
+        return distinct(rows) if len(rows) > 1 else rows
+
+    def _held_values(self, values: tuple[float, ...]) -> zip[tuple[int, float]]:
+        return zip(self.held, values, strict=True)
+
+    def solve_batch(self, T: NDArray[np.float64], values: tuple[float, ...],
+                    centre: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+        """For N poses ``T`` (N, 4, 4): the verified branch nearest ``centre`` (N, dof) of each (angles the
+        representatives nearest it), and whether one exists (N,). Vectorised over all rows of all targets."""
+        n = len(T)
+        solutions = self.solver(values).calculate_IK_batched(list(T), BATCH_THREADS)
+        counts = np.fromiter((s.num_solutions() for s in solutions), dtype=np.intp, count=n)
+        out, found = centre.copy(), np.zeros(n, dtype=bool)
+        total = int(counts.sum())
+        if total == 0:
+            return out, found
+        Q = np.concatenate([np.asarray(s.Q) for s, c in zip(solutions, counts.tolist(), strict=True) if c])
+        owner = np.repeat(np.arange(n), counts)
+        rows = self.rows(Q, values)
+        rows, inside = representatives(rows, self.lower, self.upper, centre[owner])
+        H = self.robot.fk_batch(rows, self.frame)
+        good = inside & (np.abs(H - T[owner]).reshape(total, 16).max(axis=1) <= FK_TOL)
+        distance = np.where(good, np.square(rows - centre[owner]).sum(axis=1), np.inf)
+        # the nearest good row per target: sort by (owner, distance) and take each owner's first
+        order = np.lexsort((distance, owner))
+        first = np.ones(total, dtype=bool)
+        first[1:] = owner[order][1:] != owner[order][:-1]
+        best = order[first]
+        ok = np.isfinite(distance[best])
+        targets = owner[best][ok]
+        out[targets], found[targets] = rows[best][ok], True
+        return out, found
+
+
+def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:
+    """The robot's analytic chain of frame ``fid`` with the joints ``held`` (user indices), from its cache."""
+    return robot.cache(("analytic", fid, held), AnalyticChain, robot, fid, held)
+
+
+def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = None,
+                 fixed: Mapping[str, float] | None = None) -> NDArray[np.float64]:
+    """Every analytic solution ``(k, dof)`` that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
+
+    ``target``: the frame's 4×4 pose in the world. Works for every frame rigidly attached to the last link of
+    a chain of revolute joints that EAIK decomposes (see the module docstring): 1R–3R chains, 6R arms with a
+    spherical wrist or three parallel axes; longer chains with joints held by ``fixed`` = {joint name: value
+    [rad]} (e.g. the Panda with ``{"panda_joint7": 0.0}``). Joints off the chain are held at the value within
+    their limits nearest 0. One row per branch, each within the limits, each angle the representative
+    (mod 2π) within them nearest 0, verified by forward kinematics to ``FK_TOL`` and distinct mod 2π;
+    ``k = 0`` when the target is out of reach. Raises :class:`~kinematics.KinematicsError` for a robot or
+    frame with no known decomposition.
+    """
+    fid = robot.frame_id(frame)
+    pairs = check_fixed(robot, fixed)
+    T = check_transform(target, "target")
+    if T.ndim != 2:
+        raise KinematicsError(f"target must be one 4×4 pose; got shape {T.shape} (ik_batch takes many)")
+    chain = analytic_chain(robot, fid, tuple(u for u, _ in pairs))
+    return chain.solve(T, tuple(v for _, v in pairs))
+
+
+def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:
+    """Chain joints (user indices) to hold so that at most MAX_JOINTS stay free: the last ones first (a
+    redundant arm's last joint only turns its tool)."""
+    free = [u for u in chain if u not in held]
+    extra = len(free) - MAX_JOINTS
+    return free[len(free) - extra:] if extra > 0 else []
+
+
+def chain_joints(robot: AnalyticRobot, fid: int) -> list[int]:
+    """User indices of the joints on the way from the root to frame ``fid``."""
+    model = robot.model
+    joints = robot.coordinates.joints
+    return [joints[j - 1].idx_user for j in list(model.supports[model.frames[fid].parentJoint])[1:]]
+
+
+def check_targets(targets: ArrayLike, name: str = "targets") -> NDArray[np.float64]:
+    """Targets ``(N, 4, 4)`` (homogeneous transforms) or ``(N, 3)`` (positions), finite."""
+    shape: tuple[Any, ...]
+    try:
+        shape = np.shape(targets)
+    except ValueError:
+        shape = ("ragged",)
+    if len(shape) == 3 and tuple(shape[1:]) == (4, 4):
+        return check_transform(targets, name)
+    if len(shape) == 2 and shape[1] == 3:
+        return check_array(targets, name, (None, 3), batch=False)
+    raise KinematicsError(f"{name} must have shape (N, 4, 4) (poses) or (N, 3) (positions); got shape {shape}")
+

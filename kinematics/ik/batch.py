@@ -1,0 +1,447 @@
+"""Inverse kinematics of many targets at once, vectorised over the targets with numpy.
+
+The numerical method is the loop of :mod:`kinematics.ik.solver` (chapter §3.9.3, steps 1–5) run on all
+targets together: one batched forward-kinematics-and-Jacobian pass per iteration
+(:meth:`~kinematics.robot.chain_fk.ChainFK.poses_and_jacobians`, Eq. 3.216), the world-axes error
+e = [p_G − p, log(R_G Rᵀ)] of every target, and one batched increment:
+
+* ``"dls"`` — damped least squares Δq = Jᵀ(JJᵀ + λI)⁻¹e (or (JᵀJ + λI)⁻¹Jᵀe with fewer joints than task
+  rows), λ = w·½‖e‖² (Chan and Sugihara), undamped near the target (‖e‖² below GAUSS_NEWTON_BELOW), where the
+  step is Newton's;
+* ``"pinv"`` — Δq = J⁺e; ``"transpose"`` — Δq = αJᵀe with Buss's α.
+
+Each target carries its own state: a target leaves the batch as soon as both errors are within ``tol``
+(a per-target convergence mask), and a start that stalls (‖e‖ not down by 10 % within ``patience`` steps) or
+runs out of ``max_iter`` steps ends for that target alone. Only the targets whose start failed are started
+again — from random configurations drawn from ``rng`` — up to ``restarts`` times. Limits are kept as in
+``robot.ik``: each iterate is projected onto them (whole turns for a revolute angle where they suffice, else
+clamping), and joints at a stop that the step pushes further out are held there while the step is solved
+again without them. The first start is ``q0`` (one configuration for all, or one per target), or, without
+it, the nearest entry of the robot's seed table (:meth:`~kinematics.ik.seeds.SeedTable.nearest`).
+
+``method="analytic"`` takes every target to the analytic solver (:mod:`kinematics.ik.analytic`: EAIK's batched
+call, then the limits, forward-kinematics verification and the branch nearest ``q0`` vectorised over all
+branches of all targets).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Mapping
+from math import inf
+from typing import Any, Protocol, TypeVar, cast
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import KinematicsError
+from ..spatial.quaternions import rotation_to_quat, unit_quat_to_axis_angle
+from ..validation import check_array, check_choice, check_count, check_rng, check_scalar
+from .analytic import (
+    MAX_JOINTS,
+    AnalyticRobot,
+    analytic_chain,
+    chain_joints,
+    check_fixed,
+    check_targets,
+    hold_value,
+    redundant_hold,
+)
+from .result import IKBatchResult
+from .solver import DAMPING, GAUSS_NEWTON_BELOW, MAX_ITER, MIN_DAMPING, PATIENCE, PROGRESS, chain, solve_ik
+
+METHODS = ("dls", "pinv", "transpose", "analytic")
+BATCH_RESTARTS = 20
+"""Default extra starts for the targets whose start failed."""
+BATCH_SEED_WINDOW = 128
+"""Seed-table entries each target scans for its first start (the single-target solver scans more)."""
+HANDOFF_LANES = 16
+HANDOFF_FRACTION = 50
+"""When no more than max(HANDOFF_LANES, N / HANDOFF_FRACTION) lanes are left, they are finished one by one by the
+single-target solver (its own seed table and restarts): a batched pass costs about as much for a few lanes as
+for hundreds."""
+STEP_LIMIT = 1e6
+"""[rad² or m²] An undamped step longer than this, or not finite, is taken again with damping: J was singular."""
+_T = TypeVar("_T")
+
+
+class ChainLike(Protocol):
+    @property
+    def has_jacobians(self) -> bool: ...
+
+    def poses_and_jacobians(self, Q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+
+class BatchRobot(AnalyticRobot, Protocol):
+    """What the batched solver uses of a :class:`~kinematics.robot.Robot`."""
+
+    @property
+    def joint_names(self) -> list[str]: ...
+
+    def chain_fk(self, frame: str | None = ...) -> ChainLike: ...
+
+    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
+
+    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+
+    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
+
+
+def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """World-axes rotation vectors (N, 3) of R_target Rᵀ (the log map, angles in [0, π]).
+
+    θ = atan2(‖v‖, (tr E − 1)/2) with v = vee(E − Eᵀ)/2 = sin θ · axis; near a half turn (θ > 3 rad), where v
+    loses the axis, the quaternion route (Shepperd's method) is taken instead.
+    """
+    E = R_target @ R.transpose(0, 2, 1)
+    v = np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=1)
+    v *= 0.5
+    s = np.sqrt(np.einsum("ni,ni->n", v, v))
+    c = 0.5 * (E[:, 0, 0] + E[:, 1, 1] + E[:, 2, 2] - 1.0)
+    theta = np.arctan2(s, c)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = np.where(s > 1e-300, theta / s, 1.0)  # θ / sin θ → 1 at θ = 0
+    out = v * scale[:, None]
+    far = theta > 3.0
+    if far.any():
+        axis, angle = unit_quat_to_axis_angle(rotation_to_quat(E[far]))
+        out[far] = axis * angle[:, None]
+    return out
+
+
+def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """x (n, m) with A x = b for n symmetric positive definite A (n, m, m), by Cholesky factorisations done
+    entry by entry over all n at once (each step one numpy operation on n numbers: for a few hundred systems
+    of size 6 far cheaper than a LAPACK call per system)."""
+    n, m = b.shape
+    a = np.ascontiguousarray(A.transpose(1, 2, 0))
+    L: list[list[NDArray[np.float64]]] = [[a[0][0]] * m for _ in range(m)]
+    inv: list[NDArray[np.float64]] = []
+    for j in range(m):
+        d = a[j][j].copy()
+        for k in range(j):
+            d -= L[j][k] * L[j][k]
+        inv_d = 1.0 / np.sqrt(np.maximum(d, 1e-300))
+        inv.append(inv_d)
+        L[j][j] = 1.0 / inv_d
+        for i in range(j + 1, m):
+            x = a[i][j].copy()
+            for k in range(j):
+                x -= L[i][k] * L[j][k]
+            L[i][j] = x * inv_d
+    bt = b.T
+    y: list[NDArray[np.float64]] = []
+    for i in range(m):
+        x = bt[i].copy()
+        for k in range(i):
+            x -= L[i][k] * y[k]
+        y.append(x * inv[i])
+    out = np.empty((m, n))
+    for i in reversed(range(m)):
+        x = y[i]
+        for k in range(i + 1, m):
+            x = x - L[k][i] * out[k]
+        out[i] = x * inv[i]
+    return out.T
+
+
+SPD_VECTORISED_FROM = 48
+"""Systems solved at once from which :func:`spd_solve` beats numpy's (LAPACK per system) solve."""
+
+
+def check_q0_batch(robot: BatchRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
+    """``q0`` as (n, dof): None stays None, one configuration is repeated, (n, dof) is taken as it is."""
+    if q0 is None:
+        return None
+    Q0 = check_array(q0, "q0", (robot.dof,))
+    if Q0.ndim == 1:
+        return np.repeat(Q0[None], n, axis=0)
+    if len(Q0) != n:
+        raise KinematicsError(f"q0 must have shape ({robot.dof},) or ({n}, {robot.dof}) for {n} targets; "
+                              f"got shape {Q0.shape}")
+    return Q0.copy()
+
+
+def _lapack_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    return cast("NDArray[np.float64]", np.linalg.solve(A, b[:, :, None])[:, :, 0])
+
+
+class _Limits:
+    """The robot's limits in user coordinates, with the projection of :mod:`kinematics.ik.solver`."""
+
+    def __init__(self, robot: BatchRobot) -> None:
+        coordinates = robot.coordinates
+        self.lower, self.upper = coordinates.lower.copy(), coordinates.upper.copy()
+        angular = np.zeros(robot.dof, dtype=bool)
+        for joint in coordinates.joints:
+            if joint.kind == "revolute":
+                angular[joint.idx_user] = True
+        self.angular = angular
+        self.limited = bool(np.isfinite(self.lower).any() or np.isfinite(self.upper).any())
+        self.stops = ~(angular & (self.upper - self.lower >= 2 * np.pi)) & (np.isfinite(self.lower) |
+                                                                              np.isfinite(self.upper))
+
+    def project(self, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Into the limits: whole turns for revolute angles where they suffice, else clamping (in place)."""
+        lo, hi = self.lower, self.upper
+        out = (lo > Q) | (hi < Q)
+        if not out.any():
+            return Q
+        turned = Q.copy()
+        a = self.angular
+        turns = np.where(hi < Q, -np.ceil((Q - hi) / (2 * np.pi)), np.ceil((lo - Q) / (2 * np.pi)))
+        turned[:, a] = Q[:, a] + 2 * np.pi * turns[:, a]
+        ok = (turned >= lo) & (turned <= hi) & a
+        Q[out & ok] = turned[out & ok]
+        return np.clip(Q, lo, hi, out=Q)
+
+
+def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+                   method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
+                   respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
+                   orientation_tol: float | None = None, fixed: Mapping[str, float] | None = None,
+                   damping: float | None = None, patience: int | None = None) -> IKBatchResult:
+    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N ``targets``.
+
+    ``targets``: (N, 4, 4) poses or (N, 3) positions, in the world. ``q0``: None (seed table), one
+    configuration (dof,) for all, or (N, dof). Every keyword means what it means in ``robot.ik``; ``fixed`` =
+    {joint name: value} holds joints (their columns are left out of every step; ``"analytic"``: EAIK's held
+    axes, and a redundant arm without it holds its last chain joints at their ``q0`` values). ``restarts``
+    counts extra random starts for the targets that failed (default :data:`BATCH_RESTARTS`). Returns an
+    :class:`IKBatchResult`; an unreachable target gives ``success=False``, never an exception. The
+    algorithm is in the module docstring.
+    """
+    fid = robot.frame_id(frame)
+    T = check_targets(targets)
+    n = len(T)
+    check_choice(method, "method", METHODS)
+    tol_p = check_scalar(tol, "tol", positive=True)
+    tol_o = tol_p if orientation_tol is None else check_scalar(orientation_tol, "orientation_tol", positive=True)
+    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
+        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r}")
+    Q0 = check_q0_batch(robot, q0, n)
+    pairs = check_fixed(robot, fixed)
+    if method == "analytic":
+        if T.ndim != 3:
+            raise KinematicsError("method='analytic' needs full poses: targets of shape (N, 4, 4)")
+        return analytic_batch(robot, T, fid, Q0, pairs)
+    max_iter = MAX_ITER[method] if max_iter is None else check_count(max_iter, "max_iter", 1)
+    restarts = BATCH_RESTARTS if restarts is None else check_count(restarts, "restarts", 0)
+    patience = PATIENCE[method] if patience is None else check_count(patience, "patience", 1)
+    damping = DAMPING if damping is None else check_scalar(damping, "damping", nonnegative=True)
+    generator = None if rng is None else check_rng(rng)
+    if n == 0:
+        empty = np.empty(0)
+        return IKBatchResult(np.empty((0, robot.dof)), np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64),
+                             empty, empty.copy(), "no targets")
+    limits = _Limits(robot)
+    use_limits = bool(respect_limits) and limits.limited
+    if Q0 is None:
+        pose = T.ndim == 3
+        Q = chain(robot, fid).seed_table.nearest(T, True, pose, window=BATCH_SEED_WINDOW)  # type: ignore[arg-type]
+    else:
+        Q = Q0.copy()
+    for u, v in pairs:
+        Q[:, u] = v
+    if use_limits:
+        Q = limits.project(Q)
+    free = np.ones(robot.dof, dtype=bool)
+    free[[u for u, _ in pairs]] = False
+    solver = _Descent(robot, robot.model.frames[fid].name, T, method, tol_p, tol_o, damping, patience, max_iter,
+                      limits if use_limits else None, free)
+    if restarts and generator is None:
+        generator = np.random.default_rng()
+
+    def restart(count: int) -> NDArray[np.float64]:
+        """``count`` random starts within the limits, the held joints at their values."""
+        start = robot.coordinates.sample(generator, count)  # type: ignore[attr-defined]  # a Robot's Coordinates
+        for u, v in pairs:
+            start[:, u] = v
+        return limits.project(start) if use_limits else start
+
+    if not pairs:
+        def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int]:
+            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,  # type: ignore[arg-type]
+                              generator, orientation_tol=tol_o, damping=damping, patience=patience)
+            return result.q, result.success, result.iterations
+
+        solver.handoff = handoff
+    best_q, success, iterations = solver.run(Q, restarts, restart)
+    H = robot.fk_batch(best_q, robot.model.frames[fid].name)
+    position_error = np.linalg.norm((T[:, :3, 3] if T.ndim == 3 else T) - H[:, :3, 3], axis=1)
+    if T.ndim == 3:
+        orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
+    else:
+        orientation_error = np.zeros(n)
+    success &= (position_error <= tol_p) & (orientation_error <= tol_o)
+    found = int(success.sum())
+    message = f"{found} of {n} targets solved ({method}, tol {tol_p:g}); {int(iterations.sum())} iterations in all"
+    return IKBatchResult(best_q, success, iterations, position_error, orientation_error, message)
+
+
+class _Descent:
+    """One start for a set of targets: the vectorised loop of steps 5, 2, 1, 3, 4 (see the module docstring)."""
+
+    def __init__(self, robot: BatchRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
+                 tol_o: float, damping: float, patience: int, max_iter: int, limits: _Limits | None,
+                 free: NDArray[np.bool_]) -> None:
+        self.robot, self.frame, self.method = robot, frame, method
+        self.pose = T.ndim == 3
+        self.p_target = T[:, :3, 3] if self.pose else T
+        self.R_target = T[:, :3, :3] if self.pose else None
+        self.tol_p, self.tol_o, self.damping, self.patience, self.max_iter = tol_p, tol_o, damping, patience, max_iter
+        self.limits, self.free = limits, free
+        self.gauss_newton = GAUSS_NEWTON_BELOW[method]
+        fk = robot.chain_fk(frame)
+        self.fk = fk if fk.has_jacobians else None
+        self.handoff: Callable[[int, NDArray[np.float64], int], tuple[NDArray[np.float64], bool, int]] | None = None
+
+    def poses_and_jacobians(self, Q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        if self.fk is not None:
+            return self.fk.poses_and_jacobians(Q)
+        return self.robot.fk_batch(Q, self.frame), self.robot.jacobian_batch(Q, self.frame)
+
+    def run(self, Q: NDArray[np.float64], restarts: int, restart: Callable[[int], NDArray[np.float64]]
+            ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
+        """Descend from ``Q`` (N, dof), one lane per target: a lane whose start stalls or runs out of steps starts
+        again from ``restart(k)`` (at most ``restarts`` times) while the others go on; a lane leaves when it
+        converges or has no start left. Returns the converged (else the best) q, converged, steps in all."""
+        n = len(Q)
+        Q = Q.copy()
+        out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
+        fail_e2 = np.full(n, inf)  # ‖e‖² of the best failed start's end, per target
+        best, stalled = np.full(n, inf), np.zeros(n, dtype=np.int64)
+        start_steps, starts_left = np.zeros(n, dtype=np.int64), np.full(n, restarts, dtype=np.int64)
+        active = np.arange(n)  # the targets still descending, one lane each
+        while len(active):
+            if self.handoff is not None and len(active) <= max(HANDOFF_LANES, n // HANDOFF_FRACTION) \
+                    and len(active) < n:  # a few stragglers: one by one is cheaper than a pass each
+                for target, lane_q, left in zip(active.tolist(), Q, starts_left[active].tolist(), strict=True):
+                    q, converged_one, taken = self.handoff(target, lane_q, left)
+                    steps[target] += taken
+                    if converged_one or not np.isfinite(fail_e2[target]):
+                        out_q[target] = q
+                    ok[target] = converged_one
+                break
+            H, J = self.poses_and_jacobians(Q)
+            ep = self.p_target[active] - H[:, :3, 3]
+            if self.pose:
+                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]
+                e = np.concatenate([ep, er], axis=1)
+                oe2 = np.einsum("ni,ni->n", er, er)
+            else:
+                e, J, oe2 = ep, J[:, :3], np.zeros(len(active))
+            pe2 = np.einsum("ni,ni->n", ep, ep)
+            e2 = pe2 + oe2
+            converged = (pe2 <= self.tol_p ** 2) & (oe2 <= self.tol_o ** 2)
+            better = e2 < PROGRESS * best
+            best = np.where(better, e2, best)
+            stalled = np.where(better, 0, stalled + 1)
+            failed = ~converged & ((stalled > self.patience) | (start_steps >= self.max_iter))
+            if failed.any():  # keep the best failed end; restart the lanes that have starts left
+                lanes = np.flatnonzero(failed)
+                targets = active[lanes]
+                closer = e2[lanes] < fail_e2[targets]
+                out_q[targets[closer]], fail_e2[targets[closer]] = Q[lanes[closer]], e2[lanes[closer]]
+                again = lanes[starts_left[targets] > 0]
+                if len(again):
+                    Q[again] = restart(len(again))
+                    starts_left[active[again]] -= 1
+                    best[again], stalled[again], start_steps[again] = inf, 0, -1
+                    failed[again] = False
+                    e[again] = 0.0  # no step this pass: the new start is evaluated at the next one
+            done = converged | failed
+            if done.any():
+                finished = active[converged]
+                out_q[finished], ok[finished] = Q[converged], True
+                keep = ~done
+                active, Q, J, e, e2 = active[keep], Q[keep], J[keep], e[keep], e2[keep]
+                best, stalled, start_steps = best[keep], stalled[keep], start_steps[keep]
+                if len(active) == 0:
+                    break
+            start_steps += 1
+            steps[active] += start_steps > 0
+            if not self.free.all():
+                J = J * self.free
+            dq = self.increment(J, e, e2)
+            new = Q + dq
+            if self.limits is not None:
+                new = self.onto_limits(Q, new, dq, J, e, e2)
+            Q = new
+        return out_q, ok, steps
+
+    def increment(self, J: NDArray[np.float64], e: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Δq (n, dof) for every target (step 3 of the chapter), by ``method``."""
+        rows, cols = J.shape[1], J.shape[2]
+        if self.method == "transpose":
+            g = np.einsum("nij,ni->nj", J, e)
+            Jg = np.einsum("nij,nj->ni", J, g)
+            Jg2 = np.einsum("ni,ni->n", Jg, Jg)
+            alpha = np.where(Jg2 > 0.0, np.einsum("ni,ni->n", e, Jg) / np.where(Jg2 > 0.0, Jg2, 1.0), 1.0)
+            return g * alpha[:, None]
+        if self.method == "pinv":
+            return (np.linalg.pinv(J, rcond=1e-6) @ e[:, :, None])[:, :, 0]
+        lam = np.where(e2 < self.gauss_newton, MIN_DAMPING, self.damping * 0.5 * e2 + MIN_DAMPING)
+        dq = self._damped(J, e, lam, rows, cols)
+        bad = ~(np.einsum("ni,ni->n", dq, dq) < STEP_LIMIT)
+        if bad.any():  # a (nearly) singular J with negligible damping: damp it
+            dq[bad] = self._damped(J[bad], e[bad], np.maximum(lam[bad], 1e-4), rows, cols)
+        return dq
+
+    @staticmethod
+    def _damped(J: NDArray[np.float64], e: NDArray[np.float64], lam: NDArray[np.float64], rows: int,
+                cols: int) -> NDArray[np.float64]:
+        Jt = J.transpose(0, 2, 1)
+        solve = spd_solve if len(J) >= SPD_VECTORISED_FROM else _lapack_solve
+        if rows <= cols:  # Jᵀ (J Jᵀ + λI)⁻¹ e
+            A = J @ Jt
+            A[:, range(rows), range(rows)] += lam[:, None]
+            return np.einsum("nji,nj->ni", J, solve(A, e))
+        A = Jt @ J  # (JᵀJ + λI)⁻¹ Jᵀ e
+        A[:, range(cols), range(cols)] += lam[:, None]
+        return solve(A, np.einsum("nji,nj->ni", J, e))
+
+    def onto_limits(self, Q: NDArray[np.float64], new: NDArray[np.float64], dq: NDArray[np.float64],
+                    J: NDArray[np.float64], e: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The next iterates: joints at a stop that the step pushes further out are held and the step solved
+        again without them; what still leaves the limits is projected back."""
+        limits = self.limits
+        assert limits is not None  # called only with limits
+        lo, hi = limits.lower, limits.upper
+        held = limits.stops & (((lo >= Q) & (dq < 0.0)) | ((hi <= Q) & (dq > 0.0)))
+        again = held.any(axis=1)
+        if again.any():
+            Jh = J[again] * ~held[again][:, None, :]
+            new[again] = Q[again] + self.increment(Jh, e[again], e2[again])
+        return limits.project(new)
+
+
+def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
+                   pairs: tuple[tuple[int, float], ...]) -> IKBatchResult:
+    """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0)."""
+    n = len(T)
+    centre = np.zeros((n, robot.dof)) if Q0 is None else Q0
+    held = [u for u, _ in pairs]
+    extra = redundant_hold(chain_joints(robot, fid), held)
+    note = ""
+    if extra:
+        names = [robot.joint_names[u] for u in extra]
+        note = f"; {', '.join(names)} held at q0 (the arm has more than {MAX_JOINTS} joints on the chain)"
+    held_all = tuple(sorted(held + extra))
+    fixed_values = dict(pairs)
+    lower, upper = robot.coordinates.lower, robot.coordinates.upper
+    values = np.empty((n, len(held_all)))
+    for k, u in enumerate(held_all):
+        values[:, k] = fixed_values[u] if u in fixed_values else (
+            centre[:, u] if Q0 is not None else hold_value(lower[u], upper[u]))
+    chain_ = analytic_chain(robot, fid, held_all)
+    q, success = centre.copy(), np.zeros(n, dtype=bool)
+    groups = np.unique(values, axis=0, return_inverse=True)[1].reshape(-1) if len(held_all) else np.zeros(n, int)
+    for g in np.unique(groups):
+        members = np.flatnonzero(groups == g)
+        key = tuple(float(v) for v in values[members[0]])
+        q[members], success[members] = chain_.solve_batch(T[members], key, centre[members])
+    H = robot.fk_batch(q, robot.model.frames[fid].name)
+    position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
+    orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
+    message = f"{int(success.sum())} of {n} targets solved (analytic){note}"
+    return IKBatchResult(q, success, np.zeros(n, dtype=np.int64), position_error, orientation_error, message)

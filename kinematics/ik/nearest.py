@@ -1,0 +1,92 @@
+"""``robot.ik(target, method="analytic")``: of the analytic branches (:mod:`kinematics.ik.analytic`), the one
+nearest ``q0``.
+
+Each angle of every branch is first moved by whole turns to its representative within the limits nearest
+the same angle of ``q0`` (so a joint with ±2π limits never jumps by a turn), then the branch nearest ``q0``
+(Euclidean in joint space) is returned. A redundant arm (more than six joints on the chain) without
+``fixed`` has its last chain joints held at their ``q0`` values (nearest 0 within the limits without
+``q0``), and the result's message says so.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Protocol
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import KinematicsError
+from ..validation import check_transform
+from .analytic import MAX_JOINTS, AnalyticRobot, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
+from .result import IKResult
+
+
+class NamedRobot(AnalyticRobot, Protocol):
+    @property
+    def joint_names(self) -> list[str]: ...
+
+    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
+
+
+def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
+                pairs: tuple[tuple[int, float], ...]) -> tuple[tuple[int, ...], tuple[float, ...], str]:
+    """The held joints (user indices, sorted) and their values for an analytic solve near ``q0``, and a note
+    naming the joints held because the arm is redundant (empty if none)."""
+    held = [u for u, _ in pairs]
+    extra = redundant_hold(chain_joints(robot, fid), held)
+    lower, upper = robot.coordinates.lower, robot.coordinates.upper
+    values = dict(pairs)
+    for u in extra:
+        values[u] = float(q0[u]) if q0 is not None else hold_value(float(lower[u]), float(upper[u]))
+    note = ""
+    if extra:
+        names = ", ".join(f"{robot.joint_names[u]} = {values[u]:.6g}" for u in extra)
+        source = "its value in q0" if q0 is not None else "the value within its limits nearest 0"
+        note = (f"; {names} held at {source}: the arm has more than {MAX_JOINTS} joints on the chain "
+                "(pass fixed= to choose)")
+    order = tuple(sorted(values))
+    return order, tuple(values[u] for u in order), note
+
+
+def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> int:
+    """Index of the row of ``rows`` (k ≥ 1, dof) nearest ``q0`` (0 when None), Euclidean."""
+    if len(rows) == 1:
+        return 0
+    d = rows if q0 is None else rows - q0
+    return int(np.argmin(np.einsum("ki,ki->k", d, d)))
+
+
+def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+                fixed: Mapping[str, float] | None = None, tol: float = 1e-6) -> IKResult:
+    """The analytic branch nearest ``q0`` as an :class:`IKResult` (``iterations`` 0); ``success`` False with
+    ``q0`` (or the hold values) when no branch reaches ``target`` within the limits. See the module docstring."""
+    fid = robot.frame_id(frame)
+    T = np.asarray(target, dtype=float) if not isinstance(target, np.ndarray) else target
+    if T.shape != (4, 4):
+        raise KinematicsError(f"target must be a 4×4 pose for method='analytic'; got shape {np.shape(target)}")
+    T = check_transform(T, "target")
+    q_start = None if q0 is None else robot.check_q(q0, "q0")
+    pairs = check_fixed(robot, fixed)
+    held, values, note = held_values(robot, fid, q_start, pairs)
+    chain = analytic_chain(robot, fid, held)
+    rows = chain.solve(T, values, centre=q_start)
+    if len(rows):
+        q = rows[nearest_row(rows, q_start)]
+        message = f"analytic: the branch nearest {'q0' if q_start is not None else '0'} of {len(rows)}"
+    else:
+        q = chain.base_row.copy() if q_start is None else q_start.copy()
+        for u, v in zip(held, values, strict=True):
+            q[u] = v
+        message = "analytic: no branch reaches the target within the joint limits (out of reach?)"
+    position_error, orientation_error = pose_errors(robot, fid, q, T)
+    success = bool(len(rows)) and position_error <= tol and orientation_error <= tol
+    return IKResult(q, success, 0, position_error, orientation_error, message + note)
+
+
+def pose_errors(robot: AnalyticRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
+    """Position error [m] and rotation angle [rad] of the frame at user ``q`` against ``T``."""
+    H = robot.fk_batch(q[None], robot.model.frames[fid].name)[0]
+    dp = T[:3, 3] - H[:3, 3]
+    return float(np.sqrt(dp @ dp)), float(np.linalg.norm(pin.log3(T[:3, :3] @ H[:3, :3].T)))

@@ -1,0 +1,45 @@
+"""What the inverse-kinematics solvers return: one solve (:class:`IKResult`) or many (:class:`IKBatchResult`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """The outcome of :func:`solve_ik`.
+
+    ``q`` (dof,) user coordinates — the best configuration found when ``success`` is False, within
+    the limits whenever they are respected; ``iterations`` steps over all starts;
+    ``position_error`` [m] and ``orientation_error`` [rad] at ``q``; ``message`` says how the solve
+    went and, on failure, why.
+    """
+
+    q: NDArray[np.float64]
+    success: bool
+    iterations: int
+    position_error: float
+    orientation_error: float
+    message: str
+
+
+
+@dataclass(frozen=True)
+class IKBatchResult:
+    """The outcome of N solves, as arrays: ``q`` (N, dof) — the best configuration found where ``success`` is
+    False, within the limits when they are respected; ``success`` (N,) bool (both errors within tol, checked
+    by forward kinematics); ``iterations`` (N,) steps over all starts; ``position_error`` (N,) [m] and
+    ``orientation_error`` (N,) [rad] at ``q``; ``message`` a summary."""
+
+    q: NDArray[np.float64]
+    success: NDArray[np.bool_]
+    iterations: NDArray[np.int64]
+    position_error: NDArray[np.float64]
+    orientation_error: NDArray[np.float64]
+    message: str
+
+    def __len__(self) -> int:
+        return len(self.q)

@@ -255,14 +255,6 @@ class AnalyticChain:
         """EAIK's name of the decomposition (with the held joints at 0 if they are not given)."""
         return str(self.solver(tuple(0.0 for _ in self.held)).get_kinematic_family())
 
-    def rows(self, Q_chain: NDArray[np.float64], values: tuple[float, ...]) -> NDArray[np.float64]:
-        """Full configurations (k, dof) from chain angles (k, len(chain)): held and off-chain joints filled in."""
-        rows = np.repeat(self.base_row[None], len(Q_chain), axis=0)
-        rows[:, self.chain] = Q_chain
-        for u, v in zip(self.held, values, strict=True):
-            rows[:, u] = v
-        return rows
-
     def residual(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> float:
         """Largest |ΔH| entry between the frame's pose at user ``q`` and ``T`` (Pinocchio forward kinematics)."""
         q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
@@ -305,16 +297,7 @@ class AnalyticChain:
             return np.empty((0, self.dof))
         if data is None:
             data = self.robot.data
-        if self._whole:  # the chain is the robot, nothing held
-            rows = Q
-        else:
-            rows = np.empty((k, self.dof))
-            rows[:] = self.base_row
-            rows[:, self.chain] = Q
-            for u, v in self._held_values(values):
-                rows[:, u] = v
-        centre_row = 0.0 if centre is None else centre
-        rows, inside = representatives(rows, self.lower, self.upper, centre_row)
+        rows, inside = self.assemble(Q, values, centre)
         least_squares = solution.is_LS
         model, fid, same_q = self.model, self.fid, self.same_q
         H = np.empty((k, 4, 4))
@@ -325,8 +308,8 @@ class AnalyticChain:
                 if self.residual(rows[i], T, data) <= POLISH_BELOW:
                     polished = self.polish(rows[i], T, data)
                     if polished is not None:
-                        row, ok = representatives(polished, self.lower, self.upper, centre_row)
-                        rows[i], keep[i] = row, bool(ok)
+                        row, ok = self.assemble(polished[None, self.chain], values, centre)
+                        rows[i], keep[i] = row[0], bool(ok[0])
             if keep[i]:
                 forwardKinematics(model, data, rows[i] if same_q else self.robot.coordinates.to_pinocchio(rows[i]))
                 H[i] = updateFramePlacement(model, data, fid).homogeneous
@@ -336,8 +319,22 @@ class AnalyticChain:
         rows = rows[good]
         return distinct(rows) if len(rows) > 1 else rows
 
-    def _held_values(self, values: tuple[float, ...]) -> zip[tuple[int, float]]:
-        return zip(self.held, values, strict=True)
+    def assemble(self, Q: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None
+                 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+        """Full configurations (k, dof) from chain angles ``Q`` (k, len(chain)): each chain angle the
+        representative within its limits nearest ``centre`` (dof,) or (k, dof) (0 without), the joints off the
+        chain at ``centre`` (their hold values without), the held ones at ``values``; and whether each row's
+        angles fit the limits."""
+        c = 0.0 if centre is None else centre[..., self.chain]
+        Q, inside = representatives(Q, self.chain_lower, self.chain_upper, c)
+        if self._whole:
+            return Q, inside
+        rows = np.empty((len(Q), self.dof))
+        rows[:] = self.base_row if centre is None else centre
+        rows[:, self.chain] = Q
+        for u, v in zip(self.held, values, strict=True):
+            rows[:, u] = v
+        return rows, inside
 
     def solve_batch(self, T: NDArray[np.float64], values: tuple[float, ...],
                     centre: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
@@ -352,8 +349,7 @@ class AnalyticChain:
             return out, found
         Q = np.concatenate([np.asarray(s.Q) for s, c in zip(solutions, counts.tolist(), strict=True) if c])
         owner = np.repeat(np.arange(n), counts)
-        rows = self.rows(Q, values)
-        rows, inside = representatives(rows, self.lower, self.upper, centre[owner])
+        rows, inside = self.assemble(Q, values, centre[owner])
         H = self.robot.fk_batch(rows, self.frame)
         good = inside & (np.abs(H - T[owner]).reshape(total, 16).max(axis=1) <= FK_TOL)
         distance = np.where(good, np.square(rows - centre[owner]).sum(axis=1), np.inf)

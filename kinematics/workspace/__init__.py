@@ -11,6 +11,9 @@ arm against all of SO(3)), and a voxel's *dexterity* is the fraction of referenc
 ``angle`` of an orientation reached in that voxel. This is the reachability index of
 Zacharias, Borst and Hirzinger (IROS 2007, "Capturing robot workspace structure"), with the
 sphere of approach directions replaced by the robot's reachable orientations.
+
+:func:`reachability_map` (:mod:`.reachability`) measures the same index by inverse kinematics instead of by
+sampling, voxel by voxel over orientations spread evenly over SO(3), on dask.
 """
 
 from __future__ import annotations
@@ -21,13 +24,13 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .spatial.quaternions import matrix_to_quat
-from .validation import check_array, check_rng, check_scalar
+from ..spatial.quaternions import matrix_to_quat
+from ..validation import check_array, check_rng, check_scalar
 
 if TYPE_CHECKING:  # Pinocchio and matplotlib load on use only
     from matplotlib.axes import Axes
 
-    from .robot import Robot
+    from ..robot import Robot
 
 DEXTERITY_ANGLE = 0.2
 """[rad] An orientation counts as reached in a voxel if one sample there lies within this angle."""
@@ -115,3 +118,6 @@ def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) ->
         ax.scatter(points[:, 0], points[:, 1], **scatter)
         ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal")
     return ax
+
+
+from .reachability import BasePlacements, ReachabilityMap, reachability_map  # noqa: E402  (§3.8.1 by IK, on dask)

@@ -1,0 +1,352 @@
+"""Reachability maps (chapter §3.8.1) by inverse kinematics, computed in chunks on dask.
+
+The map is the reachability index of Zacharias, Borst and Hirzinger (IROS 2007, "Capturing robot
+workspace structure: representing robot capabilities"): the space around the robot is cut into cubic
+voxels of edge ``resolution`` [m] (centred on a grid through the world origin), and in each voxel
+``orientations`` target orientations spread evenly over SO(3) are tried at the voxel's centre by inverse
+kinematics; a voxel's *reachability* is the fraction reached. Voxels with reachability 1 form the
+dexterous workspace, those above 0 the reachable one (§3.8.1), sampled at the centres.
+
+The voxels. Configurations drawn uniformly within the limits (``rng``) give the frame positions the arm
+attains; every voxel holding one, and its 26 neighbours (so the boundary is not cut off), is tried.
+
+The orientations. A super-Fibonacci spiral (Alexa, CVPR 2022): K unit quaternions whose rotations cover
+SO(3) nearly uniformly, deterministic, the same for every voxel.
+
+The solver. ``robot.ik_batch(..., method="analytic")`` where the arm has an analytic decomposition
+(:mod:`kinematics.ik.analytic`): a query is reached exactly when a branch within the limits exists. Else the
+numerical ``robot.ik_batch`` with a bounded budget per query (``max_iter`` steps and ``restarts`` extra
+starts): *a numerical failure does not prove a voxel unreachable*, so numerical maps are lower bounds.
+On the UR5 both can be compared cell by cell (``benchmarks/ik.py`` does; the agreement is quoted there).
+
+The engine. The queries are split into chunks of voxels (``chunk`` voxels × all orientations each), one
+dask task per chunk. ``client=None`` runs them on this machine's cores with dask's process scheduler
+(EAIK and most of numpy's small-array work hold the GIL, so threads do not scale: measured in
+``benchmarks/ik.py``); a ``dask.distributed.Client``, or a scheduler address ``"tcp://host:port"``, runs
+the same chunks on that cluster. Each chunk's random numbers come from its own child of ``rng``'s
+SeedSequence, so the map is identical for the same ``rng`` wherever and in whatever order the chunks run.
+Workers rebuild the robot from its URDF (once per process).
+
+Base placement (§3.6.4). A mobile manipulator's base moves in the plane: :meth:`ReachabilityMap.base_placements`
+tries base poses (x, y, yaw) on a grid around the targets, expresses every target in the base's frame,
+looks up the voxel and the nearest of the K orientations, and ranks the placements from which every target
+falls on a reached (voxel, orientation) cell by the least reachability among the targets' voxels (inverse
+reachability, after Vahrenkamp, Asfour and Dillmann, ICRA 2013).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import KinematicsError
+from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
+from ..validation import check_array, check_count, check_rng, check_scalar, check_transform
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from ..robot import Robot
+
+WORKSPACE_SAMPLES = 20000
+"""Configurations drawn to find the voxels the frame attains."""
+CHUNK_VOXELS = 64
+"""Voxels per dask task (each with all orientations)."""
+NUMERICAL_MAX_ITER = 40
+"""Step budget of one numerical query (per start)."""
+NUMERICAL_RESTARTS = 2
+"""Extra random starts of one numerical query."""
+PROGRESS_FROM = 100_000
+"""IK queries from which a progress bar is shown by default."""
+_ROBOTS: dict[tuple[int, str | None], Robot] = {}
+"""Robots rebuilt in a worker process, by (hash of URDF, frame)."""
+
+
+def super_fibonacci(n: int) -> NDArray[np.float64]:
+    """``n`` unit quaternions ``[w, x, y, z]`` spread evenly over SO(3) (Alexa's super-Fibonacci spiral),
+    ``w ≥ 0``."""
+    phi, psi = np.sqrt(2.0), 1.533751168755204288118041
+    i = np.arange(n) + 0.5
+    s = i / n
+    r, R = np.sqrt(s), np.sqrt(1.0 - s)
+    alpha, beta = 2 * np.pi * i / phi, 2 * np.pi * i / psi
+    q = np.column_stack([r * np.sin(alpha), r * np.cos(alpha), R * np.sin(beta), R * np.cos(beta)])
+    q = q[:, [3, 0, 1, 2]]  # any assignment of the four coordinates gives the same spread
+    return np.where(q[:, :1] < 0.0, -q, q)
+
+
+@dataclass(frozen=True)
+class BasePlacements:
+    """Ranked base placements: ``poses`` (P, 3) planar (x [m], y [m], yaw [rad]), best first; ``transforms``
+    (P, 4, 4) the base's pose in the world; ``score`` (P,) the least voxel reachability among the targets
+    from there (in (0, 1]); ``reached`` (P,) how many targets land on a reached cell (all of them)."""
+
+    poses: NDArray[np.float64]
+    transforms: NDArray[np.float64]
+    score: NDArray[np.float64]
+    reached: NDArray[np.int64]
+
+    def __len__(self) -> int:
+        return len(self.poses)
+
+
+@dataclass(frozen=True)
+class ReachabilityMap:
+    """Voxel centres ``centers`` (M, 3) [m] in the robot's world frame, ``reachability`` (M,) in [0, 1] (the
+    fraction of ``orientations`` reached), ``reached`` (M, K) per orientation, ``orientations`` (K, 4) the
+    quaternions ``[w, x, y, z]`` tried, ``resolution`` [m], ``frame``, and ``method`` ("analytic" or "dls")."""
+
+    centers: NDArray[np.float64]
+    reachability: NDArray[np.float64]
+    reached: NDArray[np.bool_]
+    orientations: NDArray[np.float64]
+    resolution: float
+    frame: str
+    method: str
+    _grid: dict[str, NDArray[np.int64]] = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self) -> None:  # a dense grid of voxel indices (−1 where no voxel) for lookups
+        keys = np.rint(self.centers / self.resolution).astype(np.int64).reshape(-1, 3)
+        low = keys.min(axis=0) if len(keys) else np.zeros(3, dtype=np.int64)
+        shape = (keys.max(axis=0) - low + 1) if len(keys) else np.ones(3, dtype=np.int64)
+        grid = np.full(tuple(shape.tolist()), -1, dtype=np.int64)
+        grid[tuple((keys - low).T)] = np.arange(len(keys))
+        self._grid.update(low=low, grid=grid)
+
+    def __len__(self) -> int:
+        return len(self.centers)
+
+    def lookup(self, positions: ArrayLike) -> NDArray[np.intp]:
+        """Voxel index (N,) of each position (N, 3) [m]; −1 outside the map."""
+        P = check_array(positions, "positions", (None, 3), batch=False)
+        grid, low = self._grid["grid"], self._grid["low"]
+        k = np.floor(P / self.resolution + 0.5).astype(np.int64) - low
+        inside = np.all((k >= 0) & (k < grid.shape), axis=1)
+        out = np.full(len(P), -1, dtype=np.intp)
+        out[inside] = grid[tuple(k[inside].T)]
+        return out
+
+    def nearest_orientation(self, R: ArrayLike) -> NDArray[np.intp]:
+        """Index (N,) of the tried orientation nearest each rotation (N, 3, 3)."""
+        q = matrix_to_quat(np.asarray(R, dtype=float).reshape(-1, 3, 3))
+        return np.argmax(np.abs(q @ self.orientations.T), axis=1)
+
+    def base_placements(self, target_poses: ArrayLike, yaws: int = 16, spacing: float | None = None,
+                        height: float = 0.0) -> BasePlacements:
+        """Base poses of a mobile manipulator from which every target is reachable, best first (see the module
+        docstring): candidates on a grid of ``spacing`` [m] (default the map's resolution) around the targets,
+        ``yaws`` headings each, the base at ``height`` [m]. ``target_poses`` (N, 4, 4) in the world."""
+        T = check_transform(target_poses, "target_poses")
+        T = T.reshape(-1, 4, 4)
+        yaws = check_count(yaws, "yaws")
+        spacing = self.resolution if spacing is None else check_scalar(spacing, "spacing", positive=True)
+        height = check_scalar(height, "height")
+        reach = float(np.linalg.norm(self.centers, axis=1).max()) + self.resolution
+        lo, hi = T[:, :2, 3].min(axis=0) - reach, T[:, :2, 3].max(axis=0) + reach
+        xs = np.arange(np.floor(lo[0] / spacing), np.ceil(hi[0] / spacing) + 1) * spacing
+        ys = np.arange(np.floor(lo[1] / spacing), np.ceil(hi[1] / spacing) + 1) * spacing
+        X, Y, A = np.meshgrid(xs, ys, np.arange(yaws) * (2 * np.pi / yaws), indexing="ij")
+        poses = np.column_stack([X.ravel(), Y.ravel(), A.ravel()])
+        # near enough to every target for the arm's reach
+        d = np.linalg.norm(poses[:, None, :2] - T[None, :, :2, 3], axis=2)
+        poses = poses[(d <= reach).all(axis=1)]
+        c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+        B = np.zeros((len(poses), 4, 4))
+        B[:, 0, 0], B[:, 0, 1], B[:, 1, 0], B[:, 1, 1] = c, -s, s, c
+        B[:, 2, 2] = B[:, 3, 3] = 1.0
+        B[:, 0, 3], B[:, 1, 3], B[:, 2, 3] = poses[:, 0], poses[:, 1], height
+        B_inv = np.linalg.inv(B)
+        local = np.einsum("pij,njk->pnik", B_inv, T)  # every target in every base's frame
+        P, N = len(poses), len(T)
+        voxel = self.lookup(local[:, :, :3, 3].reshape(-1, 3)).reshape(P, N)
+        orientation = self.nearest_orientation(local[:, :, :3, :3]).reshape(P, N)
+        inside = voxel >= 0
+        hit = np.zeros((P, N), dtype=bool)
+        hit[inside] = self.reached[voxel[inside], orientation[inside]]
+        level = np.where(inside, self.reachability[np.maximum(voxel, 0)], 0.0)
+        count = hit.sum(axis=1)
+        good = count == N
+        score = level.min(axis=1)
+        order = np.flatnonzero(good)[np.argsort(-score[good], kind="stable")]
+        return BasePlacements(poses[order], B[order], score[order], count[order])
+
+    def slice(self, axis: str = "z", value: float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The voxels of the layer through ``value`` [m] along ``axis``: their centres (k, 3) and reachability."""
+        k = {"x": 0, "y": 1, "z": 2}.get(axis)
+        if k is None:
+            raise KinematicsError(f"axis must be one of x, y, z; got {axis!r}")
+        layer = np.abs(self.centers[:, k] - np.round(value / self.resolution) * self.resolution) < 0.5 * self.resolution
+        return self.centers[layer], self.reachability[layer]
+
+    def plot_slice(self, axis: str = "z", value: float = 0.0, ax: Axes | None = None, **scatter: Any) -> Axes:
+        """A matplotlib map of the layer through ``value`` [m] along ``axis``, coloured by reachability."""
+        import matplotlib.pyplot as plt
+
+        centres, level = self.slice(axis, value)
+        others = [i for i in range(3) if i != {"x": 0, "y": 1, "z": 2}[axis]]
+        if ax is None:
+            ax = plt.figure(figsize=(4.8, 4.2)).add_subplot(111)
+        scatter.setdefault("marker", "s")
+        scatter.setdefault("cmap", "viridis")
+        points = ax.scatter(centres[:, others[0]], centres[:, others[1]], c=level, vmin=0.0, vmax=1.0, **scatter)
+        names = "xyz"
+        ax.set(xlabel=f"{names[others[0]]} [m]", ylabel=f"{names[others[1]]} [m]", aspect="equal",
+               title=f"reachability, {axis} = {value:g} m")
+        ax.figure.colorbar(points, ax=ax, label="fraction of orientations reached")
+        return ax
+
+    def colors(self) -> NDArray[np.float64]:
+        """RGB (M, 3) in [0, 1] per voxel: red (0) through yellow to green (1)."""
+        r = self.reachability
+        return np.column_stack([np.clip(2.0 * (1.0 - r), 0, 1), np.clip(2.0 * r, 0, 1), np.zeros_like(r)])
+
+    def show(self, viewer: Any, name: str = "reachability", minimum: float = 1e-9, size: float | None = None) -> None:
+        """Draw the voxels with reachability ≥ ``minimum`` in a :class:`kinematics.viewer.Viewer`, coloured by
+        :meth:`colors`."""
+        keep = self.reachability >= minimum
+        viewer.show_points(self.centers[keep], name=name, color=self.colors()[keep],
+                           size=self.resolution * 0.5 if size is None else size)
+
+
+def workspace_voxels(robot: Robot, resolution: float, frame: str | None, rng: np.random.Generator,
+                     samples: int = WORKSPACE_SAMPLES) -> NDArray[np.float64]:
+    """Centres (M, 3) of the voxels the frame attains in ``samples`` random configurations, with their
+    neighbours, sorted."""
+    P = robot.fk_batch(robot.random_q_batch(samples, rng), frame)[:, :3, 3]
+    keys = np.unique(np.floor(P / resolution + 0.5).astype(np.int64), axis=0)
+    offsets = np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij")).reshape(3, -1).T
+    keys = np.unique((keys[:, None, :] + offsets[None]).reshape(-1, 3), axis=0)
+    return np.asarray(keys * resolution, dtype=np.float64)
+
+
+def _worker_robot(urdf: str, frame: str | None) -> Robot:
+    from ..robot import Robot
+
+    key = (hash(urdf), frame)
+    robot = _ROBOTS.get(key)
+    if robot is None:
+        robot = _ROBOTS[key] = Robot(urdf, ee_frame=frame)
+    return robot
+
+
+def reach_chunk(urdf: str, frame: str, centers: NDArray[np.float64], orientations: NDArray[np.float64],
+                method: str, seed: Sequence[int] | np.random.SeedSequence, max_iter: int,
+                restarts: int) -> NDArray[np.bool_]:
+    """One task: whether each (voxel, orientation) pose of ``centers`` (m, 3) × ``orientations`` (K, 4) is
+    reached, (m, K). Runs in a worker; the robot is rebuilt from ``urdf`` once per process."""
+    robot = _worker_robot(urdf, frame)
+    m, k = len(centers), len(orientations)
+    R = unit_quat_to_matrix(orientations)
+    T = np.zeros((m, k, 4, 4))
+    T[:, :, :3, :3] = R[None]
+    T[:, :, :3, 3] = centers[:, None]
+    T[:, :, 3, 3] = 1.0
+    T = T.reshape(m * k, 4, 4)
+    if method == "analytic":
+        result = robot.ik_batch(T, method="analytic")
+    else:
+        result = robot.ik_batch(T, method=method, max_iter=max_iter, restarts=restarts,
+                                rng=np.random.default_rng(seed))
+    return result.success.reshape(m, k)
+
+
+def _analytic_available(robot: Robot, frame: str | None) -> bool:
+    from ..ik.analytic import analytic_chain, chain_joints, redundant_hold
+
+    fid = robot.frame_id(frame)
+    try:
+        held = tuple(redundant_hold(chain_joints(robot, fid), []))
+        chain = analytic_chain(robot, fid, held)
+        chain.solver(tuple(0.0 for _ in held))
+    except KinematicsError:
+        return False
+    return True
+
+
+def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int = 50, frame: str | None = None,
+                     client: Any = None, rng: int | np.random.Generator | None = None, *, method: str = "auto",
+                     chunk: int = CHUNK_VOXELS, max_iter: int = NUMERICAL_MAX_ITER,
+                     restarts: int = NUMERICAL_RESTARTS, progress: bool | None = None,
+                     scheduler: str = "processes", workers: int | None = None) -> ReachabilityMap:
+    """The reachability map of ``frame`` (default ``robot.ee_frame``): voxels of edge ``resolution`` [m], each
+    tried in ``orientations`` orientations spread over SO(3) by inverse kinematics (see the module docstring).
+
+    ``method``: ``"auto"`` (analytic where the arm has a decomposition, else numerical ``"dls"``),
+    ``"analytic"`` or a numerical method; numerical queries get ``max_iter`` steps and ``restarts`` extra starts
+    each. ``client``: None (this machine: dask's ``scheduler``, "processes" or "threads", with ``workers``
+    workers, default all cores), a ``dask.distributed.Client``, or a scheduler address "tcp://host:port".
+    ``rng`` draws the voxels and the numerical restarts: the same ``rng`` gives the same map on any engine.
+    ``progress``: a progress bar (default: from ``PROGRESS_FROM`` queries on).
+    """
+    import dask
+
+    resolution = check_scalar(resolution, "resolution", positive=True)
+    orientations = check_count(orientations, "orientations")
+    chunk = check_count(chunk, "chunk")
+    max_iter, restarts = check_count(max_iter, "max_iter"), check_count(restarts, "restarts", 0)
+    if method not in ("auto", "analytic", "dls", "pinv", "transpose"):
+        raise KinematicsError(f"method must be one of auto, analytic, dls, pinv, transpose; got {method!r}")
+    if scheduler not in ("processes", "threads", "sync"):
+        raise KinematicsError(f"scheduler must be one of processes, threads, sync; got {scheduler!r}")
+    fid = robot.frame_id(frame)
+    name = robot.model.frames[fid].name
+    generator = check_rng(rng)
+    if method == "auto":
+        method = "analytic" if _analytic_available(robot, name) else "dls"
+    elif method == "analytic" and not _analytic_available(robot, name):
+        raise KinematicsError(f"{robot.name}: no analytic solution is known for {name!r}; use method='dls'")
+    centers = workspace_voxels(robot, resolution, name, generator)
+    quats = super_fibonacci(orientations)
+    seeds = np.random.SeedSequence(generator.integers(2**63)).spawn((len(centers) + chunk - 1) // chunk)
+    urdf = robot.to_urdf()
+    parts = [(centers[i * chunk:(i + 1) * chunk], seed) for i, seed in enumerate(seeds)]
+    queries = len(centers) * orientations
+    show = queries >= PROGRESS_FROM if progress is None else bool(progress)
+    if client is None:
+        tasks = [dask.delayed(reach_chunk)(urdf, name, c, quats, method, s, max_iter, restarts) for c, s in parts]
+        n_workers = (os.cpu_count() or 1) if workers is None else check_count(workers, "workers")
+        options: dict[str, Any] = {"scheduler": scheduler, "num_workers": n_workers}
+        if scheduler == "processes" and "fork" in multiprocessing.get_all_start_methods():
+            # forked workers start at once and need no `if __name__ == "__main__":` guard in the caller's script
+            options["config"] = {"multiprocessing.context": "fork"}
+        if show:
+            from dask.diagnostics import ProgressBar
+
+            with ProgressBar(), dask.config.set(options.pop("config", {})):
+                results = dask.compute(*tasks, **options)
+        else:
+            with dask.config.set(options.pop("config", {})):
+                results = dask.compute(*tasks, **options)
+    else:
+        results = _on_cluster(client, urdf, name, parts, quats, method, max_iter, restarts, show)
+    reached = np.concatenate(results, axis=0) if results else np.zeros((0, orientations), dtype=bool)
+    return ReachabilityMap(centers, reached.mean(axis=1), reached, quats, resolution, name, method)
+
+
+def _on_cluster(client: Any, urdf: str, frame: str, parts: list[tuple[NDArray[np.float64], Any]],
+                quats: NDArray[np.float64], method: str, max_iter: int, restarts: int,
+                show: bool) -> list[NDArray[np.bool_]]:
+    """The chunks on a dask.distributed cluster: ``client`` a Client or a scheduler address."""
+    from dask.distributed import Client, progress
+
+    own = isinstance(client, str)
+    if own:
+        client = Client(client)
+    elif not isinstance(client, Client):
+        raise KinematicsError(f"client must be None, a dask.distributed.Client or an address 'tcp://host:port'; "
+                              f"got {client!r:.80}")
+    try:
+        futures = [client.submit(reach_chunk, urdf, frame, c, quats, method, s, max_iter, restarts, pure=False)
+                   for c, s in parts]
+        if show:
+            progress(futures)
+        return list(client.gather(futures))
+    finally:
+        if own:
+            client.close()

@@ -120,4 +120,6 @@ def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) ->
     return ax
 
 
-from .reachability import BasePlacements, ReachabilityMap, reachability_map  # noqa: E402  (§3.8.1 by IK, on dask)
+from .reachability import BasePlacements as BasePlacements  # noqa: E402  (§3.8.1 by inverse kinematics, on dask)
+from .reachability import ReachabilityMap as ReachabilityMap  # noqa: E402
+from .reachability import reachability_map as reachability_map  # noqa: E402

@@ -243,11 +243,11 @@ def reach_chunk(urdf: str, frame: str, centers: NDArray[np.float64], orientation
     robot = _worker_robot(urdf, frame)
     m, k = len(centers), len(orientations)
     R = unit_quat_to_matrix(orientations)
-    T = np.zeros((m, k, 4, 4))
-    T[:, :, :3, :3] = R[None]
-    T[:, :, :3, 3] = centers[:, None]
-    T[:, :, 3, 3] = 1.0
-    T = T.reshape(m * k, 4, 4)
+    poses = np.zeros((m, k, 4, 4))
+    poses[:, :, :3, :3] = R[None]
+    poses[:, :, :3, 3] = centers[:, None]
+    poses[:, :, 3, 3] = 1.0
+    T = poses.reshape(m * k, 4, 4)
     if method == "analytic":
         result = robot.ik_batch(T, method="analytic")
     else:

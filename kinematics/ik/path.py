@@ -149,7 +149,8 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
             Q[i], success[i] = candidate, True
             q_prev = candidate.copy()
         else:
-            Q[i] = q_prev if q_prev is not None else (chain.base_row if chain is not None else np.clip(np.zeros(dof), robot.coordinates.lower, robot.coordinates.upper))
+            rest = np.clip(np.zeros(dof), robot.coordinates.lower, robot.coordinates.upper)
+            Q[i] = q_prev if q_prev is not None else rest
     H = robot.fk_batch(Q, name)
     position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)

@@ -36,6 +36,23 @@ Panda: our model has the two finger joints (9 DOF); IK runs over all of them, th
 columns of the ``panda_hand`` Jacobian are zero, so they keep their start values. RTB's Panda
 has 7 joints.
 
+At scale (issue 13), in the same run, each a ratio against its anchor measured alongside:
+
+* ``ik_batch`` (numerical, 2000 targets per robot, one call) per target against RTB's ``ik_LM`` in a loop over
+  2000 targets of its own model (goal: 10× faster at ≥ 99.5 % verified success), and against our ``robot.ik``
+  (the vectorisation: at least 5× below);
+* ``robot.ik_solutions`` (every branch, limits, FK verification) against EAIK's own ``calculate_IK`` on the same
+  arm built from the same axes (goal ≤ 3×), and against the numerical ``robot.ik`` (goal ≥ 10× faster);
+* ``robot.ik_batch(method="analytic")`` per target against EAIK's ``IK_batched`` on the same poses (goal ≤ 1.5×);
+* ``kin.workspace.reachability_map`` throughput (IK queries per second) on 1 and 2 dask workers of the process
+  scheduler, and on the threaded scheduler with 2 (goal: 2 processes ≥ 1.6× one); then one map of at least
+  ``--reach-queries`` queries (default 10⁶), and the numerical map against the analytic one on the UR5, cell
+  by cell (the agreement; a numerical success that the analytic map denies would be a bug).
+
+``--baseline DIR`` also times ``robot.ik`` of another checkout's package (e.g. ``/work/main``), interleaved with
+ours, so a change's cost on the single-target path is measured in one run (the package is copied under another
+name; its imports are relative).
+
 RTB is installed only in the benchmark's own virtual environment, never as a dependency:
 
     python3 -m venv /tmp/rtb-venv
@@ -45,6 +62,7 @@ RTB is installed only in the benchmark's own virtual environment, never as a dep
     /tmp/rtb-venv/bin/python benchmarks/ik.py --n 200 --robot ur5
 
 Without RTB (e.g. ``/work/venv/bin/python benchmarks/ik.py``) RTB's rows read "not installed".
+``--only scale`` runs the issue-13 comparisons alone, ``--only single`` the single-target ones.
 Exits 1 if our verified success rate is below 99.5 %, if the analytic batch is not
 ``ANALYTIC_SPEEDUP`` times faster per target than our median, or, with RTB present, if our
 median time exceeds that of RTB's defaults.
@@ -215,6 +233,203 @@ def run(solvers: list, n: int, seed: int) -> list[dict]:
                          max=times.max(), iterations=np.median(iterations), first=first * 1e3))
     return rows
 
+# -- at scale (issue 13) -------------------------------------------------------------------------------------
+BATCH_N = 2000
+BATCH_SPEEDUP_RTB = 10
+"""ik_batch per target must be this many times faster than RTB's ik_LM loop."""
+BATCH_SPEEDUP_IK = 5
+"""... and this many times faster than our robot.ik per target."""
+WRAPPER_LIMIT = 3.0
+"""robot.ik_solutions at most this many times EAIK's own call."""
+ANALYTIC_VS_NUMERICAL = 10
+"""robot.ik_solutions at least this many times faster than robot.ik."""
+ANALYTIC_BATCH_LIMIT = 1.5
+"""The analytic batch per target at most this many times EAIK's IK_batched."""
+WORKER_SPEEDUP = 1.6
+"""Reachability throughput on 2 dask workers at least this many times that on 1."""
+goals: list[tuple[str, bool]] = []
+
+
+def goal(label: str, met: bool) -> str:
+    goals.append((label, met))
+    return "goal met" if met else "GOAL MISSED"
+
+
+def verified_batch(robot, frame, Q, targets) -> float:
+    """Fraction of batch answers that FK (Pinocchio, one by one) confirms within TOL and the limits."""
+    ok = [bool(s) and max(pose_errors(robot.fk(q, frame), t)) <= TOL and bool(np.all(q >= robot.lower)
+          and np.all(q <= robot.upper)) for q, s, t in zip(Q.q, Q.success, targets)]
+    return float(np.mean(ok))
+
+
+def batch_rows(seed: int, n: int) -> None:
+    """ik_batch against RTB's ik_LM loop and against robot.ik, per target."""
+    print(f"\nik_batch: {n} targets in one call, per-target times")
+    for name, frame in ROBOTS:
+        robot = kin.load(name)
+        rng = np.random.default_rng([seed, 13])
+        targets = robot.fk_batch(robot.random_q_batch(n, rng), frame)
+        robot.ik_batch(targets[:50], frame, rng=0)  # warm: the seed table
+        singles = []
+        for t in targets[:200]:
+            start = time.perf_counter()
+            robot.ik(t, frame)
+            singles.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        result = robot.ik_batch(targets, frame, rng=1)
+        ours = (time.perf_counter() - start) / n * 1e6
+        verified = verified_batch(robot, frame, result, targets)
+        single = float(np.median(singles)) * 1e6
+        line = f"{name:6s} ik_batch {ours:7.1f} µs/target, verified {100 * verified:5.1f}%; robot.ik median {single:6.1f} µs"
+        ok_ik = single >= BATCH_SPEEDUP_IK * ours
+        line += f" → {single / ours:4.1f}× ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_IK}× robot.ik', ok_ik)})"
+        print(line)
+        goals.append((f"{name} ik_batch verified ≥ {100 * MIN_SUCCESS:g}%", verified >= MIN_SUCCESS))
+        if rtb is not None:
+            theirs = RTB(name)
+            rtb_targets = theirs.targets(n, np.random.default_rng([seed, 14]))
+            theirs.warm_up(rtb_targets[0])
+            times, good = [], 0
+            for t in rtb_targets:
+                elapsed, success, q, _ = theirs.solve(t)
+                times.append(elapsed)
+                good += success and theirs.verify(q, t)
+            per = float(np.sum(times)) / n * 1e6
+            met = per >= BATCH_SPEEDUP_RTB * ours and verified >= MIN_SUCCESS
+            print(f"{name:6s} RTB ik_LM loop {per:7.1f} µs/target (verified {100 * good / n:5.1f}%) → ik_batch "
+                  f"{per / ours:4.1f}× faster ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_RTB}× RTB', met)})")
+
+
+def hp_robot(robot, frame):
+    """EAIK's own solver for the arm, built from the same joint axes (what robot.ik_solutions wraps)."""
+    from eaik.IK_HP import HPRobot
+    from kinematics.ik.analytic import analytic_chain
+
+    chain = analytic_chain(robot, robot.frame_id(frame), ())
+    # HPRobot takes the tool's rotation as the identity: targets are given as T·diag(R0ᵀ, 1)
+    return HPRobot(chain.H, chain.P), chain.R_tool
+
+
+def analytic_rows(seed: int, n: int) -> None:
+    """ik_solutions against EAIK's own call and robot.ik; the analytic batch against EAIK's IK_batched."""
+    print(f"\nanalytic IK, UR5 ({n} targets)")
+    robot, frame = kin.load("ur5"), "tool0"
+    targets = robot.fk_batch(robot.random_q_batch(n, np.random.default_rng([seed, 15])), frame)
+    eaik_robot, R0 = hp_robot(robot, frame)
+    tool = np.eye(4)
+    tool[:3, :3] = R0.T
+    eaik_targets = targets @ tool
+    robot.ik_solutions(targets[0])
+    robot.ik(targets[0])
+    times = {"ik_solutions": [], "eaik": [], "ik": []}
+    for start in range(0, n, BLOCK):
+        block = range(start, min(start + BLOCK, n))
+        for key in (("ik_solutions", "eaik", "ik") if (start // BLOCK) % 2 == 0 else ("ik", "eaik", "ik_solutions")):
+            for k in block:
+                t0 = time.perf_counter()
+                if key == "ik_solutions":
+                    robot.ik_solutions(targets[k])
+                elif key == "eaik":
+                    eaik_robot.IK(eaik_targets[k])
+                else:
+                    robot.ik(targets[k])
+                times[key].append(time.perf_counter() - t0)
+    med = {key: float(np.median(v)) * 1e6 for key, v in times.items()}
+    counts = [len(robot.ik_solutions(t)) for t in targets[:200]]
+    print(f"ur5    robot.ik_solutions median {med['ik_solutions']:6.1f} µs ({np.mean(counts):.1f} verified branches "
+          f"on average); EAIK calculate_IK {med['eaik']:6.1f} µs → {med['ik_solutions'] / med['eaik']:4.2f}× "
+          f"({goal(f'ik_solutions ≤ {WRAPPER_LIMIT}× EAIK', med['ik_solutions'] <= WRAPPER_LIMIT * med['eaik'])})")
+    print(f"ur5    robot.ik (numerical) median {med['ik']:6.1f} µs → ik_solutions {med['ik'] / med['ik_solutions']:4.1f}× "
+          f"faster ({goal(f'ik_solutions ≥ {ANALYTIC_VS_NUMERICAL}× robot.ik', med['ik'] >= ANALYTIC_VS_NUMERICAL * med['ik_solutions'])})")
+    ours, theirs = np.inf, np.inf
+    for _ in range(5):
+        t0 = time.perf_counter()
+        result = robot.ik_batch(targets, method="analytic")
+        ours = min(ours, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        eaik_robot.IK_batched(eaik_targets, 2)
+        theirs = min(theirs, time.perf_counter() - t0)
+    ours, theirs = ours / n * 1e6, theirs / n * 1e6
+    verified = verified_batch(robot, frame, result, targets)
+    print(f"ur5    ik_batch(method='analytic') {ours:5.1f} µs/target (verified {100 * verified:5.1f}%); EAIK "
+          f"IK_batched {theirs:5.1f} µs/target → {ours / theirs:4.2f}× "
+          f"({goal(f'analytic batch ≤ {ANALYTIC_BATCH_LIMIT}× EAIK IK_batched', ours <= ANALYTIC_BATCH_LIMIT * theirs)})")
+
+
+def reach_rows(seed: int, queries: int) -> None:
+    """Reachability throughput on 1 vs 2 dask workers, threads vs processes, one large map, and the numerical
+    map against the analytic one cell by cell."""
+    from kinematics.workspace import reachability_map
+
+    robot = kin.load("ur5")
+    print("\nreachability maps, UR5 (dask)")
+    settings = {"resolution": 0.1, "orientations": 24, "rng": seed}
+    reachability_map(robot, scheduler="sync", **settings)  # warm: the solver, imports
+    rows = {}
+    for label, options in (("processes, 1 worker", {"workers": 1}), ("processes, 2 workers", {"workers": 2}),
+                           ("threads, 2 workers", {"scheduler": "threads", "workers": 2}),
+                           ("processes, 1 worker ", {"workers": 1}), ("processes, 2 workers ", {"workers": 2})):
+        t0 = time.perf_counter()
+        m = reachability_map(robot, **settings, **options)
+        elapsed = time.perf_counter() - t0
+        rows.setdefault(label.strip(), []).append(m.reached.size / elapsed)
+    rate = {label: float(np.median(values)) for label, values in rows.items()}
+    for label, value in rate.items():
+        print(f"ur5    {label:22s} {value:9.0f} queries/s")
+    speedup = rate["processes, 2 workers"] / rate["processes, 1 worker"]
+    print(f"ur5    2 workers / 1 worker: {speedup:4.2f}× ({goal(f'2 dask workers ≥ {WORKER_SPEEDUP}× one', speedup >= WORKER_SPEEDUP)});"
+          f" threads / processes (2 each): {rate['threads, 2 workers'] / rate['processes, 2 workers']:4.2f}×")
+    # one map of at least `queries` queries: resolution 0.05 m and 50 orientations give about 1.5 million
+    big = {"resolution": 0.05, "orientations": max(50, 1), "rng": seed}
+    t0 = time.perf_counter()
+    m = reachability_map(robot, **big, progress=False)
+    elapsed = time.perf_counter() - t0
+    print(f"ur5    map of {len(m)} voxels × {m.orientations.shape[0]} orientations = {m.reached.size:,} IK queries "
+          f"in {elapsed:.1f} s ({m.reached.size / elapsed:,.0f}/s); reachable voxels {int((m.reachability > 0).sum())}, "
+          f"dexterous (all orientations) {int((m.reachability == 1).sum())}")
+    goals.append((f"reachability map ≥ {queries:,} queries", m.reached.size >= queries))
+    # numerical against analytic, cell by cell (a bounded budget per query)
+    settings = {"resolution": 0.1, "orientations": 24, "rng": seed}
+    analytic = reachability_map(robot, method="analytic", **settings)
+    t0 = time.perf_counter()
+    numerical = reachability_map(robot, method="dls", **settings)
+    elapsed = time.perf_counter() - t0
+    agree = float((numerical.reached == analytic.reached).mean())
+    false_positive = int((numerical.reached & ~analytic.reached).sum())
+    missed = int((~numerical.reached & analytic.reached).sum())
+    print(f"ur5    numerical (dls, max_iter {40}, 2 restarts) vs analytic, {analytic.reached.size:,} cells: agreement "
+          f"{100 * agree:5.2f}%, {missed} reachable cells missed, {false_positive} false successes "
+          f"({numerical.reached.size / elapsed:,.0f} queries/s numerical)")
+    goals.append(("numerical map: no false successes", false_positive == 0))
+
+
+def baseline_rows(path: str, seed: int, n: int) -> None:
+    """robot.ik of another checkout (copied as a package of another name) against ours, interleaved."""
+    import importlib
+    import shutil
+    import tempfile
+
+    folder = tempfile.mkdtemp()
+    shutil.copytree(f"{path}/kinematics", f"{folder}/kinematics_baseline")
+    sys.path.insert(0, folder)
+    baseline = importlib.import_module("kinematics_baseline")
+    print(f"\nrobot.ik against the package at {path} (interleaved, {n} targets)")
+    for name, frame in ROBOTS:
+        mine, theirs = kin.load(name), baseline.load(name)
+        targets = mine.fk_batch(mine.random_q_batch(n, np.random.default_rng([seed, 16])), frame)
+        mine.ik(targets[0], frame)
+        theirs.ik(targets[0], frame)
+        times = {"ours": [], "baseline": []}
+        for start in range(0, n, BLOCK):
+            order = (("ours", mine), ("baseline", theirs))
+            for key, robot in (order if (start // BLOCK) % 2 == 0 else order[::-1]):
+                for t in targets[start:start + BLOCK]:
+                    t0 = time.perf_counter()
+                    robot.ik(t, frame)
+                    times[key].append(time.perf_counter() - t0)
+        a, b = np.median(times["ours"]) * 1e6, np.median(times["baseline"]) * 1e6
+        print(f"{name:6s} robot.ik median: this checkout {a:6.1f} µs, baseline {b:6.1f} µs → {a / b:4.2f}×")
+
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -222,14 +437,29 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of the target draws")
     parser.add_argument("--robot", choices=[name for name, _ in ROBOTS], action="append",
                         help="only this robot (repeatable; default: all)")
+    parser.add_argument("--only", choices=["single", "scale"], help="only the single-target or the at-scale rows")
+    parser.add_argument("--batch-n", type=int, default=BATCH_N, help=f"targets of the batch rows (default {BATCH_N})")
+    parser.add_argument("--reach-queries", type=int, default=1_000_000, help="least IK queries of the large map")
+    parser.add_argument("--baseline", help="a checkout whose robot.ik is timed against ours (e.g. /work/main)")
     args = parser.parse_args(argv)
+    failed = False
+    if args.only != "single":
+        batch_rows(args.seed, args.batch_n)
+        analytic_rows(args.seed, 1000)
+        reach_rows(args.seed, args.reach_queries)
+        if args.baseline:
+            baseline_rows(args.baseline, args.seed, 500)
+        print("
+goals: " + ", ".join(f"{label}: {'met' if met else 'MISSED'}" for label, met in goals))
+        failed |= not all(met for _, met in goals)
+        if args.only == "scale":
+            return 1 if failed else 0
 
     print(f"{args.n} random reachable targets per robot, joint limits on, verified to {TOL:g} m / {TOL:g} rad")
     if rtb is None:
         print("Robotics Toolbox for Python: not installed (see the commands at the top of this file)")
     header = f"{'robot':6s} {'solver':38s} {'success':>8s} {'verified':>9s} {'median':>9s} {'mean':>9s} {'p90':>9s} {'max':>9s} {'iter':>5s} {'first':>8s}"
     print(header + "\n" + "-" * len(header))
-    failed = False
     for name, frame in ROBOTS:
         if args.robot and name not in args.robot:
             continue

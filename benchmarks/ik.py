@@ -449,8 +449,7 @@ def main(argv=None) -> int:
         reach_rows(args.seed, args.reach_queries)
         if args.baseline:
             baseline_rows(args.baseline, args.seed, 500)
-        print("
-goals: " + ", ".join(f"{label}: {'met' if met else 'MISSED'}" for label, met in goals))
+        print("\ngoals: " + ", ".join(f"{label}: {'met' if met else 'MISSED'}" for label, met in goals))
         failed |= not all(met for _, met in goals)
         if args.only == "scale":
             return 1 if failed else 0

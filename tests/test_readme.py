@@ -27,4 +27,4 @@ def test_the_python_tour_runs(monkeypatch, capsys):
     for q in namespace["rows"]:  # at scale: every branch reproduces its target, the batch and the map are arrays
         np.testing.assert_allclose(ur5.fk(q), ur5.fk(ur5.random_q(1)), atol=1e-9)
     assert namespace["batch"].q.shape == (500, 6) and namespace["batch"].success.mean() >= 0.99
-    assert namespace["path"].q.shape == (20, 6) and 0.0 <= namespace["reach"].reachability.min()
+    assert namespace["path"].q.shape == (20, 6) and namespace["reach"].reachability.min() >= 0.0

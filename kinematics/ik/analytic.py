@@ -144,7 +144,8 @@ def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[n
     """``rows`` (k, n) without those within ``tol`` (Euclidean) of an earlier row.
 
     Rows made of representatives (:func:`representatives`, one per angle mod 2π for a given centre) are equal
-    mod 2π exactly when they are equal, so plain distances suffice (for a dozen rows, on Python floats).
+    mod 2π exactly when they are equal, so plain distances suffice (for a dozen rows, on Python floats: cheaper
+    than numpy's broadcasting).
     """
     kept: list[list[float]] = []
     keep = []
@@ -250,11 +251,6 @@ class AnalyticChain:
             self._solvers[values] = solver
         return solver
 
-    @property
-    def family(self) -> str:
-        """EAIK's name of the decomposition (with the held joints at 0 if they are not given)."""
-        return str(self.solver(tuple(0.0 for _ in self.held)).get_kinematic_family())
-
     def residual(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> float:
         """Largest |ΔH| entry between the frame's pose at user ``q`` and ``T`` (Pinocchio forward kinematics)."""
         q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
@@ -336,32 +332,52 @@ class AnalyticChain:
             rows[:, u] = v
         return rows, inside
 
-    def solve_batch(self, T: NDArray[np.float64], values: tuple[float, ...],
-                    centre: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    def solve_batch(self, T: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64],
+                    threads: int = BATCH_THREADS) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64]]:
         """For N poses ``T`` (N, 4, 4): the verified branch nearest ``centre`` (N, dof) of each (angles the
-        representatives nearest it), and whether one exists (N,). Vectorised over all rows of all targets."""
+        representatives nearest it), whether one exists (N,), and the frame's pose there (N, 4, 4; the centre's
+        pose where none). Vectorised over all branches of all targets: EAIK's batched call on ``threads``
+        threads, then the branch nearest the centre per target is verified by forward kinematics (the next
+        nearest where it fails, which does not happen unless EAIK errs)."""
         n = len(T)
-        solutions = self.solver(values).calculate_IK_batched(list(T), BATCH_THREADS)
-        counts = np.fromiter((s.num_solutions() for s in solutions), dtype=np.intp, count=n)
+        branches = [solution.Q for solution in self.solver(values).calculate_IK_batched(list(T), threads)]
+        counts = np.fromiter(map(len, branches), dtype=np.intp, count=n)
         out, found = centre.copy(), np.zeros(n, dtype=bool)
         total = int(counts.sum())
         if total == 0:
-            return out, found
-        Q = np.concatenate([np.asarray(s.Q) for s, c in zip(solutions, counts.tolist(), strict=True) if c])
+            return out, found, self.robot.fk_batch(out, self.frame)
+        Q = np.concatenate([b for b in branches if len(b)])
         owner = np.repeat(np.arange(n), counts)
         rows, inside = self.assemble(Q, values, centre[owner])
-        H = self.robot.fk_batch(rows, self.frame)
-        good = inside & (np.abs(H - T[owner]).reshape(total, 16).max(axis=1) <= FK_TOL)
-        distance = np.where(good, np.square(rows - centre[owner]).sum(axis=1), np.inf)
-        # the nearest good row per target: sort by (owner, distance) and take each owner's first
-        order = np.lexsort((distance, owner))
-        first = np.ones(total, dtype=bool)
-        first[1:] = owner[order][1:] != owner[order][:-1]
-        best = order[first]
-        ok = np.isfinite(distance[best])
-        targets = owner[best][ok]
-        out[targets], found[targets] = rows[best][ok], True
-        return out, found
+        D = rows - centre[owner]
+        distance = np.where(inside, np.einsum("ki,ki->k", D, D), np.inf)
+        first = np.concatenate([[0], np.cumsum(counts)[:-1]])[counts > 0]  # each target's first row
+        H_out = np.empty((n, 4, 4))
+        pending = np.ones(n, dtype=bool)
+        pending[counts == 0] = False
+        for _ in range(int(counts.max())):  # the nearest row of each target, verified; rarely more than once
+            best_distance = np.minimum.reduceat(distance, first)
+            targets = owner[first]
+            candidates = (distance == best_distance[np.searchsorted(targets, owner)]) & np.isfinite(distance)
+            index = np.flatnonzero(candidates)
+            index = index[np.unique(owner[index], return_index=True)[1]]  # one per target
+            index = index[pending[owner[index]]]
+            if len(index) == 0:
+                break
+            H = self.robot.fk_batch(rows[index], self.frame)
+            good = np.abs(H - T[owner[index]]).reshape(len(index), 16).max(axis=1) <= FK_TOL
+            done = owner[index[good]]
+            out[done], found[done], H_out[done] = rows[index[good]], True, H[good]
+            pending[done] = False
+            distance[index[good]] = np.inf
+            distance[index[~good]] = np.inf  # a failed row is never chosen again
+            distance[pending[owner] == 0] = np.inf
+            if not pending.any():
+                break
+        rest = ~found
+        if rest.any():
+            H_out[rest] = self.robot.fk_batch(out[rest], self.frame)
+        return out, found, H_out
 
 
 def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:

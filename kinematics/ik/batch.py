@@ -37,6 +37,7 @@ from ..errors import KinematicsError
 from ..spatial.quaternions import rotation_to_quat, unit_quat_to_axis_angle
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar
 from .analytic import (
+    BATCH_THREADS,
     MAX_JOINTS,
     AnalyticRobot,
     analytic_chain,
@@ -47,12 +48,22 @@ from .analytic import (
     redundant_hold,
 )
 from .result import IKBatchResult
-from .solver import DAMPING, GAUSS_NEWTON_BELOW, MAX_ITER, MIN_DAMPING, PATIENCE, PROGRESS, chain, solve_ik
+from .solver import (
+    DAMPING,
+    GAUSS_NEWTON_BELOW,
+    MAX_ITER,
+    MIN_DAMPING,
+    PATIENCE,
+    PROGRESS,
+    TABLE_STARTS,
+    chain,
+    solve_ik,
+)
 
 METHODS = ("dls", "pinv", "transpose", "analytic")
 BATCH_RESTARTS = 20
 """Default extra starts for the targets whose start failed."""
-BATCH_SEED_WINDOW = 128
+BATCH_SEED_WINDOW = 256
 """Seed-table entries each target scans for its first start (the single-target solver scans more)."""
 HANDOFF_LANES = 16
 HANDOFF_FRACTION = 50
@@ -237,7 +248,9 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
     use_limits = bool(respect_limits) and limits.limited
     if Q0 is None:
         pose = T.ndim == 3
-        Q = chain(robot, fid).seed_table.nearest(T, True, pose, window=BATCH_SEED_WINDOW)  # type: ignore[arg-type]
+        table = chain(robot, fid).seed_table  # type: ignore[arg-type]  # a Robot is both protocols
+        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, TABLE_STARTS)
+        Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()
     for u, v in pairs:
@@ -251,9 +264,15 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
     if restarts and generator is None:
         generator = np.random.default_rng()
 
-    def restart(count: int) -> NDArray[np.float64]:
-        """``count`` random starts within the limits, the held joints at their values."""
-        start = robot.coordinates.sample(generator, count)  # type: ignore[attr-defined]  # a Robot's Coordinates
+
+    def restart(targets: NDArray[np.intp], starts: NDArray[np.int64]) -> NDArray[np.float64]:
+        """New starts for ``targets`` that have made ``starts`` starts: the seed table's next entries for the
+        first TABLE_STARTS (as robot.ik), then random configurations within the limits; held joints kept."""
+        start = robot.coordinates.sample(generator, len(targets))  # type: ignore[attr-defined]  # Coordinates
+        if Q0 is None:  # the next entries of the seed table (q0, when given, counts as the table's first)
+            for rank in range(1, TABLE_STARTS):
+                use = starts == rank
+                start[use] = table_seeds[rank, targets[use]]
         for u, v in pairs:
             start[:, u] = v
         return limits.project(start) if use_limits else start
@@ -300,11 +319,12 @@ class _Descent:
             return self.fk.poses_and_jacobians(Q)
         return self.robot.fk_batch(Q, self.frame), self.robot.jacobian_batch(Q, self.frame)
 
-    def run(self, Q: NDArray[np.float64], restarts: int, restart: Callable[[int], NDArray[np.float64]]
+    def run(self, Q: NDArray[np.float64], restarts: int,
+            restart: Callable[[NDArray[np.intp], NDArray[np.int64]], NDArray[np.float64]]
             ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
         """Descend from ``Q`` (N, dof), one lane per target: a lane whose start stalls or runs out of steps starts
-        again from ``restart(k)`` (at most ``restarts`` times) while the others go on; a lane leaves when it
-        converges or has no start left. Returns the converged (else the best) q, converged, steps in all."""
+        again from ``restart(targets, starts made)`` (at most ``restarts`` times) while the others go on; a lane
+        leaves when it converges or has no start left. Returns the converged (else the best) q, converged, steps in all."""
         n = len(Q)
         Q = Q.copy()
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
@@ -344,7 +364,7 @@ class _Descent:
                 out_q[targets[closer]], fail_e2[targets[closer]] = Q[lanes[closer]], e2[lanes[closer]]
                 again = lanes[starts_left[targets] > 0]
                 if len(again):
-                    Q[again] = restart(len(again))
+                    Q[again] = restart(active[again], restarts + 1 - starts_left[active[again]])
                     starts_left[active[again]] -= 1
                     best[again], stalled[again], start_steps[again] = inf, 0, -1
                     failed[again] = False
@@ -416,8 +436,9 @@ class _Descent:
 
 
 def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
-                   pairs: tuple[tuple[int, float], ...]) -> IKBatchResult:
-    """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0)."""
+                   pairs: tuple[tuple[int, float], ...], threads: int = BATCH_THREADS) -> IKBatchResult:
+    """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0);
+    EAIK's batched call runs on ``threads`` threads."""
     n = len(T)
     centre = np.zeros((n, robot.dof)) if Q0 is None else Q0
     held = [u for u, _ in pairs]
@@ -434,13 +455,12 @@ def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDAr
         values[:, k] = fixed_values[u] if u in fixed_values else (
             centre[:, u] if Q0 is not None else hold_value(lower[u], upper[u]))
     chain_ = analytic_chain(robot, fid, held_all)
-    q, success = centre.copy(), np.zeros(n, dtype=bool)
+    q, success, H = centre.copy(), np.zeros(n, dtype=bool), np.empty((n, 4, 4))
     groups = np.unique(values, axis=0, return_inverse=True)[1].reshape(-1) if len(held_all) else np.zeros(n, int)
     for g in np.unique(groups):
         members = np.flatnonzero(groups == g)
         key = tuple(float(v) for v in values[members[0]])
-        q[members], success[members] = chain_.solve_batch(T[members], key, centre[members])
-    H = robot.fk_batch(q, robot.model.frames[fid].name)
+        q[members], success[members], H[members] = chain_.solve_batch(T[members], key, centre[members], threads)
     position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     message = f"{int(success.sum())} of {n} targets solved (analytic){note}"

@@ -129,6 +129,7 @@ class SeedTable:
         self._key0, self._key_scale = float(keys[0]), (RANK_BINS - 1) / max(float(keys[-1] - keys[0]), 1e-12)
         ranks = np.searchsorted(keys, keys[0] + np.arange(RANK_BINS) / self._key_scale)
         self._starts = np.clip(ranks - window // 2, 0, max(len(Q) - window, 0)).tolist()  # of the window centred there
+        self._ranks = ranks
         self._scorers: dict[tuple[bool, bool], NDArray[np.float32]] = {}
         self._pose_scorer = self._scorer(True, True)
         self._features = np.empty(self.features.shape[1] + 1, dtype=np.float32)  # a target's, reused
@@ -203,8 +204,9 @@ class SeedTable:
             distances[k] = inf  # the next seed is the next nearest
 
     def nearest(self, targets: NDArray[np.float64], position: bool = True, rotation: bool = True,
-                window: int | None = None) -> NDArray[np.float64]:
-        """The first seed :meth:`seeds` gives, for N targets at once: user configurations ``(N, dof)``.
+                window: int | None = None, count: int = 1) -> NDArray[np.float64]:
+        """The first ``count`` seeds :meth:`seeds` gives, for N targets at once: user configurations
+        ``(count, N, dof)``, nearest first.
 
         ``targets`` (N, 4, 4) poses or (N, 3) positions. The same features, symmetries and distance, vectorised
         over the targets; each target scans the ``window`` entries (default the table's) nearest it in the
@@ -235,25 +237,30 @@ class SeedTable:
         window = min(self.window if window is None else window, len(self.Q))
         if position:
             bins = np.clip(((f[:, 0] - self._key0) * self._key_scale).astype(np.intp), 0, RANK_BINS - 1)
-            starts = np.minimum(np.asarray(self._starts)[bins], len(self.Q) - window)
+            starts = np.clip(self._ranks[bins] - window // 2, 0, len(self.Q) - window)  # centred on the target
         else:
             starts, window = np.zeros(n, dtype=np.intp), len(self.Q)
-        best = np.empty(n, dtype=np.intp)
+        count = min(count, window)
+        best = np.empty((count, n), dtype=np.intp)
         f32 = f.astype(np.float32)
-        block = max(1, 2_000_000 // max(window * scorer.shape[1], 1))
+        block = max(1, 131072 // max(window * scorer.shape[1], 1))  # the gathered rows (float32) stay in cache
         for lo in range(0, n, block):
             part = slice(lo, lo + block)
             index = starts[part, None] + np.arange(window)
             distances = (scorer[index] @ f32[part, :, None])[..., 0]
-            best[part] = starts[part] + distances.argmin(axis=1)
-        rows = self._rows[best]
-        Q = rows[:, :dof].copy()
+            if count == 1:
+                best[0, part] = starts[part] + distances.argmin(axis=1)
+            else:
+                picks = np.argpartition(distances, list(range(count)), axis=1)[:, :count]
+                best[:, part] = (starts[part, None] + picks).T
+        rows = self._rows[best]  # (count, n, row)
+        Q = rows[..., :dof].copy()
         if self.base is not None:
-            Q[:, self.base[2]] += azimuth - rows[:, dof]
+            Q[..., self.base[2]] += azimuth - rows[..., dof]
         if self.roll is not None and rotation:
-            d, cc, t = rows[:, dof + 1:dof + 4], rows[:, dof + 4:dof + 7], V[:, 2]
-            cross = np.einsum("ni,ni->n", d, np.cross(cc, t))
-            Q[:, self.roll[1]] += np.arctan2(cross, np.einsum("ni,ni->n", cc, t))
+            d, cc, t = rows[..., dof + 1:dof + 4], rows[..., dof + 4:dof + 7], V[:, 2]
+            cross = np.einsum("kni,kni->kn", d, np.cross(cc, t))
+            Q[..., self.roll[1]] += np.arctan2(cross, np.einsum("kni,ni->kn", cc, t))
         return Q
 
     def _normalise(self, vectors: list[list[float]]) -> tuple[list[list[float]], float]:

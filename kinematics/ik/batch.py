@@ -324,7 +324,8 @@ class _Descent:
             ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
         """Descend from ``Q`` (N, dof), one lane per target: a lane whose start stalls or runs out of steps starts
         again from ``restart(targets, starts made)`` (at most ``restarts`` times) while the others go on; a lane
-        leaves when it converges or has no start left. Returns the converged (else the best) q, converged, steps in all."""
+        leaves when it converges or has no start left. Returns the converged (else the best) q, converged, and
+        the steps in all."""
         n = len(Q)
         Q = Q.copy()
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)

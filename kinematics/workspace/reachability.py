@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
+from ..ik.batch import analytic_batch
 from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
 from ..validation import check_array, check_count, check_rng, check_scalar, check_transform
 
@@ -226,6 +227,7 @@ def workspace_voxels(robot: Robot, resolution: float, frame: str | None, rng: np
 
 
 def _worker_robot(urdf: str, frame: str | None) -> Robot:
+    """The robot of ``urdf`` in this process, built on first use."""
     from ..robot import Robot
 
     key = (hash(urdf), frame)
@@ -248,8 +250,8 @@ def reach_chunk(urdf: str, frame: str, centers: NDArray[np.float64], orientation
     poses[:, :, :3, 3] = centers[:, None]
     poses[:, :, 3, 3] = 1.0
     T = poses.reshape(m * k, 4, 4)
-    if method == "analytic":
-        result = robot.ik_batch(T, method="analytic")
+    if method == "analytic":  # one EAIK thread per task: the engine spreads the tasks over the cores
+        result = analytic_batch(robot, T, robot.frame_id(frame), None, (), threads=1)
     else:
         result = robot.ik_batch(T, method=method, max_iter=max_iter, restarts=restarts,
                                 rng=np.random.default_rng(seed))

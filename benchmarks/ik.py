@@ -262,42 +262,44 @@ def verified_batch(robot, frame, Q, targets) -> float:
     return float(np.mean(ok))
 
 
-def batch_rows(seed: int, n: int) -> None:
-    """ik_batch against RTB's ik_LM loop and against robot.ik, per target."""
-    print(f"\nik_batch: {n} targets in one call, per-target times")
+def batch_rows(seed: int, n: int, repeats: int = 3) -> None:
+    """ik_batch against RTB's ik_LM loop and against robot.ik, per target: ``repeats`` rounds, each solver in turn,
+    in CPU time (time.process_time: the machine is shared, and descheduling would otherwise count), medians."""
+    print(f"\nik_batch: {n} targets in one call, per-target CPU times, median of {repeats} interleaved rounds")
     for name, frame in ROBOTS:
         robot = kin.load(name)
-        rng = np.random.default_rng([seed, 13])
-        targets = robot.fk_batch(robot.random_q_batch(n, rng), frame)
+        targets = robot.fk_batch(robot.random_q_batch(n, np.random.default_rng([seed, 13])), frame)
         robot.ik_batch(targets[:50], frame, rng=0)  # warm: the seed table
-        singles = []
-        for t in targets[:200]:
-            start = time.perf_counter()
-            robot.ik(t, frame)
-            singles.append(time.perf_counter() - start)
-        start = time.perf_counter()
-        result = robot.ik_batch(targets, frame, rng=1)
-        ours = (time.perf_counter() - start) / n * 1e6
+        robot.ik(targets[0], frame)
+        theirs = RTB(name, tol=RTB_MATCHED_TOL) if rtb is not None else None
+        rtb_targets = theirs.targets(n, np.random.default_rng([seed, 14])) if theirs is not None else None
+        ours, singles, loops, rtb_good = [], [], [], 0.0
+        for _ in range(repeats):
+            t0 = time.process_time()
+            result = robot.ik_batch(targets, frame, rng=1)
+            ours.append((time.process_time() - t0) / n * 1e6)
+            t0 = time.process_time()
+            for t in targets[:200]:
+                robot.ik(t, frame)
+            singles.append((time.process_time() - t0) / 200 * 1e6)
+            if theirs is not None:
+                good = 0
+                t0 = time.process_time()
+                answers = [theirs.solve(t) for t in rtb_targets]
+                loops.append((time.process_time() - t0) / n * 1e6)
+                good = sum(bool(a[1]) and theirs.verify(a[2], t) for a, t in zip(answers, rtb_targets))
+                rtb_good = good / n
         verified = verified_batch(robot, frame, result, targets)
-        single = float(np.median(singles)) * 1e6
-        line = f"{name:6s} ik_batch {ours:7.1f} µs/target, verified {100 * verified:5.1f}%; robot.ik median {single:6.1f} µs"
-        ok_ik = single >= BATCH_SPEEDUP_IK * ours
-        line += f" → {single / ours:4.1f}× ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_IK}× robot.ik', ok_ik)})"
-        print(line)
+        ours_med, single = float(np.median(ours)), float(np.median(singles))
+        ok_ik = single >= BATCH_SPEEDUP_IK * ours_med
+        print(f"{name:6s} ik_batch {ours_med:7.1f} µs/target (verified {100 * verified:5.1f}%); robot.ik {single:6.1f} "
+              f"µs/target → {single / ours_med:4.1f}× ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_IK}× robot.ik', ok_ik)})")
         goals.append((f"{name} ik_batch verified ≥ {100 * MIN_SUCCESS:g}%", verified >= MIN_SUCCESS))
-        if rtb is not None:
-            theirs = RTB(name)
-            rtb_targets = theirs.targets(n, np.random.default_rng([seed, 14]))
-            theirs.warm_up(rtb_targets[0])
-            times, good = [], 0
-            for t in rtb_targets:
-                elapsed, success, q, _ = theirs.solve(t)
-                times.append(elapsed)
-                good += success and theirs.verify(q, t)
-            per = float(np.sum(times)) / n * 1e6
-            met = per >= BATCH_SPEEDUP_RTB * ours and verified >= MIN_SUCCESS
-            print(f"{name:6s} RTB ik_LM loop {per:7.1f} µs/target (verified {100 * good / n:5.1f}%) → ik_batch "
-                  f"{per / ours:4.1f}× faster ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_RTB}× RTB', met)})")
+        if theirs is not None:
+            per = float(np.median(loops))
+            met = per >= BATCH_SPEEDUP_RTB * ours_med and verified >= MIN_SUCCESS
+            print(f"{name:6s} RTB ik_LM loop (tol matched to 1e-6) {per:7.1f} µs/target (verified {100 * rtb_good:5.1f}%) "
+                  f"→ ik_batch {per / ours_med:4.1f}× faster ({goal(f'{name} ik_batch ≥ {BATCH_SPEEDUP_RTB}× RTB', met)})")
 
 
 def hp_robot(robot, frame):
@@ -312,7 +314,7 @@ def hp_robot(robot, frame):
 
 def analytic_rows(seed: int, n: int) -> None:
     """ik_solutions against EAIK's own call and robot.ik; the analytic batch against EAIK's IK_batched."""
-    print(f"\nanalytic IK, UR5 ({n} targets)")
+    print(f"\nanalytic IK, UR5 ({n} targets, CPU time per call, interleaved in blocks)")
     robot, frame = kin.load("ur5"), "tool0"
     targets = robot.fk_batch(robot.random_q_batch(n, np.random.default_rng([seed, 15])), frame)
     eaik_robot, R0 = hp_robot(robot, frame)
@@ -321,34 +323,35 @@ def analytic_rows(seed: int, n: int) -> None:
     eaik_targets = targets @ tool
     robot.ik_solutions(targets[0])
     robot.ik(targets[0])
-    times = {"ik_solutions": [], "eaik": [], "ik": []}
-    for start in range(0, n, BLOCK):
+    times = {"ik_solutions": [], "unverified": [], "eaik": [], "ik": []}
+    calls = {"ik_solutions": lambda k: robot.ik_solutions(targets[k]),
+             "unverified": lambda k: robot.ik_solutions(targets[k], verify=False),
+             "eaik": lambda k: eaik_robot.IK(eaik_targets[k]), "ik": lambda k: robot.ik(targets[k])}
+    for start in range(0, n, BLOCK):  # in blocks, the order alternating; CPU time per call
         block = range(start, min(start + BLOCK, n))
-        for key in (("ik_solutions", "eaik", "ik") if (start // BLOCK) % 2 == 0 else ("ik", "eaik", "ik_solutions")):
+        for key in (list(calls) if (start // BLOCK) % 2 == 0 else list(calls)[::-1]):
+            call = calls[key]
             for k in block:
-                t0 = time.perf_counter()
-                if key == "ik_solutions":
-                    robot.ik_solutions(targets[k])
-                elif key == "eaik":
-                    eaik_robot.IK(eaik_targets[k])
-                else:
-                    robot.ik(targets[k])
-                times[key].append(time.perf_counter() - t0)
+                t0 = time.process_time()
+                call(k)
+                times[key].append(time.process_time() - t0)
     med = {key: float(np.median(v)) * 1e6 for key, v in times.items()}
     counts = [len(robot.ik_solutions(t)) for t in targets[:200]]
     print(f"ur5    robot.ik_solutions median {med['ik_solutions']:6.1f} µs ({np.mean(counts):.1f} verified branches "
           f"on average); EAIK calculate_IK {med['eaik']:6.1f} µs → {med['ik_solutions'] / med['eaik']:4.2f}× "
           f"({goal(f'ik_solutions ≤ {WRAPPER_LIMIT}× EAIK', med['ik_solutions'] <= WRAPPER_LIMIT * med['eaik'])})")
+    print(f"ur5    robot.ik_solutions(verify=False) median {med['unverified']:6.1f} µs → "
+          f"{med['unverified'] / med['eaik']:4.2f}× EAIK's call")
     print(f"ur5    robot.ik (numerical) median {med['ik']:6.1f} µs → ik_solutions {med['ik'] / med['ik_solutions']:4.1f}× "
           f"faster ({goal(f'ik_solutions ≥ {ANALYTIC_VS_NUMERICAL}× robot.ik', med['ik'] >= ANALYTIC_VS_NUMERICAL * med['ik_solutions'])})")
     ours, theirs = np.inf, np.inf
-    for _ in range(5):
-        t0 = time.perf_counter()
+    for _ in range(5):  # CPU time: both use two threads
+        t0 = time.process_time()
         result = robot.ik_batch(targets, method="analytic")
-        ours = min(ours, time.perf_counter() - t0)
-        t0 = time.perf_counter()
+        ours = min(ours, time.process_time() - t0)
+        t0 = time.process_time()
         eaik_robot.IK_batched(eaik_targets, 2)
-        theirs = min(theirs, time.perf_counter() - t0)
+        theirs = min(theirs, time.process_time() - t0)
     ours, theirs = ours / n * 1e6, theirs / n * 1e6
     verified = verified_batch(robot, frame, result, targets)
     print(f"ur5    ik_batch(method='analytic') {ours:5.1f} µs/target (verified {100 * verified:5.1f}%); EAIK "
@@ -363,7 +366,7 @@ def reach_rows(seed: int, queries: int) -> None:
 
     robot = kin.load("ur5")
     print("\nreachability maps, UR5 (dask)")
-    settings = {"resolution": 0.1, "orientations": 24, "rng": seed}
+    settings = {"resolution": 0.1, "orientations": 24, "rng": seed, "progress": False}
     reachability_map(robot, scheduler="sync", **settings)  # warm: the solver, imports
     rows = {}
     for label, options in (("processes, 1 worker", {"workers": 1}), ("processes, 2 workers", {"workers": 2}),
@@ -382,14 +385,14 @@ def reach_rows(seed: int, queries: int) -> None:
     # one map of at least `queries` queries: resolution 0.05 m and 50 orientations give about 1.5 million
     big = {"resolution": 0.05, "orientations": max(50, 1), "rng": seed}
     t0 = time.perf_counter()
-    m = reachability_map(robot, **big, progress=False)
+    m = reachability_map(robot, **big, progress=False)  # (progress=True shows dask's bar)
     elapsed = time.perf_counter() - t0
     print(f"ur5    map of {len(m)} voxels × {m.orientations.shape[0]} orientations = {m.reached.size:,} IK queries "
           f"in {elapsed:.1f} s ({m.reached.size / elapsed:,.0f}/s); reachable voxels {int((m.reachability > 0).sum())}, "
           f"dexterous (all orientations) {int((m.reachability == 1).sum())}")
     goals.append((f"reachability map ≥ {queries:,} queries", m.reached.size >= queries))
     # numerical against analytic, cell by cell (a bounded budget per query)
-    settings = {"resolution": 0.1, "orientations": 24, "rng": seed}
+    settings = {"resolution": 0.1, "orientations": 24, "rng": seed, "progress": False}
     analytic = reachability_map(robot, method="analytic", **settings)
     t0 = time.perf_counter()
     numerical = reachability_map(robot, method="dls", **settings)

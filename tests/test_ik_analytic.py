@@ -82,6 +82,20 @@ def test_ur_arms_agree_with_the_hand_derived_closed_form_and_with_eaik_from_dh(a
         assert within_limits_count(solution.Q, solution.is_LS, robot.lower, robot.upper) == len(rows)
 
 
+def test_unverified_rows_are_the_verified_ones():
+    ur5 = kin.load("ur5")
+    rng = np.random.default_rng(10)
+    for _ in range(50):
+        T = ur5.fk(ur5.random_q(rng))
+        fast, checked = ur5.ik_solutions(T, verify=False), ur5.ik_solutions(T)
+        assert len(fast) <= len(checked)
+        for row in fast:
+            assert contains(checked, row, tol=1e-12)
+            np.testing.assert_allclose(ur5.fk(row), T, atol=1e-9, rtol=0)
+    with pytest.raises(kin.KinematicsError, match="verify"):
+        ur5.ik_solutions(T, verify="yes")
+
+
 def test_puma560_from_its_dh_file_through_urdf():
     robot = kin.load(ROOT / "robots" / "puma560.toml")
     table = robot.dh

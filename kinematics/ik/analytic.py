@@ -283,18 +283,22 @@ class AnalyticChain:
         raise KinematicsError(f"no joint at coordinate {u}")  # pragma: no cover - chain indices come from the model
 
     def solve(self, T: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None = None,
-              data: pin.Data | None = None) -> NDArray[np.float64]:
+              data: pin.Data | None = None, verify: bool = True) -> NDArray[np.float64]:
         """Every verified branch (k, dof) for the frame pose ``T`` (4×4, world) with the held joints at ``values``;
-        angles the representatives within the limits nearest 0, or nearest ``centre`` (dof,)."""
+        angles the representatives within the limits nearest 0, or nearest ``centre`` (dof,). ``verify=False``
+        drops EAIK's least-squares rows and keeps its exact ones without forward kinematics."""
         solution = self.solver(values).calculate_IK(T)
         Q = np.asarray(solution.Q)
         k = len(Q)
         if k == 0:
             return np.empty((0, self.dof))
-        if data is None:
-            data = self.robot.data
         rows, inside = self.assemble(Q, values, centre)
         least_squares = solution.is_LS
+        if not verify:
+            rows = rows[inside & ~np.asarray(least_squares, dtype=bool)]
+            return distinct(rows) if len(rows) > 1 else rows
+        if data is None:
+            data = self.robot.data
         model, fid, same_q = self.model, self.fid, self.same_q
         H = np.empty((k, 4, 4))
         keep = inside.tolist()
@@ -386,7 +390,7 @@ def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> Ana
 
 
 def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = None,
-                 fixed: Mapping[str, float] | None = None) -> NDArray[np.float64]:
+                 fixed: Mapping[str, float] | None = None, *, verify: bool = True) -> NDArray[np.float64]:
     """Every analytic solution ``(k, dof)`` that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
 
     ``target``: the frame's 4×4 pose in the world. Works for every frame rigidly attached to the last link of
@@ -397,14 +401,20 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
     (mod 2π) within them nearest 0, verified by forward kinematics to ``FK_TOL`` and distinct mod 2π;
     ``k = 0`` when the target is out of reach. Raises :class:`~kinematics.KinematicsError` for a robot or
     frame with no known decomposition.
+
+    ``verify=False`` skips the forward-kinematics check of every row (about two thirds of the call's time) and
+    drops EAIK's least-squares rows instead of polishing them: EAIK's exact rows reproduce the target to
+    ~1e-12, so this is for inner loops that check their own results.
     """
     fid = robot.frame_id(frame)
     pairs = check_fixed(robot, fixed)
     T = check_transform(target, "target")
     if T.ndim != 2:
         raise KinematicsError(f"target must be one 4×4 pose; got shape {T.shape} (ik_batch takes many)")
+    if verify is not True and verify is not False:
+        raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
     chain = analytic_chain(robot, fid, tuple(u for u, _ in pairs))
-    return chain.solve(T, tuple(v for _, v in pairs))
+    return chain.solve(T, tuple(v for _, v in pairs), verify=verify)
 
 
 def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:

@@ -35,6 +35,7 @@ equal mod 2π (within :data:`DUPLICATE_TOL`) are kept once. An unreachable targe
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Mapping, Sequence
+from itertools import pairwise
 from math import dist, pi, tau
 from typing import Any, Protocol, TypeVar
 
@@ -147,6 +148,10 @@ def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[n
     mod 2π exactly when they are equal, so plain distances suffice (for a dozen rows, on Python floats: cheaper
     than numpy's broadcasting).
     """
+    # a quick necessary test first: rows within tol of each other have keys w·row within tol·Σw of each other
+    keys = sorted((rows @ _KEY_WEIGHTS[: rows.shape[1]]).tolist())
+    if all(b - a >= tol * _KEY_SPAN for a, b in pairwise(keys)):
+        return rows
     kept: list[list[float]] = []
     keep = []
     for row in rows.tolist():
@@ -155,6 +160,11 @@ def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[n
         if fresh:
             kept.append(row)
     return rows if len(kept) == len(rows) else rows[keep]
+
+
+_KEY_WEIGHTS = 1.0 + np.modf(np.sqrt(np.arange(2, 66)))[0]
+"""Weights in [1, 2) of the key that :func:`distinct` sorts rows by (irrational: distinct rows get distinct keys)."""
+_KEY_SPAN = float(_KEY_WEIGHTS.sum())
 
 
 def check_fixed(robot: AnalyticRobot, fixed: Mapping[str, float] | None) -> tuple[tuple[int, float], ...]:
@@ -228,6 +238,8 @@ class AnalyticChain:
         self._solvers: dict[tuple[float, ...], Any] = {}
         self._position_of = {u: k for k, u in enumerate(chain)}
         self._whole = chain == list(range(self.dof)) and not held
+        self._full_turns = bool(np.all(self.chain_lower <= -pi) and np.all(self.chain_upper >= pi))
+        """Whether every chain joint's limits hold [−π, π] (then an angle in it is its own representative)."""
 
     def solver(self, values: tuple[float, ...]) -> Any:
         """The EAIK robot with the held chain joints at ``values`` (in the order of ``self.held``)."""
@@ -325,8 +337,11 @@ class AnalyticChain:
         representative within its limits nearest ``centre`` (dof,) or (k, dof) (0 without), the joints off the
         chain at ``centre`` (their hold values without), the held ones at ``values``; and whether each row's
         angles fit the limits."""
-        c = 0.0 if centre is None else centre[..., self.chain]
-        Q, inside = representatives(Q, self.chain_lower, self.chain_upper, c)
+        if centre is None and self._full_turns and float(np.abs(Q).max()) <= pi:
+            inside = np.ones(len(Q), dtype=bool)  # EAIK's angles are already the representatives nearest 0
+        else:
+            c = 0.0 if centre is None else centre[..., self.chain]
+            Q, inside = representatives(Q, self.chain_lower, self.chain_upper, c)
         if self._whole:
             return Q, inside
         rows = np.empty((len(Q), self.dof))

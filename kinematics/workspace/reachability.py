@@ -311,6 +311,9 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     queries = len(centers) * orientations
     show = queries >= PROGRESS_FROM if progress is None else bool(progress)
     if client is None:
+        # forked workers and threads use this very robot (already built, its solvers cached); only workers of a
+        # distributed cluster rebuild it from the URDF
+        _ROBOTS[(hash(urdf), name)] = robot
         tasks = [dask.delayed(reach_chunk)(urdf, name, c, quats, method, s, max_iter, restarts) for c, s in parts]
         n_workers = (os.cpu_count() or 1) if workers is None else check_count(workers, "workers")
         options: dict[str, Any] = {"scheduler": scheduler, "num_workers": n_workers}

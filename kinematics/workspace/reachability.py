@@ -21,11 +21,12 @@ On the UR5 both can be compared cell by cell (``benchmarks/ik.py`` does; the agr
 
 The engine. The queries are split into chunks of voxels (``chunk`` voxels × all orientations each), one
 dask task per chunk. ``client=None`` runs them on this machine's cores with dask's process scheduler
-(EAIK and most of numpy's small-array work hold the GIL, so threads do not scale: measured in
-``benchmarks/ik.py``); a ``dask.distributed.Client``, or a scheduler address ``"tcp://host:port"``, runs
-the same chunks on that cluster. Each chunk's random numbers come from its own child of ``rng``'s
-SeedSequence, so the map is identical for the same ``rng`` wherever and in whatever order the chunks run.
-Workers rebuild the robot from its URDF (once per process).
+(forked, so the workers use the caller's robot as it is, its solvers already built): EAIK's call holds the
+GIL, and so does numpy's work on small arrays, so threads (``scheduler="threads"``) do not scale as well —
+``benchmarks/ik.py`` measures both. A ``dask.distributed.Client``, or a scheduler address
+``"tcp://host:port"``, runs the same chunks on that cluster, whose workers rebuild the robot from its URDF
+(once per process). Each chunk's random numbers come from its own child of ``rng``'s SeedSequence, so the map
+is identical for the same ``rng`` wherever and in whatever order the chunks run.
 
 Base placement (§3.6.4). A mobile manipulator's base moves in the plane: :meth:`ReachabilityMap.base_placements`
 tries base poses (x, y, yaw) on a grid around the targets, expresses every target in the base's frame,
@@ -320,14 +321,17 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
         if scheduler == "processes" and "fork" in multiprocessing.get_all_start_methods():
             # forked workers start at once and need no `if __name__ == "__main__":` guard in the caller's script
             options["config"] = {"multiprocessing.context": "fork"}
-        if show:
-            from dask.diagnostics import ProgressBar
+        try:
+            if show:
+                from dask.diagnostics import ProgressBar
 
-            with ProgressBar(), dask.config.set(options.pop("config", {})):
-                results = dask.compute(*tasks, **options)
-        else:
-            with dask.config.set(options.pop("config", {})):
-                results = dask.compute(*tasks, **options)
+                with ProgressBar(), dask.config.set(options.pop("config", {})):
+                    results = dask.compute(*tasks, **options)
+            else:
+                with dask.config.set(options.pop("config", {})):
+                    results = dask.compute(*tasks, **options)
+        finally:
+            _ROBOTS.pop((hash(urdf), name), None)  # the caller's robot is not kept here
     else:
         results = _on_cluster(client, urdf, name, parts, quats, method, max_iter, restarts, show)
     reached = np.concatenate(results, axis=0) if results else np.zeros((0, orientations), dtype=bool)

@@ -441,21 +441,22 @@ def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDAr
     """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0);
     EAIK's batched call runs on ``threads`` threads."""
     n = len(T)
-    centre = np.zeros((n, robot.dof)) if Q0 is None else Q0
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)
     note = ""
     if extra:
         names = [robot.joint_names[u] for u in extra]
-        note = f"; {', '.join(names)} held at q0 (the arm has more than {MAX_JOINTS} joints on the chain)"
+        source = "q0" if Q0 is not None else "the value within the limits nearest 0"
+        note = f"; {', '.join(names)} held at {source} (the arm has more than {MAX_JOINTS} joints on the chain)"
     held_all = tuple(sorted(held + extra))
+    chain_ = analytic_chain(robot, fid, held_all)
+    centre = np.repeat(chain_.base_row[None], n, axis=0) if Q0 is None else Q0  # the rest: values nearest 0
     fixed_values = dict(pairs)
     lower, upper = robot.coordinates.lower, robot.coordinates.upper
     values = np.empty((n, len(held_all)))
     for k, u in enumerate(held_all):
         values[:, k] = fixed_values[u] if u in fixed_values else (
             centre[:, u] if Q0 is not None else hold_value(lower[u], upper[u]))
-    chain_ = analytic_chain(robot, fid, held_all)
     q, success, H = centre.copy(), np.zeros(n, dtype=bool), np.empty((n, 4, 4))
     groups = np.unique(values, axis=0, return_inverse=True)[1].reshape(-1) if len(held_all) else np.zeros(n, int)
     for g in np.unique(groups):

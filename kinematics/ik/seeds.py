@@ -130,6 +130,7 @@ class SeedTable:
         self._key0, self._key_scale = float(keys[0]), (RANK_BINS - 1) / max(float(keys[-1] - keys[0]), 1e-12)
         ranks = np.searchsorted(keys, keys[0] + np.arange(RANK_BINS) / self._key_scale)
         self._starts = np.clip(ranks - window // 2, 0, max(len(Q) - window, 0)).tolist()  # of the window centred there
+        self._ranks = ranks
         self._scorers: dict[tuple[bool, bool], NDArray[np.float32]] = {}
         self._pose_scorer = self._scorer(True, True)
         self._width = self.features.shape[1] + 1  # of a target's features (and the constant 1)
@@ -206,6 +207,66 @@ class SeedTable:
                 q[roll] += atan2(cross, c0 * t0 + c1 * t1 + c2 * t2)
             yield np.array(q)
             distances[k] = inf  # the next seed is the next nearest
+
+    def nearest(self, targets: NDArray[np.float64], position: bool = True, rotation: bool = True,
+                window: int | None = None, count: int = 1) -> NDArray[np.float64]:
+        """The first ``count`` seeds :meth:`seeds` gives, for N targets at once: user configurations
+        ``(count, N, dof)``, nearest first.
+
+        ``targets`` (N, 4, 4) poses or (N, 3) positions. The same features, symmetries and distance, vectorised
+        over the targets; each target scans the ``window`` entries (default the table's) nearest it in the
+        first feature.
+        """
+        n, dof = len(targets), self._dof
+        if targets.ndim == 3:
+            p, R = targets[:, :3, 3], targets[:, :3, :3]
+        else:
+            p, R, rotation = targets, np.broadcast_to(np.eye(3), (n, 3, 3)), False
+        if self.roll is not None:
+            V = np.stack([p, R @ np.asarray(self._b), R @ np.asarray(self._e)], axis=1)
+        else:
+            V = np.concatenate([p[:, None], R.transpose(0, 2, 1)], axis=1)
+        azimuth = np.zeros(n)
+        if self.base is not None:
+            B, c, _ = self.base
+            V = V.copy()
+            V[:, 0] -= c
+            V = V @ B
+            azimuth = np.arctan2(V[:, 0, 1], V[:, 0, 0])
+            cs, sn = np.cos(azimuth)[:, None], np.sin(azimuth)[:, None]
+            x, y = V[:, :, 0].copy(), V[:, :, 1].copy()
+            V[:, :, 0], V[:, :, 1] = cs * x + sn * y, cs * y - sn * x
+        compared = V[:, 1:2] if self.roll is not None else V[:, 1:4]
+        f = np.concatenate([V[:, 0, self._position], self.length * compared.reshape(n, -1), np.ones((n, 1))], axis=1)
+        scorer = self._pose_scorer if position and rotation else self._scorer(position, rotation)
+        window = min(self.window if window is None else window, len(self.Q))
+        if position:
+            bins = np.clip(((f[:, 0] - self._key0) * self._key_scale).astype(np.intp), 0, RANK_BINS - 1)
+            starts = np.clip(self._ranks[bins] - window // 2, 0, len(self.Q) - window)  # centred on the target
+        else:
+            starts, window = np.zeros(n, dtype=np.intp), len(self.Q)
+        count = min(count, window)
+        best = np.empty((count, n), dtype=np.intp)
+        f32 = f.astype(np.float32)
+        block = max(1, 131072 // max(window * scorer.shape[1], 1))  # the gathered rows (float32) stay in cache
+        for lo in range(0, n, block):
+            part = slice(lo, lo + block)
+            index = starts[part, None] + np.arange(window)
+            distances = (scorer[index] @ f32[part, :, None])[..., 0]
+            if count == 1:
+                best[0, part] = starts[part] + distances.argmin(axis=1)
+            else:
+                picks = np.argpartition(distances, list(range(count)), axis=1)[:, :count]
+                best[:, part] = (starts[part, None] + picks).T
+        rows = self._rows[best]  # (count, n, row)
+        Q = rows[..., :dof].copy()
+        if self.base is not None:
+            Q[..., self.base[2]] += azimuth - rows[..., dof]
+        if self.roll is not None and rotation:
+            d, cc, t = rows[..., dof + 1:dof + 4], rows[..., dof + 4:dof + 7], V[:, 2]
+            cross = np.einsum("kni,kni->kn", d, np.cross(cc, t))
+            Q[..., self.roll[1]] += np.arctan2(cross, np.einsum("kni,ni->kn", cc, t))
+        return Q
 
     def _normalise(self, vectors: list[list[float]]) -> tuple[list[list[float]], float]:
         """Vectors of a target (its position first) in the base axis basis, turned back to azimuth 0; the azimuth."""

@@ -36,9 +36,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Mapping, Sequence
 from itertools import pairwise
-from math import dist, pi, tau
+from math import dist, hypot, pi, sqrt, tau
 from typing import Any, Protocol, TypeVar
 
+import eigenpy
 import numpy as np
 import pinocchio as pin
 from eaik.pybindings import EAIK
@@ -114,6 +115,8 @@ class AnalyticRobot(Protocol):
 
     def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
 
+    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
+
     def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
 
 
@@ -162,6 +165,7 @@ def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[n
     return rows if len(kept) == len(rows) else rows[keep]
 
 
+SQRT3 = sqrt(3.0)
 _KEY_WEIGHTS = 1.0 + np.modf(np.sqrt(np.arange(2, 66)))[0]
 """Weights in [1, 2) of the key that :func:`distinct` sorts rows by (irrational: distinct rows get distinct keys)."""
 _KEY_SPAN = float(_KEY_WEIGHTS.sum())
@@ -222,6 +226,7 @@ class AnalyticChain:
         self.names = [joints[j - 1].name for j in support]
         self.held = held
         free = [u for u in chain if u not in held]
+        self._free = free
         if len(free) > MAX_JOINTS:
             raise KinematicsError(
                 f"{robot.name}: {len(free)} joints move {self.frame!r} ({', '.join(self.names)}); the analytic "
@@ -239,6 +244,7 @@ class AnalyticChain:
         self._position_of = {u: k for k, u in enumerate(chain)}
         self._whole = chain == list(range(self.dof)) and not held
         self._full_turns = bool(np.all(self.chain_lower <= -pi) and np.all(self.chain_upper >= pi))
+        self._free_columns = [self._velocity_index(u) for u in free]
         """Whether every chain joint's limits hold [−π, π] (then an angle in it is its own representative)."""
 
     def solver(self, values: tuple[float, ...]) -> Any:
@@ -273,9 +279,10 @@ class AnalyticChain:
     def polish(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> NDArray[np.float64] | None:
         """Gauss–Newton steps on the free chain joints from ``q`` until ``q`` reproduces ``T`` to FK_TOL; None if
         it does not within POLISH_STEPS."""
-        free = [u for u in self.chain if u not in self.held]
+        free = self._free
         target = pin.SE3(T)
         q = q.copy()
+        solve = self.robot.thread_cache(("analytic_polish", len(free)), _Polisher, len(free))
         for _ in range(POLISH_STEPS):
             q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
             pin.forwardKinematics(self.model, data, q_pin)
@@ -284,8 +291,7 @@ class AnalyticChain:
                 return q
             e = pin.log6(M.actInv(target)).vector
             J = pin.computeFrameJacobian(self.model, data, q_pin, self.fid, pin.LOCAL).reshape(6, -1)
-            columns = [self._velocity_index(u) for u in free]
-            q[free] += np.linalg.lstsq(J[:, columns], e, rcond=None)[0]
+            q[free] += solve(J[:, self._free_columns], e)
         return q if self.residual(q, T, data) <= FK_TOL else None
 
     def _velocity_index(self, u: int) -> int:
@@ -300,36 +306,44 @@ class AnalyticChain:
         angles the representatives within the limits nearest 0, or nearest ``centre`` (dof,). ``verify=False``
         drops EAIK's least-squares rows and keeps its exact ones without forward kinematics."""
         solution = self.solver(values).calculate_IK(T)
-        Q = np.asarray(solution.Q)
-        k = len(Q)
-        if k == 0:
+        Q = solution.Q
+        if len(Q) == 0:
             return np.empty((0, self.dof))
         rows, inside = self.assemble(Q, values, centre)
-        least_squares = solution.is_LS
+        least_squares = np.asarray(solution.is_LS, dtype=bool)
         if not verify:
-            rows = rows[inside & ~np.asarray(least_squares, dtype=bool)]
+            keep = inside & ~least_squares
+            rows = rows if keep.all() else rows[keep]
             return distinct(rows) if len(rows) > 1 else rows
         if data is None:
             data = self.robot.data
-        model, fid, same_q = self.model, self.fid, self.same_q
-        H = np.empty((k, 4, 4))
-        keep = inside.tolist()
-        for i in range(k):
-            if least_squares[i]:  # polished (then checked again) or dropped
-                keep[i] = False
-                if self.residual(rows[i], T, data) <= POLISH_BELOW:
-                    polished = self.polish(rows[i], T, data)
-                    if polished is not None:
-                        row, ok = self.assemble(polished[None, self.chain], values, centre)
-                        rows[i], keep[i] = row[0], bool(ok[0])
-            if keep[i]:
-                forwardKinematics(model, data, rows[i] if same_q else self.robot.coordinates.to_pinocchio(rows[i]))
-                H[i] = updateFramePlacement(model, data, fid).homogeneous
-            else:
-                H[i] = np.inf
-        good = np.abs(H.reshape(k, 16) - T.reshape(16)).max(axis=1) <= FK_TOL
-        rows = rows[good]
+        target = pin.SE3(T)
+        # Pinocchio's SE3.isApprox(M, prec) bounds ‖ΔR‖_F by prec·‖R‖_F = prec·√3 and ‖Δp‖ by prec·‖p‖: with this
+        # prec, passing it implies every entry of ΔH within FK_TOL (a failure is checked entry by entry)
+        prec = FK_TOL / max(SQRT3, hypot(T[0, 3], T[1, 3], T[2, 3]))
+        if not least_squares.any() and inside.all():  # the usual case: every row exact and within the limits
+            keep = [self._reproduces(row, target, T, prec, data) for row in rows]
+        else:
+            keep = inside.tolist()
+            for i, ls in enumerate(least_squares.tolist()):
+                if ls:  # polished (then checked again) or dropped
+                    fits, keep[i] = keep[i], False
+                    if fits and self.residual(rows[i], T, data) <= POLISH_BELOW:
+                        polished = self.polish(rows[i], T, data)
+                        if polished is not None:
+                            row, ok = self.assemble(polished[None, self.chain], values, centre)
+                            rows[i], keep[i] = row[0], bool(ok[0])
+                elif keep[i]:
+                    keep[i] = self._reproduces(rows[i], target, T, prec, data)
+        rows = rows if all(keep) else rows[keep]
         return distinct(rows) if len(rows) > 1 else rows
+
+    def _reproduces(self, q: NDArray[np.float64], target: pin.SE3, T: NDArray[np.float64], prec: float,
+                    data: pin.Data) -> bool:
+        """Whether the frame's pose at user ``q`` is ``T`` to FK_TOL in every entry (Pinocchio forward kinematics)."""
+        forwardKinematics(self.model, data, q if self.same_q else self.robot.coordinates.to_pinocchio(q))
+        M = updateFramePlacement(self.model, data, self.fid)
+        return bool(M.isApprox(target, prec)) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL
 
     def assemble(self, Q: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None
                  ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
@@ -337,7 +351,8 @@ class AnalyticChain:
         representative within its limits nearest ``centre`` (dof,) or (k, dof) (0 without), the joints off the
         chain at ``centre`` (their hold values without), the held ones at ``values``; and whether each row's
         angles fit the limits."""
-        if centre is None and self._full_turns and float(np.abs(Q).max()) <= pi:
+        Q = np.asarray(Q)
+        if centre is None and self._full_turns and np.abs(Q).max() <= pi:
             inside = np.ones(len(Q), dtype=bool)  # EAIK's angles are already the representatives nearest 0
         else:
             c = 0.0 if centre is None else centre[..., self.chain]
@@ -397,6 +412,17 @@ class AnalyticChain:
         if rest.any():
             H_out[rest] = self.robot.fk_batch(out[rest], self.frame)
         return out, found, H_out
+
+
+class _Polisher:
+    """One thread's least-squares solver J⁺e for the Gauss–Newton steps of a polish (no allocation per step)."""
+
+    def __init__(self, columns: int) -> None:
+        self._cod = eigenpy.CompleteOrthogonalDecomposition(6, columns)
+
+    def __call__(self, J: NDArray[np.float64], e: NDArray[np.float64]) -> NDArray[np.float64]:
+        self._cod.compute(J)
+        return np.reshape(self._cod.solve(e), J.shape[1])
 
 
 def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:

@@ -110,3 +110,51 @@ def test_the_filters_take_bad_input_as_everywhere_else():
             kin.ik.collision_free_mask(robot, bad)
         with pytest.raises(kin.KinematicsError, match="Q"):
             kin.ik.drop_colliding(robot, bad)
+
+
+def test_every_ik_entry_point_filters_self_collision():
+    """ik_solutions, ik(method="analytic"), ik_batch, ik_path and reachability_map with collision_free=True
+    return only configurations that raw in_collision calls free (the UR5, whose branches collide often)."""
+    robot = kin.load("ur5")
+    rng = np.random.default_rng(11)
+    Q = robot.random_q_batch(60, rng)
+    targets = robot.fk_batch(Q)
+    lost = 0
+    for T in targets:
+        every = robot.ik_solutions(T)
+        free = robot.ik_solutions(T, collision_free=True)
+        expected = every[~np.array([robot.in_collision(q) for q in every], dtype=bool)] if len(every) else every
+        np.testing.assert_array_equal(free, expected)
+        lost += len(every) - len(free)
+        nearest = robot.ik(T, method="analytic", q0=Q[0], collision_free=True)
+        assert nearest.in_collision is (False if len(free) else True)
+        if len(free):
+            assert nearest.success and not robot.in_collision(nearest.q)
+    assert lost > 0  # the filter had something to drop
+    batch = robot.ik_batch(targets, collision_free=True, rng=0)
+    assert batch.in_collision is not None and batch.in_collision.shape == (60,)
+    np.testing.assert_array_equal(batch.in_collision, robot.in_collision_batch(batch.q))
+    assert not np.any(batch.success & batch.in_collision)
+    assert batch.success.mean() >= 0.9
+    analytic = robot.ik_batch(targets, method="analytic", collision_free=True)
+    np.testing.assert_array_equal(analytic.in_collision, robot.in_collision_batch(analytic.q))
+    assert not np.any(analytic.success & analytic.in_collision)
+    path = robot.ik_path(robot.fk_batch(np.linspace(Q[1], Q[2], 8)), q0=Q[1], collision_free=True)
+    np.testing.assert_array_equal(path.in_collision, robot.in_collision_batch(path.q))
+    assert not np.any(path.success & path.in_collision)
+    with pytest.raises(kin.KinematicsError, match="collision_free"):
+        robot.ik_batch(targets, collision_free="yes")
+
+
+def test_reachability_counts_only_collision_free_reach():
+    robot = kin.load("ur5")
+    plain = kin.workspace.reachability_map(robot, resolution=0.4, orientations=6, rng=1, scheduler="sync")
+    free = kin.workspace.reachability_map(robot, resolution=0.4, orientations=6, rng=1, scheduler="sync",
+                                          collision_free=True)
+    np.testing.assert_array_equal(free.centers, plain.centers)
+    assert np.all(free.reached <= plain.reached)  # never more reach
+    # every orientation still counted reached has a collision-free analytic solution
+    for c, row in zip(free.centers, free.reached, strict=True):
+        for quat, reached in zip(free.orientations, row, strict=True):
+            T = kin.make_transform(kin.quat_to_matrix(quat), c)
+            assert reached == (len(robot.ik_solutions(T, free.frame, collision_free=True)) > 0)

@@ -48,6 +48,7 @@ from pinocchio import forwardKinematics, updateFramePlacement
 
 from ..errors import KinematicsError
 from ..validation import check_array, check_scalar, check_transform
+from .collision import check_collision_free, drop_colliding
 
 FK_TOL = 1e-9
 """Every returned row reproduces the target to this, on every entry of the 4×4 pose [m or 1]."""
@@ -431,7 +432,8 @@ def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> Ana
 
 
 def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = None,
-                 fixed: Mapping[str, float] | None = None, *, verify: bool = True) -> NDArray[np.float64]:
+                 fixed: Mapping[str, float] | None = None, *, verify: bool = True,
+                 collision_free: bool = False) -> NDArray[np.float64]:
     """Every analytic solution ``(k, dof)`` that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
 
     ``target``: the frame's 4×4 pose in the world. Works for every frame rigidly attached to the last link of
@@ -445,7 +447,8 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
 
     ``verify=False`` skips the forward-kinematics check of every row (about two thirds of the call's time) and
     drops EAIK's least-squares rows instead of polishing them: EAIK's exact rows reproduce the target to
-    ~1e-12, so this is for inner loops that check their own results.
+    ~1e-12, so this is for inner loops that check their own results. ``collision_free=True`` drops the rows in
+    self-collision (:func:`kinematics.ik.collision.drop_colliding`).
     """
     fid = robot.frame_id(frame)
     pairs = check_fixed(robot, fixed)
@@ -454,8 +457,10 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
         raise KinematicsError(f"target must be one 4×4 pose; got shape {T.shape} (ik_batch takes many)")
     if verify is not True and verify is not False:
         raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
+    collision_free = check_collision_free(collision_free)
     chain = analytic_chain(robot, fid, tuple(u for u, _ in pairs))
-    return chain.solve(T, tuple(v for _, v in pairs), verify=verify)
+    rows = chain.solve(T, tuple(v for _, v in pairs), verify=verify)
+    return drop_colliding(robot, rows) if collision_free and len(rows) else rows  # type: ignore[arg-type]
 
 
 def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:

@@ -47,6 +47,7 @@ from .analytic import (
     hold_value,
     redundant_hold,
 )
+from .collision import check_collision_free
 from .result import IKBatchResult
 from .solver import (
     DAMPING,
@@ -210,17 +211,63 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
                    method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
                    respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
                    orientation_tol: float | None = None, fixed: Mapping[str, float] | None = None,
-                   damping: float | None = None, patience: int | None = None) -> IKBatchResult:
+                   damping: float | None = None, patience: int | None = None,
+                   collision_free: bool = False) -> IKBatchResult:
     """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N ``targets``.
 
     ``targets``: (N, 4, 4) poses or (N, 3) positions, in the world. ``q0``: None (seed table), one
     configuration (dof,) for all, or (N, dof). Every keyword means what it means in ``robot.ik``; ``fixed`` =
     {joint name: value} holds joints (their columns are left out of every step; ``"analytic"``: EAIK's held
     axes, and a redundant arm without it holds its last chain joints at their ``q0`` values). ``restarts``
-    counts extra random starts for the targets that failed (default :data:`BATCH_RESTARTS`). Returns an
-    :class:`IKBatchResult`; an unreachable target gives ``success=False``, never an exception. The
+    counts extra random starts for the targets that failed (default :data:`BATCH_RESTARTS`).
+    ``collision_free=True``: a solution in self-collision is solved again, one by one, by ``robot.ik`` with
+    ``collision_free=True`` (the same method), and ``IKBatchResult.in_collision`` reports every returned q.
+    Returns an :class:`IKBatchResult`; an unreachable target gives ``success=False``, never an exception. The
     algorithm is in the module docstring.
     """
+    collision_free = check_collision_free(collision_free)
+    result = _solve_batch(robot, targets, frame, q0, method, tol, max_iter, restarts, respect_limits, rng,
+                          orientation_tol, fixed, damping, patience)
+    if not collision_free or len(result) == 0:
+        return result
+    return _collision_free(robot, result, check_targets(targets), frame, q0, method, tol, max_iter, respect_limits,
+                           rng, orientation_tol, fixed, damping, patience)
+
+
+def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.float64], frame: str | None,
+                    q0: ArrayLike | None, method: str, tol: float, max_iter: int | None, respect_limits: bool,
+                    rng: int | np.random.Generator | None, orientation_tol: float | None,
+                    fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
+    """``result`` with its solutions in self-collision solved again by ``robot.ik(..., collision_free=True)``."""
+    colliding = robot.in_collision_batch(result.q)  # type: ignore[attr-defined]  # a Robot has it
+    q, success, iterations = result.q.copy(), result.success.copy(), result.iterations.copy()
+    position_error, orientation_error = result.position_error.copy(), result.orientation_error.copy()
+    Q0 = check_q0_batch(robot, q0, len(T))
+    retried = np.flatnonzero(colliding & success)
+    for i in retried:
+        start = None if Q0 is None else Q0[i]
+        if method == "analytic":
+            again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,  # type: ignore[arg-type]
+                             collision_free=True)
+        else:
+            again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,  # type: ignore[arg-type]
+                             rng, orientation_tol=orientation_tol, damping=damping, patience=patience,
+                             collision_free=True)
+        q[i], success[i] = again.q, again.success and not again.in_collision
+        iterations[i] += again.iterations
+        position_error[i], orientation_error[i] = again.position_error, again.orientation_error
+        colliding[i] = bool(again.in_collision)
+    message = (f"{result.message}; {len(retried)} solution{'s' if len(retried) != 1 else ''} in self-collision "
+               f"solved again, {int((colliding & result.success).sum())} still colliding")
+    return IKBatchResult(q, success & ~colliding, iterations, position_error, orientation_error, message,
+                         in_collision=colliding)
+
+
+def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
+                 tol: float, max_iter: int | None, restarts: int | None, respect_limits: bool,
+                 rng: int | np.random.Generator | None, orientation_tol: float | None,
+                 fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
+    """:func:`solve_ik_batch` without the collision filter."""
     fid = robot.frame_id(frame)
     T = check_targets(targets)
     n = len(T)

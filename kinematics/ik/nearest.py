@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..validation import check_transform
 from .analytic import MAX_JOINTS, AnalyticRobot, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
+from .collision import collision_free_mask
 from .result import IKResult
 
 
@@ -59,9 +60,11 @@ def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> in
 
 
 def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
-                fixed: Mapping[str, float] | None = None, tol: float = 1e-6) -> IKResult:
+                fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False) -> IKResult:
     """The analytic branch nearest ``q0`` as an :class:`IKResult` (``iterations`` 0); ``success`` False with
-    ``q0`` (or the hold values) when no branch reaches ``target`` within the limits. See the module docstring."""
+    ``q0`` (or the hold values) when no branch reaches ``target`` within the limits. With ``collision_free``,
+    the nearest branch free of self-collision (``success`` False, ``in_collision`` True, the nearest branch,
+    when every branch collides). See the module docstring."""
     fid = robot.frame_id(frame)
     T = np.asarray(target, dtype=float) if not isinstance(target, np.ndarray) else target
     if T.shape != (4, 4):
@@ -72,6 +75,16 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
     held, values, note = held_values(robot, fid, q_start, pairs)
     chain = analytic_chain(robot, fid, held)
     rows = chain.solve(T, values, centre=q_start)
+    colliding = None
+    if collision_free and len(rows):
+        free = collision_free_mask(robot, rows)  # type: ignore[arg-type]  # a Robot is both protocols
+        if free.any():
+            rows, colliding = rows[free], False
+        else:
+            q = rows[nearest_row(rows, q_start)]
+            position_error, orientation_error = pose_errors(robot, fid, q, T)
+            return IKResult(q, False, 0, position_error, orientation_error,
+                            f"analytic: all {len(rows)} branches put the arm in self-collision{note}", True)
     if len(rows):
         q = rows[nearest_row(rows, q_start)]
         message = f"analytic: the branch nearest {'q0' if q_start is not None else '0'} of {len(rows)}"
@@ -82,7 +95,7 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
         message = "analytic: no branch reaches the target within the joint limits (out of reach?)"
     position_error, orientation_error = pose_errors(robot, fid, q, T)
     success = bool(len(rows)) and position_error <= tol and orientation_error <= tol
-    return IKResult(q, success, 0, position_error, orientation_error, message + note)
+    return IKResult(q, success, 0, position_error, orientation_error, message + note, colliding)
 
 
 def pose_errors(robot: AnalyticRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:

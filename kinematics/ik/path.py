@@ -28,6 +28,7 @@ from ..errors import KinematicsError
 from ..validation import check_choice, check_scalar
 from .analytic import analytic_chain, check_fixed, check_targets
 from .batch import BatchRobot, rotation_error, solve_ik_batch
+from .collision import check_collision_free, collision_free_mask
 from .nearest import held_values, nearest_row
 from .result import IKBatchResult
 from .solver import solve_ik
@@ -85,15 +86,19 @@ def _too_far(robot: BatchRobot, frame: str, q_prev: NDArray[np.float64], q: NDAr
 
 
 def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
-                  method: str = "auto", tol: float = 1e-6, fixed: Mapping[str, float] | None = None) -> IKPathResult:
+                  method: str = "auto", tol: float = 1e-6, fixed: Mapping[str, float] | None = None, *,
+                  collision_free: bool = False) -> IKPathResult:
     """A continuous joint path ``q`` (N, dof) through the N poses (N, 4, 4) of ``frame`` (default
     ``robot.ee_frame``), each solve started from the previous solution (the first from ``q0``).
 
     ``method``: ``"auto"`` (analytic where the arm has a decomposition, else ``"dls"``), ``"analytic"``, or a
     numerical method of ``robot.ik``; ``fixed`` holds joints for the analytic method. Returns an
     :class:`IKPathResult` whose message reports the unreachable stretches, those near a singularity and any
-    jump (see the module docstring for the bounds).
+    jump (see the module docstring for the bounds). ``collision_free=True``: each pose takes the nearest
+    branch (or Newton solution) free of self-collision; poses where none is free count as unreachable, and
+    ``in_collision`` reports every returned q.
     """
+    collision_free = check_collision_free(collision_free)
     fid = robot.frame_id(frame)
     T = check_targets(poses, "poses")
     if T.ndim != 3:
@@ -127,6 +132,8 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
         candidate = None
         if chain is not None:
             rows = chain.solve(T[i], values, centre=q_prev)
+            if collision_free and len(rows):
+                rows = rows[collision_free_mask(robot, rows)]  # type: ignore[arg-type]  # a Robot has in_collision_batch
             if len(rows):
                 candidate = rows[nearest_row(rows, q_prev)]
             if q_prev is not None and (candidate is None or
@@ -134,16 +141,18 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
                 # at a singularity the analytic branch through q_prev may be missing (a continuum of solutions):
                 # a warm-started Newton solve, with the same joints held, stays on it
                 newton = solve_ik_batch(robot, T[i:i + 1], frame, q0=q_prev, tol=tol, restarts=0,
-                                        fixed={robot.joint_names[u]: v for u, v in zip(held, values, strict=True)})
+                                        fixed={robot.joint_names[u]: v for u, v in zip(held, values, strict=True)},
+                                        collision_free=collision_free)
                 q_newton = newton.q[0]
                 if newton.success[0] and (candidate is None or np.linalg.norm(q_newton - q_prev)
                                           < np.linalg.norm(candidate - q_prev)):
                     candidate = q_newton
                     iterations[i] = newton.iterations[0]
         else:
-            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol)  # type: ignore[arg-type]
+            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol,  # type: ignore[arg-type]
+                              collision_free=collision_free)
             iterations[i] = result.iterations
-            if result.success:
+            if result.success and not result.in_collision:
                 candidate = result.q
         if candidate is not None:
             Q[i], success[i] = candidate, True
@@ -155,6 +164,9 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
     position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     success &= (position_error <= tol) & (orientation_error <= tol)
+    colliding = robot.in_collision_batch(Q) if collision_free else None  # type: ignore[attr-defined]
+    if colliding is not None:
+        success &= ~colliding
     J = robot.jacobian_batch(Q, name)
     sigma_min = np.linalg.svd(J, compute_uv=False)[:, -1] if dof >= 6 else np.linalg.svd(J, compute_uv=False).min(1)
     singular = success & (sigma_min < SINGULAR_BELOW)
@@ -167,4 +179,5 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
                                _describe("a jump (change of branch)", jumps)) if part]
     message = (f"{int(success.sum())} of {n} poses solved ({used})" + (": " + "; ".join(parts) if parts else "")
                + note)
-    return IKPathResult(Q, success, iterations, position_error, orientation_error, message, singular, jumps, used)
+    return IKPathResult(Q, success, iterations, position_error, orientation_error, message, singular, jumps, used,
+                        in_collision=colliding)

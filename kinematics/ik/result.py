@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,7 +33,8 @@ class IKBatchResult:
     """The outcome of N solves, as arrays: ``q`` (N, dof) — the best configuration found where ``success`` is
     False, within the limits when they are respected; ``success`` (N,) bool (both errors within tol, checked
     by forward kinematics); ``iterations`` (N,) steps over all starts; ``position_error`` (N,) [m] and
-    ``orientation_error`` (N,) [rad] at ``q``; ``message`` a summary."""
+    ``orientation_error`` (N,) [rad] at ``q``; ``message`` a summary; ``in_collision`` (N,) bool whether each
+    ``q`` is in self-collision when ``collision_free`` solutions were asked for, else None (not checked)."""
 
     q: NDArray[np.float64]
     success: NDArray[np.bool_]
@@ -41,6 +42,7 @@ class IKBatchResult:
     position_error: NDArray[np.float64]
     orientation_error: NDArray[np.float64]
     message: str
+    in_collision: NDArray[np.bool_] | None = field(default=None, kw_only=True)
 
     def __len__(self) -> int:
         return len(self.q)

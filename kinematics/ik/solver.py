@@ -349,7 +349,8 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     with ``fixed`` = {joint name: value} holding joints of a redundant arm; the numerical keywords do not apply.
     """
     if method == "analytic":
-        return analytic_ik(robot, target, frame, q0, fixed, tol)  # type: ignore[arg-type]  # a Robot is both
+        return analytic_ik(robot, target, frame, q0, fixed, tol,  # type: ignore[arg-type]  # a Robot is both
+                           check_collision_free(collision_free))
     if fixed is not None:
         raise KinematicsError("fixed applies to method='analytic' only (robot.ik_batch takes it for every method); got "
                               f"fixed={fixed!r:.80}")

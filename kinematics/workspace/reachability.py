@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import pickle
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -48,6 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..ik.batch import analytic_batch
+from ..ik.collision import check_collision_free
 from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
 from ..validation import check_array, check_count, check_rng, check_scalar, check_transform
 
@@ -227,23 +229,22 @@ def workspace_voxels(robot: Robot, resolution: float, frame: str | None, rng: np
     return np.asarray(keys * resolution, dtype=np.float64)
 
 
-def _worker_robot(urdf: str, frame: str | None) -> Robot:
-    """The robot of ``urdf`` in this process, built on first use."""
-    from ..robot import Robot
-
-    key = (hash(urdf), frame)
+def _worker_robot(blob: bytes, frame: str | None) -> Robot:
+    """The pickled robot ``blob`` in this process, unpickled (rebuilt from its source) on first use."""
+    key = (hash(blob), frame)
     robot = _ROBOTS.get(key)
     if robot is None:
-        robot = _ROBOTS[key] = Robot(urdf, ee_frame=frame)
+        robot = _ROBOTS[key] = pickle.loads(blob)
     return robot
 
 
-def reach_chunk(urdf: str, frame: str, centers: NDArray[np.float64], orientations: NDArray[np.float64],
+def reach_chunk(blob: bytes, frame: str, centers: NDArray[np.float64], orientations: NDArray[np.float64],
                 method: str, seed: Sequence[int] | np.random.SeedSequence, max_iter: int,
-                restarts: int) -> NDArray[np.bool_]:
+                restarts: int, collision_free: bool = False) -> NDArray[np.bool_]:
     """One task: whether each (voxel, orientation) pose of ``centers`` (m, 3) × ``orientations`` (K, 4) is
-    reached, (m, K). Runs in a worker; the robot is rebuilt from ``urdf`` once per process."""
-    robot = _worker_robot(urdf, frame)
+    reached (by a configuration free of self-collision with ``collision_free``), (m, K). Runs in a worker; the
+    robot (``blob``, pickled: its source text and edits) is rebuilt once per process."""
+    robot = _worker_robot(blob, frame)
     m, k = len(centers), len(orientations)
     R = unit_quat_to_matrix(orientations)
     poses = np.zeros((m, k, 4, 4))
@@ -253,10 +254,14 @@ def reach_chunk(urdf: str, frame: str, centers: NDArray[np.float64], orientation
     T = poses.reshape(m * k, 4, 4)
     if method == "analytic":  # one EAIK thread per task: the engine spreads the tasks over the cores
         result = analytic_batch(robot, T, robot.frame_id(frame), None, (), threads=1)
+        success = result.success.copy()
+        if collision_free:  # the nearest branch collides: is any other branch free?
+            for i in np.flatnonzero(success & robot.in_collision_batch(result.q)):
+                success[i] = len(robot.ik_solutions(T[i], frame, collision_free=True)) > 0
     else:
-        result = robot.ik_batch(T, method=method, max_iter=max_iter, restarts=restarts,
-                                rng=np.random.default_rng(seed))
-    return result.success.reshape(m, k)
+        success = robot.ik_batch(T, frame, method=method, max_iter=max_iter, restarts=restarts,
+                                 rng=np.random.default_rng(seed), collision_free=collision_free).success
+    return success.reshape(m, k)
 
 
 def _analytic_available(robot: Robot, frame: str | None) -> bool:
@@ -276,7 +281,8 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
                      client: Any = None, rng: int | np.random.Generator | None = None, *, method: str = "auto",
                      chunk: int = CHUNK_VOXELS, max_iter: int = NUMERICAL_MAX_ITER,
                      restarts: int = NUMERICAL_RESTARTS, progress: bool | None = None,
-                     scheduler: str = "processes", workers: int | None = None) -> ReachabilityMap:
+                     scheduler: str = "processes", workers: int | None = None,
+                     collision_free: bool = False) -> ReachabilityMap:
     """The reachability map of ``frame`` (default ``robot.ee_frame``): voxels of edge ``resolution`` [m], each
     tried in ``orientations`` orientations spread over SO(3) by inverse kinematics (see the module docstring).
 
@@ -285,7 +291,8 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     each. ``client``: None (this machine: dask's ``scheduler``, "processes" or "threads", with ``workers``
     workers, default all cores), a ``dask.distributed.Client``, or a scheduler address "tcp://host:port".
     ``rng`` draws the voxels and the numerical restarts: the same ``rng`` gives the same map on any engine.
-    ``progress``: a progress bar (default: from ``PROGRESS_FROM`` queries on).
+    ``progress``: a progress bar (default: from ``PROGRESS_FROM`` queries on). ``collision_free=True``: an
+    orientation counts as reached only by a configuration free of self-collision (``robot.in_collision``).
     """
     import dask
 
@@ -293,6 +300,7 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     orientations = check_count(orientations, "orientations")
     chunk = check_count(chunk, "chunk")
     max_iter, restarts = check_count(max_iter, "max_iter"), check_count(restarts, "restarts", 0)
+    collision_free = check_collision_free(collision_free)
     if method not in ("auto", "analytic", "dls", "pinv", "transpose"):
         raise KinematicsError(f"method must be one of auto, analytic, dls, pinv, transpose; got {method!r}")
     if scheduler not in ("processes", "threads", "sync"):
@@ -307,15 +315,16 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     centers = workspace_voxels(robot, resolution, name, generator)
     quats = super_fibonacci(orientations)
     seeds = np.random.SeedSequence(generator.integers(2**63)).spawn((len(centers) + chunk - 1) // chunk)
-    urdf = robot.to_urdf()
+    blob = pickle.dumps(robot)  # what a worker rebuilds the robot from: its source text and edits
     parts = [(centers[i * chunk:(i + 1) * chunk], seed) for i, seed in enumerate(seeds)]
     queries = len(centers) * orientations
     show = queries >= PROGRESS_FROM if progress is None else bool(progress)
     if client is None:
         # forked workers and threads use this very robot (already built, its solvers cached); only workers of a
         # distributed cluster rebuild it from the URDF
-        _ROBOTS[(hash(urdf), name)] = robot
-        tasks = [dask.delayed(reach_chunk)(urdf, name, c, quats, method, s, max_iter, restarts) for c, s in parts]
+        _ROBOTS[(hash(blob), name)] = robot
+        tasks = [dask.delayed(reach_chunk)(blob, name, c, quats, method, s, max_iter, restarts, collision_free)
+                 for c, s in parts]
         n_workers = (os.cpu_count() or 1) if workers is None else check_count(workers, "workers")
         options: dict[str, Any] = {"scheduler": scheduler, "num_workers": n_workers}
         if scheduler == "processes" and "fork" in multiprocessing.get_all_start_methods():
@@ -331,16 +340,16 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
                 with dask.config.set(options.pop("config", {})):
                     results = dask.compute(*tasks, **options)
         finally:
-            _ROBOTS.pop((hash(urdf), name), None)  # the caller's robot is not kept here
+            _ROBOTS.pop((hash(blob), name), None)  # the caller's robot is not kept here
     else:
-        results = _on_cluster(client, urdf, name, parts, quats, method, max_iter, restarts, show)
+        results = _on_cluster(client, blob, name, parts, quats, method, max_iter, restarts, show, collision_free)
     reached = np.concatenate(results, axis=0) if results else np.zeros((0, orientations), dtype=bool)
     return ReachabilityMap(centers, reached.mean(axis=1), reached, quats, resolution, name, method)
 
 
-def _on_cluster(client: Any, urdf: str, frame: str, parts: list[tuple[NDArray[np.float64], Any]],
+def _on_cluster(client: Any, blob: bytes, frame: str, parts: list[tuple[NDArray[np.float64], Any]],
                 quats: NDArray[np.float64], method: str, max_iter: int, restarts: int,
-                show: bool) -> list[NDArray[np.bool_]]:
+                show: bool, collision_free: bool) -> list[NDArray[np.bool_]]:
     """The chunks on a dask.distributed cluster: ``client`` a Client or a scheduler address."""
     from dask.distributed import Client, progress
 
@@ -351,8 +360,8 @@ def _on_cluster(client: Any, urdf: str, frame: str, parts: list[tuple[NDArray[np
         raise KinematicsError(f"client must be None, a dask.distributed.Client or an address 'tcp://host:port'; "
                               f"got {client!r:.80}")
     try:
-        futures = [client.submit(reach_chunk, urdf, frame, c, quats, method, s, max_iter, restarts, pure=False)
-                   for c, s in parts]
+        futures = [client.submit(reach_chunk, blob, frame, c, quats, method, s, max_iter, restarts, collision_free,
+                                 pure=False) for c, s in parts]
         if show:
             progress(futures)
         return list(client.gather(futures))

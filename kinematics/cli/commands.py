@@ -37,6 +37,7 @@ EXAMPLES = """examples:
   kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0 --json
   kinematics urdf robots/puma560.toml -o puma560.urdf
   kinematics view panda --port 7001                 serve the robot on http://127.0.0.1:7001/static/
+  kinematics teach panda                            drive the robot from the browser (sliders, read-outs, IK)
   kinematics check robots/scara.toml                Pinocchio vs the DH product and finite differences
 
 ROBOT is an example-robot-data name (panda, ur5, ...), a .urdf file, or a robots/*.toml description.
@@ -285,6 +286,22 @@ def view(args: argparse.Namespace) -> int:
     return 0
 
 
+def teach(args: argparse.Namespace) -> int:
+    """Serve the teach page of the robot until Ctrl-C or SIGTERM, printing its URL first."""
+    from ..viewer.teach import TeachServer  # tornado and meshcat: only for the commands that serve a page
+
+    robot = _load(args.robot)
+    q = None if args.q is None else _q(robot, args.q)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # unwinds through the server's `with`
+    with TeachServer(robot, q, port=args.port, open_browser=has_display()) as page:
+        print("Serving until interrupted (Ctrl-C or SIGTERM).", flush=True)
+        try:
+            page.wait()
+        except KeyboardInterrupt:  # Ctrl-C: the `with` closes the server
+            return 0
+    return 0
+
+
 def check(args: argparse.Namespace) -> int:
     """Compare Pinocchio's FK and Jacobian with independent references; exit 1 on a mismatch."""
     from ..crosscheck import CheckRow, check_robot, format_rows  # yourdfpy and trimesh: only for `check`
@@ -386,6 +403,14 @@ def build_parser() -> Parser:
     robot_argument(sub)
     sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
                      help="joint coordinates (default: the neutral configuration)")
+    sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
+
+    sub = command("teach", teach, "drive a robot from the browser: joint sliders, live pose and Jacobian, IK target",
+                  "  kinematics teach panda\n"
+                  "  kinematics teach robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
+    robot_argument(sub)
+    sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
+                     help="first joint coordinates (default: the neutral configuration, moved into the limits)")
     sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
 
     sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",

@@ -320,8 +320,9 @@ def _application(owner: TeachServer) -> Any:
             try:
                 answer = owner.session.handle(message)
                 self.send(json.dumps(answer.reply, allow_nan=False))
-                if answer.changed:
-                    owner._broadcast(owner.session.state(), skip=self)
+                if answer.changed:  # the same state for every other page, without what was said to this one
+                    shared = {k: v for k, v in answer.reply.items() if k not in ("notice", "level", "ik")}
+                    owner._broadcast({**shared, "seq": None}, skip=self)
             except Exception as error:  # a bug must not take the server down: say it on the page
                 log.exception("teach page message failed")
                 self.send(json.dumps({"type": "error", "notice": f"internal error: {error}", "level": "error"}))

@@ -171,10 +171,11 @@ class TeachSession:
                         for name, factor, lo, hi in zip(robot.joint_names, space.factors, robot.lower, robot.upper,
                                                         strict=True)]
         if q is None:
-            start = robot.neutral()
-            outside = (start < robot.lower) | (start > robot.upper)
-            start[outside] = ((robot.lower + robot.upper) / 2)[outside]
-            self.q, notes = self._admit(start)
+            start, lower, upper = robot.neutral(), robot.lower, robot.upper
+            bounded = np.isfinite(lower) & np.isfinite(upper)
+            middle = np.clip(start, lower, upper)  # half-bounded: the bound
+            middle[bounded] = (lower[bounded] + upper[bounded]) / 2
+            self.q, notes = self._admit(np.where((start < lower) | (start > upper), middle, start))
         else:
             self.q, notes = self._admit(robot.check_q(q))
         self.notice = "; ".join(notes) or None
@@ -335,10 +336,9 @@ class TeachSession:
         self.target = target
         result = self.robot.ik(target, frame=self.frame, q0=self.q, restarts=0)
         restarted = False
-        if not result.success:
-            again = self.robot.ik(target, frame=self.frame, q0=self.q, rng=0)
-            if again.success:
-                result, restarted = again, True
+        if not result.success:  # the first start of this solve is q again; the best of all its starts is kept
+            result = self.robot.ik(target, frame=self.frame, q0=self.q, rng=0)
+            restarted = bool(result.success)
         notes = self.set_q(result.q)
         where = "reached" if result.success else "not reached"
         how = " (from a restart: another branch)" if restarted else ""

@@ -110,6 +110,7 @@
     }
     if (message.seq !== null || message.notice) showNotice(message.notice, message.level);
     document.body.dataset.ready = "true";
+    document.body.dataset.states = String(Number(document.body.dataset.states || 0) + 1); // states shown so far
     if (own && dirty) sendQ();
   }
 
@@ -144,7 +145,10 @@
     });
   });
   boxes.forEach((box, i) => {
-    box.addEventListener("change", () => send({ type: "set_joint", joint: sliders[i].dataset.joint, value: box.value }));
+    box.addEventListener("change", () => {
+      if (box.value.trim() === "") box.value = fixed(q[i], 6); // emptied: keep the value
+      else send({ type: "set_joint", joint: sliders[i].dataset.joint, value: box.value });
+    });
   });
   $("#q-set").addEventListener("click", () => send({ type: "set_q_text", text: $("#q-text").value }));
   $("#q-copy").addEventListener("click", () => {

@@ -1,0 +1,276 @@
+"""The teach page in a real browser: headless Chromium (WebGL on SwiftShader) through chromedriver.
+
+Sliders are set by script and announced with ``input`` events, as a user's drag would; the page
+must then show, within a second, ``#ee-position`` equal to ``robot.fk(q)`` of the slider values
+(to 1e-4, the contract) and draw the end effector where Pinocchio puts it: the ``matrixWorld`` of
+its three.js objects (the frame triad and the link) equals ``robot.fk(q)`` turned into three.js's
+y-up axes by meshcat's scene rotation Rx(−π/2). IK must reach a typed target, typed nonsense must
+be answered on the page, the server must listen on 127.0.0.1 only, and nothing may outlive a test.
+
+The latency test measures, in the page (``performance.now()``), 100 slider events on the Panda
+and the UR5: event → read-out shown, and event → the next frame drawn with the new poses; the
+figures go to tests/artifacts/teach_latency.json (and the screenshots to tests/artifacts/).
+They are reported, not asserted: the machine is shared.
+"""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+from test_browser import ARTIFACTS, CHROMEDRIVER, CHROMIUM, LOAD_TIMEOUT, browser, wait  # noqa: F401 (a fixture)
+from test_teach import listening
+
+import kinematics as kin
+from kinematics.viewer import Viewer
+
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None or CHROMEDRIVER is None,
+    reason="needs Debian's chromium and chromium-driver "
+    "(apt-get install chromium chromium-driver; .ci/run installs them)",
+)
+
+ROOT = Path(__file__).resolve().parent.parent
+UPDATE_TIMEOUT = 1000.0  # [ms] the contract: the read-out within a second
+Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]])  # Rx(−π/2): meshcat's world in three.js
+READY = """
+let meshes = 0;
+viewer.scene_tree.find(["meshcat", "robot"]).object.traverse(o => { if (o.isMesh) meshes++; });
+return [document.body.dataset.ready === "true", meshes];
+"""
+MOVE = """
+// Set slider i to value for each [i, value] of moves, one event at a time; after each, wait until the page has
+// shown a new state and then for the next animation frame (meshcat renders first in it); report the times.
+const [moves, timeout, link] = arguments;
+const done = arguments[arguments.length - 1];
+const sliders = Array.from(document.querySelectorAll("input[type=range][data-joint]"));
+const readout = document.getElementById("ee-position");
+const robot = viewer.scene_tree.find(["meshcat", "robot"]);
+const ee = viewer.scene_tree.find(["meshcat", "frames", "ee"]).object;
+const linkObject = link && robot.children[link] ? robot.children[link].object : null;
+const results = [];
+function step(k) {
+  if (k === moves.length) { done(results); return; }
+  const [i, value] = moves[k];
+  const before = document.body.dataset.states;
+  let finished = false;
+  const observer = new MutationObserver(() => {
+    if (finished || document.body.dataset.states === before) return;
+    finished = true;
+    observer.disconnect();
+    const shown = performance.now();
+    requestAnimationFrame(() => {
+      const drawn = performance.now();
+      results.push({q: sliders.map(s => Number(s.value)), text: readout.textContent, readout: shown - t0,
+                    scene: drawn - t0, ee: Array.from(ee.matrixWorld.elements),
+                    link: linkObject ? Array.from(linkObject.matrixWorld.elements) : null});
+      setTimeout(() => step(k + 1), 0);
+    });
+  });
+  observer.observe(document.body, {attributes: true, attributeFilter: ["data-states"]});
+  setTimeout(() => {
+    if (finished) return;
+    finished = true;
+    observer.disconnect();
+    results.push({timeout: true, q: sliders.map(s => Number(s.value))});
+    step(k + 1);
+  }, timeout);
+  const t0 = performance.now();
+  sliders[i].value = String(value);
+  sliders[i].dispatchEvent(new Event("input", {bubbles: true}));
+}
+step(0);
+"""
+
+
+def three_matrix(elements) -> np.ndarray:
+    return np.array(elements).reshape(4, 4).T  # three.js stores column by column
+
+
+def meshes_of(robot) -> int:
+    recorded = Viewer(robot, serve=False)
+    return sum(name.startswith("visual") for link in recorded.window.node("/meshcat/robot").values() for name in link)
+
+
+def open_page(driver, url: str, robot) -> None:
+    driver.set_script_timeout(600)
+    driver.get(url)
+    meshes = meshes_of(robot)
+    deadline = time.monotonic() + LOAD_TIMEOUT
+    while (state := driver.execute_script(READY)) != [True, meshes]:
+        assert time.monotonic() < deadline, f"{robot.name}: page state {state} after {LOAD_TIMEOUT} s"
+        time.sleep(0.25)
+
+
+def slider_moves(driver, rng: np.random.Generator, count: int) -> list[list]:
+    ranges = driver.execute_script(
+        "return Array.from(document.querySelectorAll('input[type=range][data-joint]'))"
+        ".map(s => [Number(s.min), Number(s.max)])")
+    return [[k % len(ranges), float(rng.uniform(*ranges[k % len(ranges)]))] for k in range(count)]
+
+
+def check_moves(robot, results: list[dict], link: str | None) -> None:
+    """Every event answered in time, with the read-out and the drawn poses of robot.fk(slider values)."""
+    assert not [r for r in results if r.get("timeout")], "events not shown within the timeout"
+    for r in results:
+        H = robot.fk(np.array(r["q"]))
+        np.testing.assert_allclose([float(x) for x in r["text"].split()], H[:3, 3], atol=1e-4)
+        assert len(r["text"].split()) == 3 and all(len(x.split(".")[1]) >= 4 for x in r["text"].split())
+        np.testing.assert_allclose(three_matrix(r["ee"]), Z_UP @ H, atol=1e-9)
+        if link is not None:
+            np.testing.assert_allclose(three_matrix(r["link"]), Z_UP @ robot.fk(np.array(r["q"]), link), atol=1e-9)
+
+
+def check_scene_axes(driver) -> None:
+    """meshcat's scene turns its z-up world into three.js's y-up axes: Rx(−π/2)."""
+    np.testing.assert_allclose(three_matrix(driver.execute_script("return viewer.scene.matrixWorld.elements")),
+                               Z_UP, atol=1e-15)
+
+
+def sliders_of(driver) -> list[tuple[str, float, float]]:
+    return [tuple(s) for s in driver.execute_script(
+        "return Array.from(document.querySelectorAll('input[type=range][data-joint]'))"
+        ".map(s => [s.dataset.joint, Number(s.min), Number(s.max)])")]
+
+
+def notice(driver) -> tuple[str, str]:
+    return tuple(driver.execute_script("const n = document.getElementById('notice'); "
+                                       "return [n.dataset.level || '', n.textContent];"))
+
+
+def type_into(driver, selector: str, text: str) -> None:
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    element = driver.find_element(By.CSS_SELECTOR, selector)
+    element.click()
+    element.send_keys(Keys.CONTROL, "a")  # select what is there, and type over it
+    element.send_keys(text)
+
+
+def solve_ik(driver, target: np.ndarray) -> dict:
+    """Type a pose target into the IK fields, press Solve, and wait for the page's answer."""
+    from selenium.webdriver.common.by import By
+
+    rpy = Rotation.from_matrix(target[:3, :3]).as_euler("xyz")  # roll, pitch, yaw about the fixed x, y, z axes
+    for axis, value in zip(("x", "y", "z", "roll", "pitch", "yaw"), [*target[:3, 3], *rpy], strict=True):
+        type_into(driver, f"#ik-{axis}", f"{value:.9f}")
+    if driver.find_element(By.ID, "ik-position-only").is_selected():
+        driver.find_element(By.ID, "ik-position-only").click()
+    driver.execute_script("document.getElementById('ik-result').dataset.success = ''")
+    driver.find_element(By.ID, "ik-solve").click()
+    assert wait(lambda: driver.execute_script("return document.getElementById('ik-result').dataset.success") != "",
+                timeout=30)
+    return driver.execute_script("const r = document.getElementById('ik-result'); "
+                                 "return {success: r.dataset.success, text: r.textContent, "
+                                 "q: Array.from(document.querySelectorAll('input[type=range][data-joint]'))"
+                                 ".map(s => Number(s.value))};")
+
+
+def screenshot(driver, name: str) -> None:
+    time.sleep(0.5)  # a frame or two for the renderer
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    (ARTIFACTS / f"{name}.png").write_bytes(driver.get_screenshot_as_png())
+
+
+def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
+    robot = kin.load("ur5")
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}  # never open a browser
+    process = subprocess.Popen([sys.executable, "-m", "kinematics.cli", "teach", "ur5"], stdin=subprocess.DEVNULL,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+    try:
+        line = process.stdout.readline()
+        assert line.startswith("kinematics teach: http://127.0.0.1:"), line + process.stderr.read()
+        url = line.split(": ", 1)[1].strip()
+        port = int(url.split(":")[2].split("/")[0])
+        assert listening(port) == {"0100007F"}  # 127.0.0.1 only
+        open_page(browser, url, robot)
+        check_scene_axes(browser)
+        assert sliders_of(browser) == list(zip(robot.joint_names, robot.lower, robot.upper, strict=True))
+        moves = slider_moves(browser, np.random.default_rng(15), 3 * robot.dof)
+        check_moves(robot, browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame), robot.ee_frame)
+
+        q = np.array(browser.execute_script(
+            "return Array.from(document.querySelectorAll('input[type=range][data-joint]')).map(s => Number(s.value))"))
+        target = robot.fk(np.clip(q + 0.1, robot.lower, robot.upper))
+        result = solve_ik(browser, target)
+        assert result["success"] == "true" and "target reached" in result["text"], result
+        np.testing.assert_allclose(robot.fk(np.array(result["q"])), target, atol=1e-6)
+        screenshot(browser, "teach_ur5")
+
+        type_into(browser, "input[data-joint-box='1']", "abc\n")  # typed nonsense: a message, q unchanged
+        assert wait(lambda: notice(browser)[0] == "error")
+        assert "must be a number" in notice(browser)[1]
+        type_into(browser, "input[data-joint-box='2']", "99\n")  # beyond the limit: clamped, with a note
+        assert wait(lambda: notice(browser)[0] == "warning"), notice(browser)
+        assert "elbow_joint" in notice(browser)[1] and "clamped" in notice(browser)[1]
+        assert float(browser.execute_script("return document.querySelector('#joint-2').value")) == robot.upper[2]
+    finally:
+        process.send_signal(signal.SIGTERM)
+        returncode = process.wait(30)
+    assert returncode == 0 and process.stderr.read() == ""
+    assert listening(port) == set()
+    assert wait(lambda: browser.execute_script("return document.body.dataset.closed") == "true")  # the page knows
+
+
+@pytest.mark.parametrize("name", ["puma560", "youbot_like"])
+def test_teach_drives_a_dh_arm_and_a_mobile_manipulator(browser, name):
+    robot = kin.load(str(ROOT / "robots" / f"{name}.toml"))
+    with kin.viewer.teach(robot, quiet=True) as page:
+        assert listening(page.port) == {"0100007F"}
+        open_page(browser, page.url, robot)
+        check_scene_axes(browser)
+        names = [s[0] for s in sliders_of(browser)]
+        assert names == robot.joint_names
+        moves = slider_moves(browser, np.random.default_rng(3), 2 * robot.dof)
+        check_moves(robot, browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame), robot.ee_frame)
+        if robot.dh is not None:  # the page's numbers are the DH product's too
+            q = np.array([m for m in page.q])
+            text = browser.execute_script("return document.getElementById('ee-position').textContent")
+            np.testing.assert_allclose([float(x) for x in text.split()], robot.dh.fk(q)[:3, 3], atol=1e-4)
+        target = robot.fk(np.clip(page.q + 0.05, robot.lower, robot.upper))
+        result = solve_ik(browser, target)
+        assert result["success"] == "true", result
+        np.testing.assert_allclose(robot.fk(np.array(result["q"])), target, atol=1e-6)
+        screenshot(browser, f"teach_{name}")
+        thread, port = page._thread, page.port
+    assert not thread.is_alive() and listening(port) == set()
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5"])
+def test_latency_of_slider_events(browser, name):
+    """100 slider events: event → read-out and event → frame drawn, median and 95th percentile [ms]."""
+    robot = kin.load(name)
+    if name == "panda":  # the README's screenshot: a wider window
+        browser.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                                {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+    with kin.viewer.teach(robot, quiet=True) as page:
+        open_page(browser, page.url, robot)
+        moves = slider_moves(browser, np.random.default_rng(7), 100)
+        results = browser.execute_async_script(MOVE, moves, 10 * UPDATE_TIMEOUT, robot.ee_frame)
+        check_moves(robot, results, robot.ee_frame)
+        if name == "panda":
+            ready = [0.0, -math.pi / 4, 0.0, -3 * math.pi / 4, 0.0, math.pi / 2, math.pi / 4, 0.02, 0.02]
+            page.set_q(ready)
+            solve_ik(browser, robot.fk(np.array(ready)) @ kin.make_transform(None, [0.05, 0.0, 0.1]))
+            browser.execute_script("document.querySelector('input[data-triad=joints]').click()")
+            screenshot(browser, "teach_panda")
+    figures = {}
+    for key in ("readout", "scene"):
+        times = np.array([r[key] for r in results])
+        figures[key] = {"median_ms": float(np.median(times)), "p95_ms": float(np.percentile(times, 95)),
+                        "max_ms": float(times.max()), "events": len(times)}
+    path = ARTIFACTS / "teach_latency.json"
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    recorded = json.loads(path.read_text()) if path.exists() else {}
+    recorded[name] = figures
+    path.write_text(json.dumps(recorded, indent=2) + "\n")
+    print(f"\n{name}: " + ", ".join(f"{key} median {f['median_ms']:.1f} ms, p95 {f['p95_ms']:.1f} ms"
+                                   for key, f in figures.items()))

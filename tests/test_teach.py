@@ -244,7 +244,8 @@ def test_bad_values_leave_q_alone_and_are_answered_with_a_message(puma, message,
 def test_values_outside_the_limits_are_clamped_with_a_note(puma):
     session = TeachSession(puma)
     state = answer(session, type="set_q_text", text="[10, 0.2, -0.3, 0.4, 0.5, -10]")
-    assert state["q"][0] == puma.upper[0] and state["q"][5] == puma.lower[5] and state["q"][1:5] == [0.2, -0.3, 0.4, 0.5]
+    assert state["q"][0] == puma.upper[0] and state["q"][5] == puma.lower[5]
+    assert state["q"][1:5] == [0.2, -0.3, 0.4, 0.5]
     assert state["level"] == "warning" and "joint1" in state["notice"] and "joint6" in state["notice"]
     np.testing.assert_allclose(state["position"], puma.dh.fk(np.array(state["q"]))[:3, 3], atol=1e-12)
     assert session.handle('{"type": "ping", "seq": 7}').reply == {"type": "pong", "seq": 7}

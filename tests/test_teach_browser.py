@@ -7,10 +7,13 @@ its three.js objects (the frame triad and the link) equals ``robot.fk(q)`` turne
 y-up axes by meshcat's scene rotation Rx(−π/2). IK must reach a typed target, typed nonsense must
 be answered on the page, the server must listen on 127.0.0.1 only, and nothing may outlive a test.
 
-The latency test measures, in the page (``performance.now()``), 100 slider events on the Panda
-and the UR5: event → read-out shown, and event → the next frame drawn with the new poses; the
-figures go to tests/artifacts/teach_latency.json (and the screenshots to tests/artifacts/).
-They are reported, not asserted: the machine is shared.
+Latency is measured in the page (``performance.now()``) over 100 slider events on the Panda and
+the UR5: event → read-out shown (``readout``), → the next frame rendered with the new poses
+(``scene``: meshcat's render call has returned), → its pixels drawn (``drawn``: a one-pixel
+``readPixels`` waits for the renderer; with SwiftShader's software rasterizer this is most of the
+time), and the bare round trip of a ping (``ping``, a baseline). The figures go to
+tests/artifacts/teach_latency.json and are printed (``pytest -s``); they are reported, not
+asserted — the machine is shared. Screenshots go to tests/artifacts/ as well.
 """
 
 import json
@@ -24,8 +27,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import test_browser
 from scipy.spatial.transform import Rotation
-from test_browser import ARTIFACTS, CHROMEDRIVER, CHROMIUM, LOAD_TIMEOUT, browser, wait  # noqa: F401 (a fixture)
+from test_browser import ARTIFACTS, CHROMEDRIVER, CHROMIUM, LOAD_TIMEOUT, wait
 from test_teach import listening
 
 import kinematics as kin
@@ -37,6 +41,7 @@ pytestmark = pytest.mark.skipif(
     "(apt-get install chromium chromium-driver; .ci/run installs them)",
 )
 
+browser = test_browser.browser  # the fixture: headless Chromium, which must not outlive the test
 ROOT = Path(__file__).resolve().parent.parent
 UPDATE_TIMEOUT = 1000.0  # [ms] the contract: the read-out within a second
 Z_UP = np.array([[1.0, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]])  # Rx(−π/2): meshcat's world in three.js
@@ -46,8 +51,10 @@ viewer.scene_tree.find(["meshcat", "robot"]).object.traverse(o => { if (o.isMesh
 return [document.body.dataset.ready === "true", meshes];
 """
 MOVE = """
-// Set slider i to value for each [i, value] of moves, one event at a time; after each, wait until the page has
-// shown a new state and then for the next animation frame (meshcat renders first in it); report the times.
+// For each [i, value] of moves: set slider i to value and announce it with an input event; wait until the page
+// shows a new state (readout), then for the next animation frame, in which meshcat renders the new poses first
+// (scene), and read a pixel, which waits until the renderer has drawn them (drawn); then time a ping (the bare
+// round trip of a message, a baseline).
 const [moves, timeout, link] = arguments;
 const done = arguments[arguments.length - 1];
 const sliders = Array.from(document.querySelectorAll("input[type=range][data-joint]"));
@@ -55,6 +62,8 @@ const readout = document.getElementById("ee-position");
 const robot = viewer.scene_tree.find(["meshcat", "robot"]);
 const ee = viewer.scene_tree.find(["meshcat", "frames", "ee"]).object;
 const linkObject = link && robot.children[link] ? robot.children[link].object : null;
+const gl = viewer.renderer.getContext();
+const pixel = new Uint8Array(4);
 const results = [];
 function step(k) {
   if (k === moves.length) { done(results); return; }
@@ -67,11 +76,13 @@ function step(k) {
     observer.disconnect();
     const shown = performance.now();
     requestAnimationFrame(() => {
+      const rendered = performance.now();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
       const drawn = performance.now();
-      results.push({q: sliders.map(s => Number(s.value)), text: readout.textContent, readout: shown - t0,
-                    scene: drawn - t0, ee: Array.from(ee.matrixWorld.elements),
-                    link: linkObject ? Array.from(linkObject.matrixWorld.elements) : null});
-      setTimeout(() => step(k + 1), 0);
+      const result = {q: sliders.map(s => Number(s.value)), text: readout.textContent, readout: shown - t0,
+                      scene: rendered - t0, drawn: drawn - t0, ee: Array.from(ee.matrixWorld.elements),
+                      link: linkObject ? Array.from(linkObject.matrixWorld.elements) : null};
+      teach.ping().then((ping) => { result.ping = ping; results.push(result); step(k + 1); });
     });
   });
   observer.observe(document.body, {attributes: true, attributeFilter: ["data-states"]});
@@ -180,6 +191,24 @@ def screenshot(driver, name: str) -> None:
     (ARTIFACTS / f"{name}.png").write_bytes(driver.get_screenshot_as_png())
 
 
+def record_latency(name: str, results: list[dict]) -> dict:
+    """Median, 95th percentile and largest time [ms] of each stage over the events, into tests/artifacts."""
+    figures = {"events": len(results)}
+    for key in ("readout", "scene", "drawn", "ping"):
+        times = np.array([r[key] for r in results])
+        figures[key] = {"median_ms": round(float(np.median(times)), 2),
+                        "p95_ms": round(float(np.percentile(times, 95)), 2), "max_ms": round(float(times.max()), 2)}
+    figures["readout_over_ping"] = round(figures["readout"]["median_ms"] / figures["ping"]["median_ms"], 2)
+    path = ARTIFACTS / "teach_latency.json"
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    recorded = json.loads(path.read_text()) if path.exists() else {}
+    recorded[name] = figures
+    path.write_text(json.dumps(recorded, indent=2) + "\n")
+    print(f"\n{name}: " + ", ".join(f"{key} {figures[key]['median_ms']:.1f} ms (p95 {figures[key]['p95_ms']:.1f})"
+                                   for key in ("readout", "scene", "drawn", "ping")))
+    return figures
+
+
 def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
     robot = kin.load("ur5")
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}  # never open a browser
@@ -194,11 +223,12 @@ def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
         open_page(browser, url, robot)
         check_scene_axes(browser)
         assert sliders_of(browser) == list(zip(robot.joint_names, robot.lower, robot.upper, strict=True))
-        moves = slider_moves(browser, np.random.default_rng(15), 3 * robot.dof)
-        check_moves(robot, browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame), robot.ee_frame)
+        moves = slider_moves(browser, np.random.default_rng(15), 100)
+        results = browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame)
+        check_moves(robot, results, robot.ee_frame)
+        record_latency("ur5", results)
 
-        q = np.array(browser.execute_script(
-            "return Array.from(document.querySelectorAll('input[type=range][data-joint]')).map(s => Number(s.value))"))
+        q = np.array(results[-1]["q"])
         target = robot.fk(np.clip(q + 0.1, robot.lower, robot.upper))
         result = solve_ik(browser, target)
         assert result["success"] == "true" and "target reached" in result["text"], result
@@ -206,12 +236,15 @@ def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
         screenshot(browser, "teach_ur5")
 
         type_into(browser, "input[data-joint-box='1']", "abc\n")  # typed nonsense: a message, q unchanged
-        assert wait(lambda: notice(browser)[0] == "error")
+        assert wait(lambda: notice(browser)[0] == "error"), notice(browser)
         assert "must be a number" in notice(browser)[1]
         type_into(browser, "input[data-joint-box='2']", "99\n")  # beyond the limit: clamped, with a note
         assert wait(lambda: notice(browser)[0] == "warning"), notice(browser)
         assert "elbow_joint" in notice(browser)[1] and "clamped" in notice(browser)[1]
         assert float(browser.execute_script("return document.querySelector('#joint-2').value")) == robot.upper[2]
+        q = np.array(browser.execute_script(
+            "return Array.from(document.querySelectorAll('input[type=range][data-joint]')).map(s => Number(s.value))"))
+        np.testing.assert_allclose(q[:2], np.array(result["q"])[:2])  # the nonsense changed nothing
     finally:
         process.send_signal(signal.SIGTERM)
         returncode = process.wait(30)
@@ -227,14 +260,12 @@ def test_teach_drives_a_dh_arm_and_a_mobile_manipulator(browser, name):
         assert listening(page.port) == {"0100007F"}
         open_page(browser, page.url, robot)
         check_scene_axes(browser)
-        names = [s[0] for s in sliders_of(browser)]
-        assert names == robot.joint_names
+        assert [s[0] for s in sliders_of(browser)] == robot.joint_names
         moves = slider_moves(browser, np.random.default_rng(3), 2 * robot.dof)
         check_moves(robot, browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame), robot.ee_frame)
         if robot.dh is not None:  # the page's numbers are the DH product's too
-            q = np.array([m for m in page.q])
             text = browser.execute_script("return document.getElementById('ee-position').textContent")
-            np.testing.assert_allclose([float(x) for x in text.split()], robot.dh.fk(q)[:3, 3], atol=1e-4)
+            np.testing.assert_allclose([float(x) for x in text.split()], robot.dh.fk(page.q)[:3, 3], atol=1e-4)
         target = robot.fk(np.clip(page.q + 0.05, robot.lower, robot.upper))
         result = solve_ik(browser, target)
         assert result["success"] == "true", result
@@ -244,33 +275,20 @@ def test_teach_drives_a_dh_arm_and_a_mobile_manipulator(browser, name):
     assert not thread.is_alive() and listening(port) == set()
 
 
-@pytest.mark.parametrize("name", ["panda", "ur5"])
-def test_latency_of_slider_events(browser, name):
-    """100 slider events: event → read-out and event → frame drawn, median and 95th percentile [ms]."""
-    robot = kin.load(name)
-    if name == "panda":  # the README's screenshot: a wider window
-        browser.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
-                                {"width": 1280, "height": 800, "deviceScaleFactor": 1, "mobile": False})
+def test_teach_panda_latency_and_the_readme_screenshot(browser):
+    robot = kin.load("panda")
     with kin.viewer.teach(robot, quiet=True) as page:
         open_page(browser, page.url, robot)
         moves = slider_moves(browser, np.random.default_rng(7), 100)
-        results = browser.execute_async_script(MOVE, moves, 10 * UPDATE_TIMEOUT, robot.ee_frame)
+        results = browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame)
         check_moves(robot, results, robot.ee_frame)
-        if name == "panda":
-            ready = [0.0, -math.pi / 4, 0.0, -3 * math.pi / 4, 0.0, math.pi / 2, math.pi / 4, 0.02, 0.02]
-            page.set_q(ready)
-            solve_ik(browser, robot.fk(np.array(ready)) @ kin.make_transform(None, [0.05, 0.0, 0.1]))
-            browser.execute_script("document.querySelector('input[data-triad=joints]').click()")
-            screenshot(browser, "teach_panda")
-    figures = {}
-    for key in ("readout", "scene"):
-        times = np.array([r[key] for r in results])
-        figures[key] = {"median_ms": float(np.median(times)), "p95_ms": float(np.percentile(times, 95)),
-                        "max_ms": float(times.max()), "events": len(times)}
-    path = ARTIFACTS / "teach_latency.json"
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    recorded = json.loads(path.read_text()) if path.exists() else {}
-    recorded[name] = figures
-    path.write_text(json.dumps(recorded, indent=2) + "\n")
-    print(f"\n{name}: " + ", ".join(f"{key} median {f['median_ms']:.1f} ms, p95 {f['p95_ms']:.1f} ms"
-                                   for key, f in figures.items()))
+        record_latency("panda", results)
+
+        browser.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",  # the README's picture: a wider window
+                                {"width": 1280, "height": 860, "deviceScaleFactor": 1, "mobile": False})
+        ready = [0.0, -math.pi / 4, 0.0, -3 * math.pi / 4, 0.0, math.pi / 2, math.pi / 4, 0.02, 0.02]
+        page.set_q(ready)
+        result = solve_ik(browser, robot.fk(np.array(ready)) @ kin.make_transform(None, [0.1, 0.0, 0.05]))
+        assert result["success"] == "true", result
+        browser.execute_script("document.getElementById('panel').scrollTop = 0")
+        screenshot(browser, "teach_panda")

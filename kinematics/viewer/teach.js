@@ -130,7 +130,20 @@
     }
     const message = JSON.parse(event.data);
     if (message.type === "state") applyState(message);
+    else if (message.type === "pong" && pings.has(message.seq)) { sentAt.delete(message.seq); pings.get(message.seq)(); }
     else if (message.type === "error") showNotice(message.notice, "error");
+  };
+
+  // teach.ping(): the round trip [ms] of a message the server answers without computing anything (a baseline)
+  const pings = new Map();
+  window.teach = {
+    ping() {
+      return new Promise((resolve) => {
+        const start = performance.now();
+        const id = send({ type: "ping" });
+        pings.set(id, () => { pings.delete(id); resolve(performance.now() - start); });
+      });
+    },
   };
 
   // -- input -----------------------------------------------------------------------------------

@@ -9,6 +9,7 @@ tests/test_teach_browser.py.
 """
 
 import base64
+import contextlib
 import hashlib
 import json
 import math
@@ -18,7 +19,6 @@ import socket
 import struct
 import subprocess
 import sys
-import time
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -283,16 +283,44 @@ def test_ik_position_only_and_out_of_reach(planar):
 
 
 # -- the server ----------------------------------------------------------------------------------
-def listening(port: int) -> set[str]:
-    """Local addresses (hex, as in /proc/net/tcp) with a listening TCP socket on ``port``."""
+def socket_inodes(pid: int) -> set[str]:
+    """The inodes of the sockets process ``pid`` holds open (empty once it has gone)."""
+    found = set()
+    try:
+        entries = os.listdir(f"/proc/{pid}/fd")
+    except OSError:
+        return found
+    for entry in entries:
+        with contextlib.suppress(OSError):
+            target = os.readlink(f"/proc/{pid}/fd/{entry}")
+            if target.startswith("socket:["):
+                found.add(target[8:-1])
+    return found
+
+
+def listening(port: int, pid: int | None = None) -> set[str]:
+    """Local addresses (hex, as in /proc/net/tcp) with a listening TCP socket on ``port`` (held by ``pid``, if
+    given: other engineers' servers on this shared machine may take a port as soon as it is free)."""
+    inodes = None if pid is None else socket_inodes(pid)
     found = set()
     for table in ("/proc/net/tcp", "/proc/net/tcp6"):
         with open(table) as file:
             for line in file.readlines()[1:]:
-                local, state = line.split()[1], line.split()[3]
-                address, hex_port = local.rsplit(":", 1)
-                if state == "0A" and int(hex_port, 16) == port:
+                fields = line.split()
+                address, hex_port = fields[1].rsplit(":", 1)
+                if fields[3] == "0A" and int(hex_port, 16) == port and (inodes is None or fields[9] in inodes):
                     found.add(address)
+    return found
+
+
+def children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid``."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            with contextlib.suppress(OSError):
+                if int(Path(f"/proc/{entry}/stat").read_text().rsplit(")", 1)[1].split()[1]) == pid:
+                    found.append(int(entry))
     return found
 
 
@@ -387,7 +415,7 @@ def test_the_server_listens_on_127_0_0_1_only_and_prints_a_url_with_a_token(plan
         assert page.url in out and len(page.token) >= 32
         assert listening(page.port) == {"0100007F"}  # no 0.0.0.0, no ::
         assert page.port >= 7000
-    assert listening(page.port) == set()
+    assert listening(page.port, os.getpid()) == set()
 
 
 @pytest.mark.parametrize("host", ["127.0.0.1:{port}", "localhost:{port}", "localhost:12345", "[::1]:8888",
@@ -476,7 +504,7 @@ def test_a_port_given_is_used_or_refused_and_close_frees_it(planar):
             TeachServer(planar, port=port, quiet=True)
         with TeachServer(planar, quiet=True) as other:  # no port given: the next free one
             assert other.port != port
-    assert listening(port) == set() and not page._thread.is_alive()
+    assert listening(port, os.getpid()) == set() and not page._thread.is_alive()
     page.close()  # twice is fine
     with pytest.raises(kin.KinematicsError, match="closed"):
         page.set_q([0.0, 0.0])
@@ -495,15 +523,6 @@ def start_teach(*args: str) -> tuple[subprocess.Popen, str]:
     return process, line.split(": ", 1)[1].strip()
 
 
-def wait_until(condition, timeout: float = 10.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while not condition():
-        if time.monotonic() > deadline:
-            return False
-        time.sleep(0.05)
-    return True
-
-
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
 def test_the_command_serves_until_a_signal_and_leaves_nothing_behind(sig):
     process, url = start_teach("robots/planar_2r.toml", "--q", "0.25", "-1e-1")
@@ -512,13 +531,13 @@ def test_the_command_serves_until_a_signal_and_leaves_nothing_behind(sig):
         assert process.stdout.readline().startswith("Serving until interrupted")
         status, body = http(port, url.split(str(port), 1)[1])
         assert status == 200 and b'value="0.25"' in body and b'value="-0.1"' in body
-        assert listening(port) == {"0100007F"}
+        assert listening(port, process.pid) == {"0100007F"}
+        assert children(process.pid) == []  # the server is a thread of the command: nothing to outlive it
     finally:
         process.send_signal(sig)
         returncode = process.wait(30)
     assert returncode == (-signal.SIGKILL if sig == signal.SIGKILL else 0)
     assert process.stderr.read() == ""
-    assert wait_until(lambda: listening(port) == set())
 
 
 def test_the_command_reports_bad_input_in_one_line():
@@ -526,3 +545,11 @@ def test_the_command_reports_bad_input_in_one_line():
                             capture_output=True, text=True, cwd=ROOT, timeout=60)
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr.count("\n") == 1 and "--q must give 2 numbers" in result.stderr
+
+
+def test_a_script_that_never_closes_the_page_exits_and_frees_the_port():
+    script = ("import kinematics as kin\n"
+              "page = kin.viewer.teach('robots/planar_2r.toml', quiet=True)\n"
+              "print(page.port, flush=True)\n")  # and ends without close(): the server ends with it
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert result.returncode == 0 and result.stderr == "" and int(result.stdout) >= 7000, result.stderr

@@ -30,7 +30,7 @@ import pytest
 import test_browser
 from scipy.spatial.transform import Rotation
 from test_browser import ARTIFACTS, CHROMEDRIVER, CHROMIUM, LOAD_TIMEOUT, wait
-from test_teach import listening
+from test_teach import children, listening
 
 import kinematics as kin
 from kinematics.viewer import Viewer
@@ -219,7 +219,8 @@ def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
         assert line.startswith("kinematics teach: http://127.0.0.1:"), line + process.stderr.read()
         url = line.split(": ", 1)[1].strip()
         port = int(url.split(":")[2].split("/")[0])
-        assert listening(port) == {"0100007F"}  # 127.0.0.1 only
+        assert listening(port, process.pid) == {"0100007F"}  # 127.0.0.1 only
+        assert children(process.pid) == []  # the server is a thread of the command: nothing to outlive it
         open_page(browser, url, robot)
         check_scene_axes(browser)
         assert sliders_of(browser) == list(zip(robot.joint_names, robot.lower, robot.upper, strict=True))
@@ -249,7 +250,6 @@ def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
         process.send_signal(signal.SIGTERM)
         returncode = process.wait(30)
     assert returncode == 0 and process.stderr.read() == ""
-    assert listening(port) == set()
     assert wait(lambda: browser.execute_script("return document.body.dataset.closed") == "true")  # the page knows
 
 
@@ -272,7 +272,7 @@ def test_teach_drives_a_dh_arm_and_a_mobile_manipulator(browser, name):
         np.testing.assert_allclose(robot.fk(np.array(result["q"])), target, atol=1e-6)
         screenshot(browser, f"teach_{name}")
         thread, port = page._thread, page.port
-    assert not thread.is_alive() and listening(port) == set()
+    assert not thread.is_alive() and listening(port, os.getpid()) == set()
 
 
 def test_teach_panda_latency_and_the_readme_screenshot(browser):

@@ -205,6 +205,12 @@ def test_another_frame_moves_the_readouts_and_the_frame_triad(puma):
     partial = kin.DHTable(puma.dh.links[:3], base=puma.dh.base).fk(q[:3])  # the first three DH rows
     np.testing.assert_allclose(state["position"], partial[:3, 3], atol=1e-12)
     np.testing.assert_allclose(matrix(state, "frames/ee"), partial, atol=1e-12)
+    # only joints 1–3 move frame_3: its Jacobian health is that of their three columns, not a 6 × 6 of rank 3
+    sigma = svdvals(dh_jacobian(kin.DHTable(puma.dh.links[:3], base=puma.dh.base), q[:3]))
+    assert state["jacobian_columns"] == 3 and state["sigma_min"] == pytest.approx(sigma[-1], rel=1e-5)
+    assert state["manipulability"] == pytest.approx(np.prod(sigma), rel=1e-5)
+    state = answer(session, type="frame", frame=puma.frame_names[0])  # the world: no joint moves it
+    assert state["jacobian_columns"] == 0 and not state["singular"] and state["level"] == "info"
 
 
 def test_the_first_configuration_is_clamped_into_the_limits_with_a_note(panda):

@@ -88,7 +88,8 @@
     $("#ee-transform").textContent = message.transform
       .map((row) => row.map((x) => fixed(x, 4).padStart(8)).join(" ")).join("\n");
     $("#manipulability").textContent = message.manipulability.toExponential(4);
-    $("#sigma-min").textContent = message.sigma_min.toExponential(4);
+    $("#sigma-min").textContent = message.jacobian_columns === 0 ? "no joint moves this frame"
+      : `${message.sigma_min.toExponential(4)}  (${message.jacobian_columns} joints move this frame)`;
     $("#singularity").hidden = !message.singular;
     $("#frame").value = message.frame;
     $("#jacobian-rows").value = message.rows;

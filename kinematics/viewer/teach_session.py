@@ -4,7 +4,8 @@
 reports on, the Jacobian rows it measures — and computes everything the page displays in
 Python (the page itself computes nothing): the pose of the frame (seed Eq. 3.133) with its
 quaternion (Eq. 3.92) and roll–pitch–yaw angles, the pose of every link for the 3D scene, the
-geometric Jacobian (Eq. 3.212) with Yoshikawa's manipulability and its smallest singular value,
+geometric Jacobian (Eq. 3.212) with Yoshikawa's manipulability and its smallest singular value
+(over the joints that move the frame: the columns of the others are zero by construction),
 and inverse kinematics toward a typed target (§3.8–3.9). It knows no server: :mod:`.teach`
 passes it the page's messages and sends back what it answers.
 
@@ -226,8 +227,10 @@ class TeachSession:
         poses = self.viewer._poses(q)
         H = robot.fk(q, self.frame)
         poses["frames/ee"] = H
-        J = task_rows(robot.jacobian(q, self.frame), ROWS[self.rows])
-        sigma = np.linalg.svd(J, compute_uv=False)
+        J = robot.jacobian(q, self.frame)
+        moving = np.any(J != 0.0, axis=0)  # the joints that move the frame: the others' columns are zero (Eq. 3.216)
+        J = task_rows(J, ROWS[self.rows])[:, moving]
+        sigma = np.linalg.svd(J, compute_uv=False) if J.size else np.zeros(1)
         rpy, locked = _rpy(H[:3, :3])
         state: dict[str, Any] = {
             "type": "state",
@@ -240,9 +243,10 @@ class TeachSession:
             "rpy": rpy.tolist(),
             "gimbal_lock": locked,
             "transform": H.tolist(),
-            "manipulability": float(manipulability(J)),
+            "manipulability": float(manipulability(J)) if J.size else 0.0,
             "sigma_min": float(sigma[-1]),
-            "singular": bool(sigma[-1] < self.singular_below),
+            "singular": bool(J.size and sigma[-1] < self.singular_below),
+            "jacobian_columns": int(moving.sum()),
             "transforms": {f"/meshcat/{path}": _column_major(P) for path, P in poses.items()},
         }
         if self.target is not None:

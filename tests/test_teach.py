@@ -136,6 +136,29 @@ def test_a_mobile_base_gets_x_y_theta_sliders_and_unbounded_ranges(youbot):
     assert state["q"][2] == pytest.approx(-math.pi / 2)
 
 
+HOSTILE = """<robot name="r&lt;/title&gt;"><link name="a"/><link name="b&lt;!--&lt;script&gt;"/>
+  <joint name="j&quot;&gt;&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;&amp;" type="revolute"><parent link="a"/>
+    <child link="b&lt;!--&lt;script&gt;"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def test_names_from_the_urdf_cannot_break_out_of_the_page():
+    robot = kin.Robot.from_urdf(HOSTILE)
+    page = session_page(TeachSession(robot)).decode()
+    parser = Inputs()
+    parser.feed(page)
+    sliders = [i for i in parser.inputs if i.get("type") == "range"]
+    assert [s["data-joint"] for s in sliders] == robot.joint_names == ['j"></script><script>alert(1)</script>&']
+    tag = '<script id="teach-config" type="application/json">'
+    start = page.index(tag) + len(tag)
+    script = page[start:page.index("</script>", start)]
+    assert not set("<>&") & set(script)  # nothing in it can end the element or start a comment
+    config = json.loads(script)
+    assert config["frames"] == robot.frame_names and config["robot"] == "r</title>"
+    assert page.count("<script") == 3  # meshcat.js, the configuration, teach.js: no other
+
+
 def session_page(session):
     from kinematics.viewer.teach import _render_page
 

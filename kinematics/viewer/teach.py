@@ -235,14 +235,16 @@ class TeachServer:
 
 
 def _render_page(session: TeachSession, token: str) -> bytes:
-    import tornado.escape
+    """The page: tornado's template, every text HTML-escaped; the configuration as JSON in a script element,
+    with ``<``, ``>`` and ``&`` as JSON escapes (names come from an untrusted URDF: none may end the element)."""
     import tornado.template
 
     config = session.page_config()
     config["token"] = token
+    script = json.dumps(config, allow_nan=False).replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     template = tornado.template.Template((resources.files(__package__) / "teach.html").read_text("utf-8"),
                                          autoescape="xhtml_escape")
-    return template.generate(config=config, json_config=tornado.escape.json_encode(config))
+    return template.generate(config=config, json_config=script)
 
 
 def _application(owner: TeachServer) -> Any:

@@ -11,7 +11,8 @@ Latency is measured in the page (``performance.now()``) over 100 slider events o
 the UR5: event → read-out shown (``readout``), → the next frame rendered with the new poses
 (``scene``: meshcat's render call has returned), → its pixels drawn (``drawn``: a one-pixel
 ``readPixels`` waits for the renderer; with SwiftShader's software rasterizer this is most of the
-time), and the bare round trip of a ping (``ping``, a baseline). The figures go to
+time), and two baselines measured between the events: the bare round trip of a ping (``ping``) and
+one frame of the unchanged scene rendered and drawn (``frame``, every tenth event). The figures go to
 tests/artifacts/teach_latency.json and are printed (``pytest -s``); they are reported, not
 asserted — the machine is shared. Screenshots go to tests/artifacts/ as well.
 """
@@ -53,8 +54,9 @@ return [document.body.dataset.ready === "true", meshes];
 MOVE = """
 // For each [i, value] of moves: set slider i to value and announce it with an input event; wait until the page
 // shows a new state (readout), then for the next animation frame, in which meshcat renders the new poses first
-// (scene), and read a pixel, which waits until the renderer has drawn them (drawn); then time a ping (the bare
-// round trip of a message, a baseline).
+// (scene), and read a pixel, which waits until the renderer has drawn them (drawn); then time two baselines: a
+// ping (the bare round trip of a message) and, every tenth event, one frame rendered and drawn with nothing
+// changed (frame).
 const [moves, timeout, link] = arguments;
 const done = arguments[arguments.length - 1];
 const sliders = Array.from(document.querySelectorAll("input[type=range][data-joint]"));
@@ -82,7 +84,17 @@ function step(k) {
       const result = {q: sliders.map(s => Number(s.value)), text: readout.textContent, readout: shown - t0,
                       scene: rendered - t0, drawn: drawn - t0, ee: Array.from(ee.matrixWorld.elements),
                       link: linkObject ? Array.from(linkObject.matrixWorld.elements) : null};
-      teach.ping().then((ping) => { result.ping = ping; results.push(result); step(k + 1); });
+      teach.ping().then((ping) => {
+        result.ping = ping;
+        if (k % 10 === 0) {  // every tenth event: what one frame of this scene costs the renderer, nothing changed
+          const start = performance.now();
+          viewer.render();
+          gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+          result.frame = performance.now() - start;
+        }
+        results.push(result);
+        step(k + 1);
+      });
     });
   });
   observer.observe(document.body, {attributes: true, attributeFilter: ["data-states"]});
@@ -194,18 +206,19 @@ def screenshot(driver, name: str) -> None:
 def record_latency(name: str, results: list[dict]) -> dict:
     """Median, 95th percentile and largest time [ms] of each stage over the events, into tests/artifacts."""
     figures = {"events": len(results)}
-    for key in ("readout", "scene", "drawn", "ping"):
-        times = np.array([r[key] for r in results])
+    for key in ("readout", "scene", "drawn", "ping", "frame"):
+        times = np.array([r[key] for r in results if key in r])
         figures[key] = {"median_ms": round(float(np.median(times)), 2),
                         "p95_ms": round(float(np.percentile(times, 95)), 2), "max_ms": round(float(times.max()), 2)}
     figures["readout_over_ping"] = round(figures["readout"]["median_ms"] / figures["ping"]["median_ms"], 2)
+    figures["drawn_over_frame"] = round(figures["drawn"]["median_ms"] / figures["frame"]["median_ms"], 2)
     path = ARTIFACTS / "teach_latency.json"
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     recorded = json.loads(path.read_text()) if path.exists() else {}
     recorded[name] = figures
     path.write_text(json.dumps(recorded, indent=2) + "\n")
     print(f"\n{name}: " + ", ".join(f"{key} {figures[key]['median_ms']:.1f} ms (p95 {figures[key]['p95_ms']:.1f})"
-                                   for key in ("readout", "scene", "drawn", "ping")))
+                                   for key in ("readout", "scene", "drawn", "ping", "frame")))
     return figures
 
 

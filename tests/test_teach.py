@@ -243,6 +243,9 @@ def test_the_first_configuration_is_clamped_into_the_limits_with_a_note(panda):
         TeachSession(panda, [0.0] * 3)
     with pytest.raises(kin.KinematicsError, match="robot"):
         TeachSession("panda")
+    for bad in (-1.0, "small", math.nan):
+        with pytest.raises(kin.KinematicsError, match="singular_below"):
+            TeachSession(panda, singular_below=bad)
 
 
 # -- bad input from the page ------------------------------------------------------------------

@@ -46,6 +46,7 @@ from ..errors import GimbalLockWarning, KinematicsError
 from ..robot import Robot
 from ..spatial import euler_to_matrix, make_transform, matrix_to_euler, matrix_to_quat, wrap_angle
 from ..spatial.euler import LOCK_TOL
+from ..validation import check_scalar
 from ..velocity import manipulability, task_rows
 from .viewer import Viewer
 
@@ -163,9 +164,7 @@ class TeachSession:
         if not isinstance(robot, Robot):
             raise KinematicsError(f"robot must be a kinematics Robot (kin.load(...)); got {type(robot).__name__}")
         self.robot = robot
-        self.singular_below = float(singular_below)
-        if not self.singular_below >= 0 or not math.isfinite(self.singular_below):
-            raise KinematicsError(f"singular_below must be a finite number >= 0; got {singular_below!r}")
+        self.singular_below = check_scalar(singular_below, "singular_below", nonnegative=True)
         space = robot.configuration_space()
         units = {"R": "m", "S": "rad", "SO3": "rad"}
         self.sliders = [Slider(name, units[factor], float(lo), float(hi), factor)

@@ -475,11 +475,26 @@ def test_foreign_hosts_origins_and_missing_tokens_are_refused(server, path, host
     assert status == 403 and b"joint" not in body
 
 
+def test_the_page_may_not_be_framed_and_runs_only_its_own_scripts(server):
+    with socket.create_connection(("127.0.0.1", server.port), timeout=10) as connection:
+        connection.sendall(f"GET /?token={server.token} HTTP/1.1\r\nHost: localhost:{server.port}\r\n"
+                           "Connection: close\r\n\r\n".encode())
+        data = b""
+        while chunk := connection.recv(65536):
+            data += chunk
+    head = data.partition(b"\r\n\r\n")[0].decode()
+    fields = {k.lower(): v for k, v in (line.split(": ", 1) for line in head.split("\r\n")[1:])}
+    assert fields["x-frame-options"] == "DENY" and fields["referrer-policy"] == "no-referrer"
+    policy = dict(part.strip().split(" ", 1) for part in fields["content-security-policy"].split(";"))
+    assert policy["script-src"] == "'self' 'unsafe-eval'" and policy["connect-src"] == "'self'"
+    assert policy["frame-ancestors"] == "'none'"
+
+
 def test_the_assets_need_no_token_but_a_loopback_host(server):
     for name in ("teach.js", "teach.css", "meshcat.js"):
         status, body = http(server.port, f"/{name}", host=f"localhost:{server.port}")
         assert status == 200 and len(body) > 1000
-    assert http(server.port, "/other")[0] == 404
+    assert http(server.port, "/other")[0] == 404 and http(server.port, "/favicon.ico")[0] == 204
 
 
 @pytest.mark.parametrize(("path", "host", "origin"), [

@@ -57,6 +57,9 @@ STOP_TIMEOUT = 5.0
 MAX_MESSAGE = 64 * 1024
 """[bytes] Largest websocket message accepted from a page."""
 ASSETS = {"teach.js": "application/javascript", "teach.css": "text/css"}
+POLICY = ("default-src 'self'; script-src 'self' 'unsafe-eval'; style-src 'self' 'unsafe-inline'; "
+          "img-src 'self' data: blob:; connect-src 'self'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'")
+"""The page's Content-Security-Policy: its own scripts only (meshcat's controls use eval), its own websocket."""
 log = logging.getLogger(__name__)
 
 
@@ -288,12 +291,17 @@ def _application(owner: TeachServer) -> Any:
 
         def get(self) -> None:
             self.set_header("Content-Type", "text/html; charset=utf-8")
+            self.set_header("Content-Security-Policy", POLICY)
             self.finish(owner._page)
 
     class Asset(Guarded):
         def get(self, name: str) -> None:
             self.set_header("Content-Type", f"{ASSETS.get(name, 'application/javascript')}; charset=utf-8")
             self.finish(owner._assets[name])
+
+    class NoIcon(Guarded):
+        def get(self) -> None:
+            self.set_status(204)  # browsers ask for one: say there is none, quietly
 
     class NotFound(Guarded):
         def prepare(self) -> None:
@@ -341,7 +349,7 @@ def _application(owner: TeachServer) -> Any:
             log.error("%d %s", handler.get_status(), handler.request.path)
 
     return tornado.web.Application(
-        [(r"/", Page), (r"/(teach\.js|teach\.css|meshcat\.js)", Asset), (r"/ws", Socket)],
+        [(r"/", Page), (r"/(teach\.js|teach\.css|meshcat\.js)", Asset), (r"/ws", Socket), (r"/favicon\.ico", NoIcon)],
         default_handler_class=NotFound, websocket_max_message_size=MAX_MESSAGE, log_function=quiet,
         compress_response=False,
     )

@@ -1,8 +1,6 @@
 """The browser 3D preview (meshcat): :class:`Viewer` draws a Robot, its frames, animations, point
 clouds and planar paths (:mod:`.viewer`); :mod:`.scene` records the scene so it exports to static HTML;
-:mod:`.server` runs meshcat's server bound to 127.0.0.1, in a process that never outlives its owner;
-:func:`teach` serves the teach page (:mod:`.teach`), where sliders drive the robot; :mod:`.security` holds the
-loopback-Host and same-origin rules every server applies."""
+:mod:`.server` runs meshcat's server bound to 127.0.0.1, in a process that never outlives its owner."""
 
 from .teach import TeachServer, teach
 from .viewer import Viewer

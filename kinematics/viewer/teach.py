@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..robot import Robot, load
 from .scene import MESHCAT_JS
-from .security import is_loopback_host, is_same_origin
+from .security import is_same_origin, refusal
 from .server import DEFAULT_PORT, HOST
 from .teach_session import SINGULAR_BELOW, TeachSession
 
@@ -256,14 +256,8 @@ def _application(owner: TeachServer) -> Any:
     import tornado.websocket
 
     def refused(handler: tornado.web.RequestHandler) -> str | None:
-        """Why a request must be refused (Host not loopback, foreign Origin), or None."""
-        host = handler.request.headers.get("Host")
-        if not is_loopback_host(host):
-            return f"Host {host!r} is not a loopback name"
-        origin = handler.request.headers.get("Origin")
-        if origin is not None and not is_same_origin(origin, host):
-            return f"Origin {origin!r} is not this page's"
-        return None
+        """Why a request must be refused (Host not loopback, foreign Origin: :func:`.security.refusal`), or None."""
+        return refusal(handler.request.headers.get("Host"), handler.request.headers.get("Origin"))
 
     def token_ok(handler: tornado.web.RequestHandler) -> bool:
         given = handler.get_query_argument("token", "")

@@ -127,7 +127,7 @@ def test_every_ik_entry_point_filters_self_collision():
         np.testing.assert_array_equal(free, expected)
         lost += len(every) - len(free)
         nearest = robot.ik(T, method="analytic", q0=Q[0], collision_free=True)
-        assert nearest.in_collision is (False if len(free) else True)
+        assert nearest.in_collision is (len(free) == 0)
         if len(free):
             assert nearest.success and not robot.in_collision(nearest.q)
     assert lost > 0  # the filter had something to drop

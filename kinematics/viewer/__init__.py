@@ -5,6 +5,7 @@ only loopback Host names and same-origin requests (:mod:`.security`); :mod:`.mes
 input (bounded, decoded defensively)."""
 
 from .meshes import MeshWarning
+from .teach_page import TeachServer, teach
 from .viewer import Viewer
 
-__all__ = ["MeshWarning", "Viewer"]
+__all__ = ["MeshWarning", "TeachServer", "Viewer", "teach"]

@@ -19,7 +19,8 @@ from kinematics.exercises import notebooks as nbtools
 
 NOTEBOOK_DIR = Path(__file__).resolve().parent.parent / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
-LESSONS = {"03_configuration_spaces.ipynb", "07_mobile_robots.ipynb"}
+LESSONS = {"01_rigid_bodies_and_rotations.ipynb", "02_homogeneous_transforms.ipynb", "03_configuration_spaces.ipynb",
+           "04_forward_kinematics_dh.ipynb", "06_velocity_kinematics.ipynb", "07_mobile_robots.ipynb"}
 """Notebooks that must already be full lessons (the others follow)."""
 MIN_DPI = 110
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
@@ -111,7 +112,8 @@ def test_lessons_are_saved_executed_with_static_figures_at_110_dpi(path):
 def test_lessons_have_explorers():
     found = {p.name for p in LESSON_PATHS
              if re.search(r"plotting\.\w+_explorer\(", "\n".join(nbtools.source(c) for c in read(p)["cells"]))}
-    assert {"03_configuration_spaces.ipynb", "07_mobile_robots.ipynb"} <= found
+    assert {"01_rigid_bodies_and_rotations.ipynb", "03_configuration_spaces.ipynb", "04_forward_kinematics_dh.ipynb",
+            "06_velocity_kinematics.ipynb", "07_mobile_robots.ipynb"} <= found
 
 
 def names(text):

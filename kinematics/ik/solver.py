@@ -6,9 +6,10 @@ pose (steps 5 and 2, the increment Δe = β e with the step factor β = ``step``
 in Pinocchio's tangent space, so continuous joints stay on their circles). The approximate
 inverses (``method``):
 
-* ``"dls"`` — damped least squares, Levenberg–Marquardt with the damping λ = w·E of Chan and
-  Sugihara (E = ½‖e‖², w = ``damping``): Δq = Jᵀ(JJᵀ + λI)⁻¹e, or (JᵀJ + λI)⁻¹Jᵀe when J has
-  more rows than columns, by a Cholesky factorisation. Near the target, where λ is negligible
+* ``"dls"`` — damped least squares, Levenberg–Marquardt with the damping λ² = w·E of Chan and
+  Sugihara (E = ½‖e‖², w = ``damping``): Δq = Jᵀ(JJᵀ + λ²I)⁻¹e, or (JᵀJ + λ²I)⁻¹Jᵀe when J has
+  more rows than columns, by a Cholesky factorisation (λ as in ``kinematics.velocity.inverse_velocity``,
+  whose ``damping`` is λ itself). Near the target, where λ is negligible
   (‖e‖² < GAUSS_NEWTON_BELOW), the undamped Gauss–Newton step J⁺e is taken instead: as many
   iterations, each cheaper, and quadratic convergence (for a square J by an LU factorisation,
   J⁻¹e, falling back to J⁺e when J is singular).
@@ -83,9 +84,9 @@ PATIENCE = {"dls": 6, "pinv": 6, "transpose": 200}
 PROGRESS = 0.81
 """A start progresses while ‖e‖² falls below this fraction of its best value (‖e‖ by 10 %)."""
 DAMPING = 0.1
-"""Default w of the damped-least-squares damping λ = w·½‖e‖²."""
+"""Default w of the damped-least-squares damping λ² = w·½‖e‖²."""
 MIN_DAMPING = 1e-12
-"""Floor on λ: keeps JJᵀ + λI positive definite at an exactly singular configuration."""
+"""Floor on λ²: keeps JJᵀ + λ²I positive definite at an exactly singular configuration."""
 GAUSS_NEWTON_BELOW = {"dls": 0.1, "pinv": inf, "transpose": -inf}
 """Per method, the ‖e‖² below which a step is the undamped Gauss–Newton J⁺e: "dls" near the target
 (measured: as many iterations as damped steps, which cost more each; the damping matters far away),
@@ -350,7 +351,7 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
     error and, unless ``orientation_tol`` [rad] is given, the orientation error. ``mask``: 6
     booleans [x y z rx ry rz] selecting the constrained world axes. ``step`` β ∈ (0, 1] scales each
-    increment; ``damping`` is w in λ = w·½‖e‖² (``"dls"``, default :data:`DAMPING`); ``patience``
+    increment; ``damping`` is w in λ² = w·½‖e‖² (``"dls"``, default :data:`DAMPING`); ``patience``
     steps without progress end a start; ``solutions`` = k > 1 collects k solutions and returns the
     one nearest ``q0``; ``callback(q, position_error, orientation_error)`` sees every iterate (user
     coordinates). ``max_iter`` counts steps per start, ``restarts`` extra starts; ``rng`` draws the
@@ -616,22 +617,22 @@ def _onto_limits(chain: Chain, work: Workspace, settings: Settings, q: NDArray[n
 def _increment(work: Workspace, method: str, damping: float, J: NDArray[np.float64], e: NDArray[np.float64],
                e2: float, gauss_newton: bool) -> NDArray[np.float64]:
     """Step 3 of the chapter: Δq from an approximate inverse of J, (nv,): J⁺e when ``gauss_newton``, else
-    by ``method`` (damping λ = ``damping``·½‖e‖² for "dls")."""
+    by ``method`` (damping λ² = ``damping``·½‖e‖² for "dls": Jᵀ(JJᵀ + λ²I)⁻¹e)."""
     m, nv = J.shape
     if gauss_newton:
         work.cod.compute(J)
         dq = work.cod.solve(e)
     elif method == "dls":
-        lam = damping * 0.5 * e2 + MIN_DAMPING
+        lam2 = damping * 0.5 * e2 + MIN_DAMPING  # λ²
         llt = work.llt
         if m <= nv:
             A = J @ J.T
-            A.ravel("K")[:: m + 1] += lam  # the diagonal, a view in either memory order
+            A.ravel("K")[:: m + 1] += lam2  # the diagonal, a view in either memory order
             llt.compute(A)
             dq = llt.solve(e) @ J
         else:
             A = J.T @ J
-            A.ravel("K")[:: nv + 1] += lam
+            A.ravel("K")[:: nv + 1] += lam2
             llt.compute(A)
             dq = llt.solve(e @ J)
     else:

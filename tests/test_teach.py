@@ -605,3 +605,28 @@ def test_a_script_that_never_closes_the_page_exits_and_frees_the_port():
               "print(page.port, flush=True)\n")  # and ends without close(): the server ends with it
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert result.returncode == 0 and result.stderr == "" and int(result.stdout) >= 7000, result.stderr
+
+
+def test_the_page_paints_links_in_self_collision_as_robot_collision_pairs_says():
+    """The Panda folded (link 7 driven into link 1) shows its colliding pairs and paints exactly those links'
+    visuals red; back at the SRDF's default state, the same visuals get their own colours again."""
+    from kinematics.viewer.teach_session import TeachSession
+    from kinematics.viewer.viewer import COLLISION_COLOR
+
+    panda = kin.load("panda")
+    folded = np.array([0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.01, 0.01])
+    session = TeachSession(panda, panda.named_q("default"))
+    assert session.state()["collisions"] == []
+    session.set_q(folded)
+    state = session.state()
+    pairs = panda.collision_pairs(folded)
+    assert state["collisions"] == [f"{a} – {b}" for a, b, _ in pairs] and pairs
+    links = {link for a, b, _ in pairs for link in (a, b)}
+    painted = {item["path"].split("/")[3] for item in state["paint"]}
+    assert painted == links & set(session.viewer._colors)
+    assert all(item["color"] == list(COLLISION_COLOR) for item in state["paint"])
+    assert session.state()["paint"] == []  # nothing changed since: nothing to repaint
+    session.set_q(panda.named_q("default"))
+    restored = session.state()["paint"]
+    assert {item["path"].split("/")[3] for item in restored} == painted
+    assert all(item["color"] != list(COLLISION_COLOR) for item in restored)

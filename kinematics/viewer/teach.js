@@ -79,6 +79,13 @@
     if (!keepSliders) q = message.q.slice();
     message.q.forEach((value, i) => showJoint(i, keepSliders ? q[i] : value, !keepSliders));
     applyTransforms(message.transforms);
+    for (const { path, color } of message.paint || []) {
+      viewer.set_property(path.split("/").filter((key) => key.length > 0), "color", color);
+    }
+    if (message.collisions) {
+      $("#collisions").textContent = message.collisions.length ? message.collisions.join(", ") : "none";
+      $("#collisions").dataset.colliding = String(message.collisions.length > 0);
+    }
 
     $("#ee-position").textContent = vector(message.position, 6);
     $("#ee-quaternion").textContent = `[${vector(message.quaternion, 6)}]`;

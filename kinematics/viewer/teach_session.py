@@ -184,6 +184,8 @@ class TeachSession:
         self.rows = "all"
         self.target: NDArray[np.float64] | None = None
         self.viewer = Viewer(robot, self.q, serve=False, frame_scale=frame_scale)
+        self._collisions = robot.source.kind == "urdf"
+        """Whether the page shows self-collision (the robot has URDF collision geometry)."""
         self._add_target()
         self.viewer.show_frames(joints=False)
         self.scene = self.viewer.window.commands()
@@ -248,6 +250,11 @@ class TeachSession:
             "jacobian_columns": int(moving.sum()),
             "transforms": {f"/meshcat/{path}": _column_major(P) for path, P in poses.items()},
         }
+        if self._collisions:  # links in self-collision painted red (Viewer.collision_paint: only what changed)
+            pairs = self.robot.collision_pairs(q)
+            state["collisions"] = [f"{a} – {b}" for a, b, _ in pairs]
+            state["paint"] = [{"path": f"/meshcat/{path}", "color": rgba}
+                              for path, rgba in self.viewer.collision_paint(pairs)]
         if self.target is not None:
             T = self.target if self.target.shape == (4, 4) else make_transform(None, self.target)
             state["target"] = {"transform": _column_major(T), "position_only": self.target.shape == (3,)}

@@ -192,13 +192,20 @@ class Viewer:
             raise KinematicsError(f"color must be RGBA in [0, 1]; got {rgba.tolist()}")
         pairs = robot.collision_pairs(q)
         self.display(q)
-        colliding = {link for a, b, _ in pairs for link in (a, b)} & set(self._colors)
-        for link in colliding | self._painted:
-            for i, own in enumerate(self._colors[link]):
-                shown = rgba.tolist() if link in colliding else own
-                self.vis["robot"][link][f"visual_{i}"].set_property("color", shown)
-        self._painted = colliding
+        for path, shown in self.collision_paint(pairs, rgba.tolist()):
+            self.vis[path].set_property("color", shown)
         return pairs
+
+    def collision_paint(self, pairs: Sequence[tuple[str, str, float]],
+                        color: Sequence[float] = COLLISION_COLOR) -> list[tuple[str, list[float]]]:
+        """What changes in the scene when the links of colliding ``pairs`` are painted ``color`` and the rest
+        shown in their own colours: ``[(scene path of a visual, RGBA)]``, only the visuals whose colour changes
+        since the last call (the caller applies them: :meth:`show_collisions`, or the teach page)."""
+        colliding = {link for a, b, _ in pairs for link in (a, b)} & set(self._colors)
+        changes = [(f"robot/{link}/visual_{i}", list(color) if link in colliding else own)
+                   for link in sorted(colliding ^ self._painted) for i, own in enumerate(self._colors[link])]
+        self._painted = colliding
+        return changes
 
     def set_camera(self, position: ArrayLike) -> None:
         """Put the camera at ``position`` (3,) [m] in world coordinates, looking at the world origin."""

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 
-@dataclass(frozen=True)
-class IKResult:
+class IKResult(NamedTuple):
     """The outcome of :func:`solve_ik`.
 
     ``q`` (dof,) user coordinates — the best configuration found when ``success`` is False, within
@@ -17,6 +17,8 @@ class IKResult:
     ``position_error`` [m] and ``orientation_error`` [rad] at ``q``; ``message`` says how the solve
     went and, on failure, why. ``in_collision``: whether ``q`` is in self-collision when the solve was
     asked for ``collision_free`` solutions, else None (not checked).
+
+    A named tuple: immutable, built at a fraction of a frozen dataclass's cost (every solve returns one).
     """
 
     q: NDArray[np.float64]

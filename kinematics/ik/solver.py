@@ -56,6 +56,7 @@ every solution within ``restarts`` collides.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Hashable, Mapping
 from math import ceil, hypot, inf, pi, sqrt
 from operator import gt, lt
@@ -234,6 +235,7 @@ class Chain:
         self.has_continuous = bool(self.continuous.any())
         self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
         self._seed_table: SeedTable | None = None
+        self._local = threading.local()  # .work: each thread's Workspace (the chain itself is read-only, shared)
 
     def to_pin(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return q.copy() if self.same_q else self.robot.coordinates.to_pinocchio(q)
@@ -409,8 +411,9 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
 
 def _distance(target: NDArray[np.float64]) -> float:
     """[m] The target position's distance from the world origin, without overflow (math.hypot)."""
-    x, y, z = (target[:3, 3] if target.shape == (4, 4) else target).tolist()
-    return hypot(x, y, z)
+    if target.shape == (4, 4):
+        return hypot(target[0, 3], target[1, 3], target[2, 3])
+    return hypot(target[0], target[1], target[2])
 
 
 def _scaled(target: NDArray[np.float64], factor: float) -> NDArray[np.float64]:
@@ -439,7 +442,10 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
            rng: np.random.Generator | None) -> IKResult:
     limits, note, seeds = settings.limits, "", None
     robot = chain.robot
-    work = robot.thread_cache("ik", Workspace, robot)
+    try:
+        work = chain._local.work
+    except AttributeError:  # this thread's first solve on this chain: its own Pinocchio data and solvers
+        work = chain._local.work = robot.thread_cache("ik", Workspace, robot)
     if q0 is not None:
         first = chain.to_pin(q0)
         if limits and chain.outside(first):
@@ -467,14 +473,15 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
         if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
             q = chain.project(q)
         total += steps
-        if errors is not None and settings.collision_free and collides(robot, chain.to_user(q)):
+        if errors is None:
+            if best is None or error2 < best[0]:
+                best = (error2, q)
+        elif settings.collision_free and collides(robot, chain.to_user(q)):
             colliding.append((q, errors))
-        elif errors is not None:
+        else:
             found.append((q, errors))
             if len(found) >= solutions:
                 break
-        elif best is None or error2 < best[0]:
-            best = (error2, q)
 
     starts = attempt + 1
     checked = True if settings.collision_free else None  # IKResult.in_collision: True, False, or None (not checked)

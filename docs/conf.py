@@ -17,7 +17,9 @@ from pathlib import Path
 DOCS = Path(__file__).parent
 ROOT = DOCS.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(DOCS))
 
+import docstring_rules  # noqa: E402
 import kinematics  # noqa: E402
 
 project = "kinematics"
@@ -51,6 +53,10 @@ autodoc_default_options = {"members": True, "show-inheritance": True}
 autodoc_typehints = "none"  # the numpydoc sections say the types; signatures stay readable
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
+# every docstring of the API reference passes numpydoc's validation (a failure is a warning, so -W fails the build);
+# the check set and the names not validated yet are in docs/docstring_rules.py, shared with tests/test_docstrings.py
+numpydoc_validation_checks = docstring_rules.CHECKS
+numpydoc_validation_exclude = set(docstring_rules.EXCLUDE)
 nitpicky = True
 nitpick_ignore_regex = [
     (r"py:.*", r"(np|numpy|pin|pinocchio|meshcat|numpy\.typing|collections\.abc|typing|pathlib|argparse)\..*"),

@@ -99,14 +99,23 @@ NAMES = public_names()
 def test_the_names_cover_the_api():
     assert len(NAMES) > 300
     for name in ("kinematics.load", "kinematics.Robot", "kinematics.Robot.fk", "kinematics.Robot.jacobian_dot",
-                 "kinematics.rot_x", "kinematics.closed_form.planar.planar_2r_ik", "kinematics.mobile.models.Bicycle.omega",
-                 "kinematics.urdf.read.parse_urdf", "kinematics.validation.check_array"):
+                 "kinematics.rot_x", "kinematics.closed_form.planar.planar_2r_ik",
+                 "kinematics.mobile.models.Bicycle.omega", "kinematics.urdf.read.parse_urdf",
+                 "kinematics.validation.check_array"):
         assert name in NAMES, name
+
+
+SENTENCE_END = re.compile(r"\.\s")
+"""Where autosummary ends a summary: at the first period followed by white space ("Eq. 3.57" included)."""
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_docstring_passes_numpydoc_validation(name):
-    errors = [f"{code}: {message}" for code, message in validate(name)["errors"] if code in CHECKS]
+    report = validate(name)
+    errors = [f"{code}: {message}" for code, message in report["errors"] if code in CHECKS]
+    summary = report["docstring"].split("\n")[0]
+    if SENTENCE_END.search(summary.rstrip(".")):
+        errors.append(f"the summary is more than one sentence (autosummary cuts it after the first): {summary!r}")
     assert not errors, "\n".join([name, *errors])
 
 

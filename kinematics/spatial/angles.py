@@ -20,8 +20,25 @@ TWO_PI = 2.0 * math.pi
 
 
 def wrap_angle(theta: ArrayLike) -> float | NDArray[np.float64]:
-    """Angle(s) ``theta`` [rad], a number or an array of any shape, wrapped into (−π, π].
+    """Wrap angles into (−π, π], exactly.
 
+    Parameters
+    ----------
+    theta : float or array_like
+        Angle(s) [rad], a number or an array of any shape.
+
+    Returns
+    -------
+    float or ndarray
+        ``theta − n·2π`` in (−π, π]: a float for a number, else an array of the shape of ``theta``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``theta`` is not real, or not finite.
+
+    Examples
+    --------
     >>> wrap_angle(3 * np.pi / 2) == -np.pi / 2, wrap_angle(-np.pi) == np.pi
     (True, True)
     """
@@ -36,7 +53,18 @@ def wrap_angle(theta: ArrayLike) -> float | NDArray[np.float64]:
 
 
 def wrap(theta: float) -> float:
-    """One finite angle [rad] into (−π, π] (see the module docstring)."""
+    """Wrap one finite angle into (−π, π], as :func:`wrap_angle` does, on a Python float.
+
+    Parameters
+    ----------
+    theta : float
+        A finite angle [rad]; not validated.
+
+    Returns
+    -------
+    float
+        The exact remainder ``theta − n·2π`` in (−π, π] (see the module docstring).
+    """
     r = math.fmod(theta, TWO_PI)
     if r > math.pi:
         return r - TWO_PI
@@ -46,12 +74,22 @@ def wrap(theta: float) -> float:
 
 
 def wrap_array(theta: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Finite angles [rad] into (−π, π], element by element: a new array (NaN stays NaN).
+    """Wrap finite angles into (−π, π], element by element.
 
-    Where every |θ| < 3π — the angles the solvers produce — ``θ − n·2π`` with n = round(θ / 2π) is exact
-    (n·2π is exact for |n| ≤ 2, and Sterbenz's lemma applies to the difference) and cheaper than ``fmod``;
-    other arrays take ``fmod``. Either way the exact remainder is then moved by ±2π (exactly) off −π, and
-    off π where θ / 2π rounded at ±½.
+    Where every ``|θ| < 3π`` — the angles the solvers produce — ``θ − n·2π`` with ``n = round(θ / 2π)`` is
+    exact (``n·2π`` is exact for ``|n| <= 2``, and Sterbenz's lemma applies to the difference) and cheaper than
+    ``fmod``; other arrays take ``fmod``. Either way the exact remainder is then moved by ±2π (exactly) off −π,
+    and off π where ``θ / 2π`` rounded at ±½.
+
+    Parameters
+    ----------
+    theta : ndarray
+        Angles [rad] of any shape, float64; not validated (NaN stays NaN).
+
+    Returns
+    -------
+    ndarray
+        A new array of the shape of ``theta``, in (−π, π].
     """
     if theta.ndim == 0:
         return np.array(wrap(float(theta)))

@@ -16,7 +16,26 @@ from .quaternions import rotation_to_quat, unit_quat_to_axis_angle
 
 
 def axis_angle_to_matrix(axis: ArrayLike, angle: ArrayLike) -> NDArray[np.float64]:
-    """Rotation by ``angle`` [rad] about ``axis`` (normalised; zero is an error), by Rodrigues' formula (Eq. 3.86)."""
+    """Rotation matrix of a rotation by ``angle`` about ``axis``.
+
+    Parameters
+    ----------
+    axis : array_like, shape (3,) or (N, 3)
+        Rotation axis; normalised here.
+    angle : float or array_like, shape (N,)
+        Rotation angle [rad], right-handed about ``axis``.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix by Rodrigues' formula, chapter Eq. 3.86 (batch shapes of ``axis`` and ``angle``
+        broadcast).
+
+    Raises
+    ------
+    KinematicsError
+        If ``axis`` is zero, or an argument is not finite or of a wrong shape.
+    """
     k, theta = check_axis_angle(axis, angle)
     return _rodrigues(k, theta)
 
@@ -51,17 +70,50 @@ def _rodrigues_entries(kx: Entry, ky: Entry, kz: Entry, c: Entry, s: Entry) -> N
 
 
 def matrix_to_axis_angle(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Axis ``(3,)`` and angle in ``[0, π]`` of rotation ``R``; angle 0 gives axis ``[0, 0, 1]``.
+    """Axis and angle of a rotation matrix, the angle in [0, π].
 
-    Eqs. 3.88–3.89 lose accuracy near 0 and divide by zero at 0 and π; going through the
-    quaternion (Shepperd's method) is exact there. At ``θ = π`` the axes ``±k`` describe
-    the same rotation; the one returned has its first non-zero component positive.
+    Eqs. 3.88–3.89 lose accuracy near 0 and divide by zero at 0 and π; going through the quaternion
+    (Shepperd's method) is exact there.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrix (orthonormal with det +1 within 1e-6).
+
+    Returns
+    -------
+    axis : ndarray, shape (3,) or (N, 3)
+        Unit axis; ``[0, 0, 1]`` for the angle 0. At ``θ = π``, where ``±k`` describe the same rotation,
+        the axis whose first non-zero component is positive.
+    angle : ndarray, shape () or (N,)
+        Rotation angle [rad] in [0, π].
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a rotation matrix.
     """
     return unit_quat_to_axis_angle(rotation_to_quat(check_rotation(R)))
 
 
 def rotvec_to_matrix(rotvec: ArrayLike) -> NDArray[np.float64]:
-    """Rotation of the rotation vector ``v = θ k`` [rad]; ``v = 0`` is the identity."""
+    """Rotation matrix of a rotation vector ``v = θ k``; ``v = 0`` is the identity.
+
+    Parameters
+    ----------
+    rotvec : array_like, shape (3,) or (N, 3)
+        Rotation vector [rad]: its length is the angle, its direction the axis (§3.3.3).
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix (chapter Eq. 3.86).
+
+    Raises
+    ------
+    KinematicsError
+        If ``rotvec`` is not finite or of a wrong shape.
+    """
     v = check_array(rotvec, "rotvec", (3,))
     theta = vector_norm(v)
     k = np.where((theta == 0.0)[..., None], [0.0, 0.0, 1.0], v / np.where(theta == 0.0, 1.0, theta)[..., None])
@@ -69,6 +121,22 @@ def rotvec_to_matrix(rotvec: ArrayLike) -> NDArray[np.float64]:
 
 
 def matrix_to_rotvec(R: ArrayLike) -> NDArray[np.float64]:
-    """Rotation vector ``θ k`` of ``R``, with ``θ`` in ``[0, π]``."""
+    """Rotation vector ``θ k`` of a rotation matrix, with ``θ`` in [0, π].
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrix (orthonormal with det +1 within 1e-6).
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        The rotation vector [rad] (axis and angle as :func:`matrix_to_axis_angle` gives them).
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a rotation matrix.
+    """
     axis, angle = matrix_to_axis_angle(R)
     return axis * angle[..., None]

@@ -44,7 +44,28 @@ def _elementary_quat(axis: int, angle: NDArray[np.float64]) -> NDArray[np.float6
 
 
 def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
-    """Rotation matrix of Euler angles ``(α, β, γ)`` [rad]: ``(3,)`` → ``(3, 3)``, ``(N, 3)`` → ``(N, 3, 3)``."""
+    """Rotation matrix of Euler angles ``(α, β, γ)`` in any of the 12 orders.
+
+    Parameters
+    ----------
+    angles : array_like, shape (3,) or (N, 3)
+        ``(α, β, γ)`` [rad], about the axes ``order[0]``, ``order[1]``, ``order[2]``.
+    order : str, default "ZYX"
+        One of ``XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ``.
+    frame : {"current", "fixed"}, default "current"
+        ``"current"`` (intrinsic, postmultiply, chapter Eq. 3.72): ``R = R_a(α) R_b(β) R_c(γ)``;
+        ``"fixed"`` (extrinsic, premultiply, Eq. 3.73): ``R = R_c(γ) R_b(β) R_a(α)``.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    KinematicsError
+        If ``order`` or ``frame`` is not one of the choices, or ``angles`` is not finite or of a wrong shape.
+    """
     angles = check_array(angles, "angles", (3,))
     a, b, c = _axes(order)
     check_choice(frame, "frame", FRAMES)
@@ -58,12 +79,38 @@ def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current
 def matrix_to_euler(
     R: ArrayLike, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL
 ) -> NDArray[np.float64]:
-    """Euler angles ``(α, β, γ)`` [rad] of rotation(s) ``R``: ``(3, 3)`` → ``(3,)``, ``(N, 3, 3)`` → ``(N, 3)``.
+    """Euler angles ``(α, β, γ)`` of a rotation matrix in any of the 12 orders.
 
-    At gimbal lock (within ``lock_tol``) only a combination of α and γ is defined: this
-    warns :class:`GimbalLockWarning`, sets the third angle γ to 0 and returns the α that
-    reproduces ``R``. Everywhere else ``euler_to_matrix`` of the result reproduces ``R``
-    to rounding, also arbitrarily close to lock.
+    At gimbal lock (``|cos β|`` or, for proper Euler orders, ``|sin β|`` at most ``lock_tol``) only a
+    combination of α and γ is defined: a :class:`~kinematics.GimbalLockWarning` is issued, γ is set to 0
+    and α reproduces ``R``. Everywhere else ``euler_to_matrix`` of the result reproduces ``R`` to
+    rounding, also arbitrarily close to lock.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrix (orthonormal with det +1 within 1e-6).
+    order : str, default "ZYX"
+        One of the 12 orders, as for :func:`euler_to_matrix`.
+    frame : {"current", "fixed"}, default "current"
+        As for :func:`euler_to_matrix` (chapter Eqs. 3.72–3.73).
+    lock_tol : float, default 1e-10
+        Gimbal-lock threshold on ``|cos β|`` (Tait–Bryan) or ``|sin β|`` (proper Euler), > 0.
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        ``(α, β, γ)`` [rad] in (−π, π], with β in [−π/2, π/2] (Tait–Bryan orders) or [0, π] (proper Euler).
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a rotation matrix, or ``order``, ``frame`` or ``lock_tol`` is invalid.
+
+    Warns
+    -----
+    GimbalLockWarning
+        At gimbal lock, where γ is set to 0.
     """
     R = check_rotation(R)
     axes = _axes(order)
@@ -85,8 +132,26 @@ def matrix_to_euler(
 def rotation_to_euler(
     R: NDArray[np.float64], axes: tuple[int, int, int], frame: str, lock_tol: float
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """:func:`matrix_to_euler` for validated rotations and choices, without the warning: the angles
-    (wrapped into (−π, π]) and the gimbal-lock mask (where γ has been set to 0)."""
+    """The angles of :func:`matrix_to_euler` for validated input, without the warning.
+
+    Parameters
+    ----------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices, already validated.
+    axes : tuple of int
+        The order as axis indices 0–2 (``"ZYX"`` is ``(2, 1, 0)``).
+    frame : {"current", "fixed"}
+        As for :func:`matrix_to_euler`.
+    lock_tol : float
+        Gimbal-lock threshold, as for :func:`matrix_to_euler`.
+
+    Returns
+    -------
+    angles : ndarray, shape (3,) or (N, 3)
+        ``(α, β, γ)`` [rad], wrapped into (−π, π].
+    locked : ndarray of bool, shape () or (N,)
+        Where gimbal lock was found (and γ set to 0).
+    """
     if frame == "current":
         angles, locked = _intrinsic(R, axes, lock_tol)
     else:
@@ -152,13 +217,31 @@ def _rotate_about(v: NDArray[np.float64], axis: int, angle: NDArray[np.float64])
 
 
 def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
-    """The matrix ``E`` (3, 3) with ``ω = E [α̇, β̇, γ̇]``: angular velocity in fixed (world) axes from
-    the rates of Euler angles ``(α, β, γ)`` [rad] (``(N, 3)`` gives ``(N, 3, 3)``).
+    """The matrix ``E`` with ``ω = E [α̇, β̇, γ̇]``, from Euler-angle rates to angular velocity.
 
     ``frame="current"`` (``R = R_a(α) R_b(β) R_c(γ)``): the columns are ``e_a``, ``R_a(α) e_b`` and
     ``R_a(α) R_b(β) e_c``. ``frame="fixed"`` (``R = R_c(γ) R_b(β) R_a(α)``): ``R_c(γ) R_b(β) e_a``,
     ``R_c(γ) e_b`` and ``e_c``. ``det E`` is ``±cos β`` (Tait–Bryan) or ``±sin β`` (proper Euler): it
-    vanishes exactly at gimbal lock, where the rates are not defined.
+    vanishes exactly at gimbal lock, where the rates are not defined (chapter Eqs. 3.80–3.82).
+
+    Parameters
+    ----------
+    angles : array_like, shape (3,) or (N, 3)
+        Euler angles ``(α, β, γ)`` [rad].
+    order : str, default "ZYX"
+        One of the 12 orders, as for :func:`~kinematics.euler_to_matrix`.
+    frame : {"current", "fixed"}, default "current"
+        As for :func:`~kinematics.euler_to_matrix`.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        ``E``, mapping the angle rates [rad/s] to the angular velocity [rad/s] in fixed (world) axes.
+
+    Raises
+    ------
+    KinematicsError
+        If ``order`` or ``frame`` is not one of the choices, or ``angles`` is not finite or of a wrong shape.
     """
     angles = check_array(angles, "angles", (3,))
     axes = _axes(order)
@@ -167,7 +250,22 @@ def euler_rate_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "curre
 
 
 def rate_matrix(angles: NDArray[np.float64], axes: tuple[int, int, int], frame: str) -> NDArray[np.float64]:
-    """:func:`euler_rate_matrix` for validated angles ``(..., 3)``, axes (indices 0–2) and frame."""
+    """The matrix of :func:`euler_rate_matrix` for validated input.
+
+    Parameters
+    ----------
+    angles : ndarray, shape (..., 3)
+        Euler angles [rad], already validated.
+    axes : tuple of int
+        The order as axis indices 0–2.
+    frame : {"current", "fixed"}
+        As for :func:`euler_rate_matrix`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``E`` with ``ω = E [α̇, β̇, γ̇]``.
+    """
     a, b, c = axes
     unit = np.eye(3)
     alpha, beta, gamma = angles[..., 0], angles[..., 1], angles[..., 2]

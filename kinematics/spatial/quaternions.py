@@ -27,14 +27,43 @@ def _quat(q: ArrayLike, name: str) -> NDArray[np.float64]:
 
 
 def quat_multiply(q: ArrayLike, n: ArrayLike) -> NDArray[np.float64]:
-    """Hamilton product ``q · n`` (Eq. 3.98); ``q_2^0 = q_1^0 · q_2^1`` composes rotations (Eq. 3.99)."""
+    """Hamilton product ``q · n`` of two quaternions ``[w, x, y, z]``.
+
+    ``q_2^0 = q_1^0 · q_2^1`` composes rotations (chapter Eq. 3.99).
+
+    Parameters
+    ----------
+    q, n : array_like, shape (4,) or (N, 4)
+        Quaternions, scalar first; any finite values (not normalised).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The exact algebraic product of chapter Eq. 3.98.
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not finite, of a wrong shape, or the batch sizes differ.
+    """
     q, n = _quat(q, "q"), _quat(n, "n")
     check_batch(("q", q.shape[:-1]), ("n", n.shape[:-1]))
     return hamilton(*np.broadcast_arrays(q, n))
 
 
 def hamilton(q: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Eq. 3.98 on arrays of shape ``(..., 4)`` that are already validated."""
+    """The Hamilton product of validated quaternions, as in chapter equation 3.98.
+
+    Parameters
+    ----------
+    q, n : ndarray, shape (..., 4)
+        Quaternions ``[w, x, y, z]`` of one shape, already validated.
+
+    Returns
+    -------
+    ndarray, shape (..., 4)
+        ``q · n``.
+    """
     q0, q1, q2, q3 = np.moveaxis(q, -1, 0)
     n0, n1, n2, n3 = np.moveaxis(n, -1, 0)
     return np.stack(
@@ -49,12 +78,44 @@ def hamilton(q: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float
 
 
 def quat_conjugate(q: ArrayLike) -> NDArray[np.float64]:
-    """``q* = (q0, −q⃗)``; ``q · q* = ‖q‖²`` (Eq. 3.100)."""
+    """Conjugate ``q* = (q0, −q⃗)`` of a quaternion, with ``q · q* = ‖q‖²``.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Quaternion(s) ``[w, x, y, z]``, any finite values.
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The conjugate, chapter Eq. 3.100.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape.
+    """
     return _quat(q, "q") * np.array([1.0, -1.0, -1.0, -1.0])
 
 
 def quat_inverse(q: ArrayLike) -> NDArray[np.float64]:
-    """``q⁻¹ = q* / ‖q‖²`` (Eq. 3.101); the zero quaternion has no inverse."""
+    """Inverse ``q⁻¹ = q* / ‖q‖²`` of a quaternion.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Non-zero quaternion(s) ``[w, x, y, z]``.
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The inverse, chapter Eq. 3.101 (the conjugate for a unit quaternion).
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is zero, not finite or of a wrong shape.
+    """
     q = _quat(q, "q")
     norm2 = np.einsum("...i,...i->...", q, q)
     if (norm2 == 0.0).any():
@@ -63,7 +124,25 @@ def quat_inverse(q: ArrayLike) -> NDArray[np.float64]:
 
 
 def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:
-    """The unit quaternion ``±q`` with ``w > 0`` (or, when ``w == 0``, first non-zero component > 0)."""
+    """The canonical sign of a unit quaternion: ``±q`` with ``w > 0``.
+
+    When ``w == 0`` (within ``HALF_TURN_W``, a half turn) the first non-zero component is made positive.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Unit quaternion(s) ``[w, x, y, z]`` (norm 1 within 1e-6, renormalised).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The canonical unit quaternion(s), the same rotation.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not a unit quaternion.
+    """
     q = check_unit_quaternion(q)
     return _canonical(q)
 
@@ -85,10 +164,27 @@ def _lead_negative(
 
 
 def quat_rotate(q: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
-    """Rotate point(s) ``p`` by unit quaternion(s) ``q``: the vector part of ``q · (0, p) · q⁻¹`` (Eq. 3.102).
+    """Rotate point(s) ``p`` by unit quaternion(s) ``q``: the vector part of ``q · (0, p) · q⁻¹``.
 
-    Eq. 3.102 as printed writes ``[x, y, z, 1]``, which in the scalar-first order of Eq. 3.92
+    Chapter Eq. 3.102 as printed writes ``[x, y, z, 1]``, which in the scalar-first order of Eq. 3.92
     puts ``x`` in the scalar slot; the pure quaternion ``(0, p)`` is the intended form.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Unit quaternion(s) ``[w, x, y, z]`` (norm 1 within 1e-6).
+    p : array_like, shape (3,) or (N, 3)
+        Point(s) or vector(s) [m].
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        The rotated point(s), equal to ``quat_to_matrix(q) @ p``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not a unit quaternion, ``p`` not finite, or the batch sizes differ.
     """
     q = check_unit_quaternion(q)
     p = check_array(p, "p", (3,))
@@ -100,12 +196,39 @@ def quat_rotate(q: ArrayLike, p: ArrayLike) -> NDArray[np.float64]:
 
 
 def quat_to_matrix(q: ArrayLike) -> NDArray[np.float64]:
-    """Rotation matrix of unit quaternion(s) ``q`` (Eq. 3.97): ``(3, 3)`` or ``(N, 3, 3)``."""
+    """Rotation matrix of a unit quaternion ``[w, x, y, z]``.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Unit quaternion(s) (norm 1 within 1e-6, renormalised).
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix of chapter Eq. 3.97.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not a unit quaternion.
+    """
     return unit_quat_to_matrix(check_unit_quaternion(q))
 
 
 def unit_quat_to_matrix(q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Eq. 3.97 for validated unit quaternions ``(4,)`` or ``(N, 4)``."""
+    """The rotation matrix of validated unit quaternions, as in chapter equation 3.97.
+
+    Parameters
+    ----------
+    q : ndarray, shape (4,) or (N, 4)
+        Unit quaternions ``[w, x, y, z]``, already validated.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrices.
+    """
     if q.ndim == 1:
         return _matrix(*q)
     R = np.empty((len(q), 3, 3))
@@ -126,18 +249,45 @@ def _matrix(w: Entry, x: Entry, y: Entry, z: Entry) -> NDArray[np.float64]:
 
 
 def matrix_to_quat(R: ArrayLike) -> NDArray[np.float64]:
-    """Canonical unit quaternion of rotation matrix ``R``, exact for every rotation.
+    """Canonical unit quaternion ``[w, x, y, z]`` of a rotation matrix, exact for every rotation.
 
-    Eqs. 3.95–3.96 divide by ``4 q0``, which vanishes for half turns. Here the matrix
-    ``K = 4 q qᵀ`` is built from sums and differences of the entries of ``R``; its row
-    with the largest diagonal entry (Shepperd's choice) is proportional to ``q`` with a
-    factor of at least 1, so normalising it is well conditioned everywhere.
+    Chapter Eqs. 3.95–3.96 divide by ``4 q0``, which vanishes for half turns. Here the matrix
+    ``K = 4 q qᵀ`` is built from sums and differences of the entries of ``R``; its row with the
+    largest diagonal entry (Shepperd's choice) is proportional to ``q`` with a factor of at least 1,
+    so normalising it is well conditioned everywhere.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        Rotation matrix (orthonormal with det +1 within 1e-6).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The canonical quaternion, ``w >= 0``; a half turn to within a few ulp gives ``w = 0`` and a first
+        non-zero entry of ``(x, y, z)`` that is positive.
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a rotation matrix.
     """
     return rotation_to_quat(check_rotation(R))
 
 
 def rotation_to_quat(R: NDArray[np.float64]) -> NDArray[np.float64]:
-    """:func:`matrix_to_quat` for validated rotations ``(3, 3)`` or ``(N, 3, 3)``."""
+    """The quaternion of :func:`matrix_to_quat` for validated rotations.
+
+    Parameters
+    ----------
+    R : ndarray, shape (3, 3) or (N, 3, 3)
+        Rotation matrices, already validated.
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        Canonical unit quaternions ``[w, x, y, z]``.
+    """
     flat = R.reshape(-1, 3, 3)
     out = np.empty((len(flat), 4))
     for part in chunks(len(flat)):
@@ -174,22 +324,71 @@ def _shepperd(e: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def axis_angle_to_quat(axis: ArrayLike, angle: ArrayLike) -> NDArray[np.float64]:
-    """Canonical quaternion of a rotation by ``angle`` [rad] about ``axis`` (Eq. 3.93)."""
+    """Canonical unit quaternion of a rotation by ``angle`` about ``axis``.
+
+    Parameters
+    ----------
+    axis : array_like, shape (3,) or (N, 3)
+        Rotation axis; normalised here.
+    angle : float or array_like, shape (N,)
+        Rotation angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        ``[cos(θ/2), sin(θ/2) k]`` of chapter Eq. 3.93, made canonical (``w >= 0``).
+
+    Raises
+    ------
+    KinematicsError
+        If ``axis`` is zero, or an argument is not finite or of a wrong shape.
+    """
     k, theta = check_axis_angle(axis, angle)
     half = 0.5 * theta[..., None]
     return _canonical(np.concatenate([np.cos(half), np.sin(half) * k], axis=-1))
 
 
 def quat_to_axis_angle(q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Axis and angle in ``[0, π]`` of unit quaternion(s) ``q`` (Eq. 3.94).
+    """Axis and angle of a unit quaternion, the angle in [0, π].
 
-    Uses ``θ = 2 atan2(‖q⃗‖, |q0|)``, which stays accurate near 0 and π where the
-    arccosine of Eq. 3.94 does not; at ``θ = 0`` the axis is ``[0, 0, 1]``.
+    Uses ``θ = 2 atan2(‖q⃗‖, |q0|)``, which stays accurate near 0 and π where the arccosine of chapter
+    Eq. 3.94 does not.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Unit quaternion(s) ``[w, x, y, z]`` (norm 1 within 1e-6).
+
+    Returns
+    -------
+    axis : ndarray, shape (3,) or (N, 3)
+        Unit axis; ``[0, 0, 1]`` for the angle 0.
+    angle : ndarray, shape () or (N,)
+        Rotation angle [rad] in [0, π].
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not a unit quaternion.
     """
     return unit_quat_to_axis_angle(_canonical(check_unit_quaternion(q)))
 
 
 def unit_quat_to_axis_angle(q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Axis and angle of validated canonical unit quaternions.
+
+    Parameters
+    ----------
+    q : ndarray, shape (4,) or (N, 4)
+        Canonical unit quaternions ``[w, x, y, z]`` (``w >= 0``), already validated.
+
+    Returns
+    -------
+    axis : ndarray, shape (3,) or (N, 3)
+        Unit axis; ``[0, 0, 1]`` for the angle 0.
+    angle : ndarray, shape () or (N,)
+        Rotation angle [rad] in [0, π].
+    """
     v = q[..., 1:]
     # scaled by the largest component first: |v|² underflows for angles below ~1e-154 rad
     scale = np.max(np.abs(v), axis=-1)
@@ -202,11 +401,26 @@ def unit_quat_to_axis_angle(q: NDArray[np.float64]) -> tuple[NDArray[np.float64]
 
 
 def quat_slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
-    """Spherical linear interpolation from ``q0`` (t = 0) to ``q1`` (t = 1) along the shortest arc.
+    """Spherical linear interpolation from ``q0`` to ``q1`` along the shortest arc.
 
-    ``t`` in ``[0, 1]`` is a number or an array; ``q0``, ``q1`` and ``t`` broadcast
-    (e.g. ``(4,)``, ``(4,)`` and ``(M,)`` give ``(M, 4)``). The rotation moves at constant
-    angular speed about a fixed axis.
+    The rotation moves at constant angular speed about a fixed axis.
+
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (4,) or (N, 4)
+        Unit quaternions ``[w, x, y, z]`` at ``t = 0`` and ``t = 1`` (norm 1 within 1e-6).
+    t : float or array_like, shape (M,)
+        Fraction(s) in [0, 1]; ``q0``, ``q1`` and ``t`` broadcast (``(4,)``, ``(4,)`` and ``(M,)`` give ``(M, 4)``).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (M, 4)
+        Canonical unit quaternion(s), ``w >= 0``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q0`` or ``q1`` is not a unit quaternion, ``t`` lies outside [0, 1], or the batch sizes differ.
     """
     q0 = check_unit_quaternion(q0, "q0")
     q1 = check_unit_quaternion(q1, "q1")
@@ -229,13 +443,30 @@ def quat_slerp(q0: ArrayLike, q1: ArrayLike, t: ArrayLike) -> NDArray[np.float64
 
 
 def quat_angle(q0: ArrayLike, q1: ArrayLike) -> np.float64 | NDArray[np.float64]:
-    """The angle [rad] in ``[0, π]`` of the rotation that takes unit quaternion ``q0`` to ``q1``.
+    """The angle of the rotation that takes unit quaternion ``q0`` to ``q1``.
 
     That is the angle of ``q1 · q0⁻¹`` (and of ``q0⁻¹ · q1``); ``q`` and ``−q`` are one rotation, so
     ``quat_angle(q, −q) = 0``. Computed as ``4 atan2(|q0 − q1|, |q0 + q1|)`` with the sign of ``q1``
-    chosen nearest ``q0``, which keeps full relative accuracy for tiny angles, where ``2 arccos|q0 · q1|``
-    returns 0 below ~1e-8 rad. A batch ``(N, 4)`` (either argument) gives ``(N,)``.
+    chosen nearest ``q0``, which keeps full relative accuracy for tiny angles, where
+    ``2 arccos|q0 · q1|`` returns 0 below ~1e-8 rad.
 
+    Parameters
+    ----------
+    q0, q1 : array_like, shape (4,) or (N, 4)
+        Unit quaternions ``[w, x, y, z]`` (norm 1 within 1e-6).
+
+    Returns
+    -------
+    float or ndarray, shape (N,)
+        The angle [rad] in [0, π].
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not a unit quaternion, or the batch sizes differ.
+
+    Examples
+    --------
     >>> float(quat_angle([1.0, 0.0, 0.0, 0.0], axis_angle_to_quat([0.0, 0.0, 1.0], 1e-9)))
     1e-09
     """
@@ -246,18 +477,48 @@ def quat_angle(q0: ArrayLike, q1: ArrayLike) -> np.float64 | NDArray[np.float64]
 
 
 def quat_to_xyzw(q: ArrayLike) -> NDArray[np.float64]:
-    """Scalar-first ``[w, x, y, z]`` → scalar-last ``[x, y, z, w]``, the storage order of scipy, ROS and
-    Pinocchio (``Rotation.from_quat``, ``geometry_msgs/Quaternion``, ``pin.Quaternion(x, y, z, w)``).
+    """Reorder a scalar-first quaternion ``[w, x, y, z]`` to scalar-last ``[x, y, z, w]``.
 
-    A reordering only: any finite quaternion ``(4,)`` or ``(N, 4)`` is accepted and none is normalised.
-    Use it where a quaternion leaves the package; the package itself always stores ``[w, x, y, z]``.
+    Scalar-last is the storage order of scipy, ROS and Pinocchio (``Rotation.from_quat``,
+    ``geometry_msgs/Quaternion``, ``pin.Quaternion(x, y, z, w)``). Use it where a quaternion leaves the
+    package; the package itself always stores ``[w, x, y, z]``.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Quaternion(s) ``[w, x, y, z]``, any finite values (none is normalised).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        ``[x, y, z, w]``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape.
     """
     return np.roll(_quat(q, "q"), -1, axis=-1)
 
 
 def quat_from_xyzw(q: ArrayLike) -> NDArray[np.float64]:
-    """Scalar-last ``[x, y, z, w]`` (scipy, ROS, Pinocchio) → the package's scalar-first ``[w, x, y, z]``.
+    """Reorder a scalar-last quaternion ``[x, y, z, w]`` (scipy, ROS, Pinocchio) to ``[w, x, y, z]``.
 
-    A reordering only (see :func:`quat_to_xyzw`): ``(4,)`` or ``(N, 4)``, finite, not normalised.
+    The inverse of :func:`quat_to_xyzw`: a reordering only.
+
+    Parameters
+    ----------
+    q : array_like, shape (4,) or (N, 4)
+        Quaternion(s) ``[x, y, z, w]``, any finite values (none is normalised).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        ``[w, x, y, z]``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape.
     """
     return np.roll(_quat(q, "q"), 1, axis=-1)

@@ -21,7 +21,20 @@ def _angles(theta: ArrayLike, name: str = "theta") -> NDArray[np.float64]:
 
 
 def axis_rotation(axis: int, theta: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Rotation by ``theta`` [rad] about coordinate axis 0 (x), 1 (y) or 2 (z); no validation."""
+    """Rotation about coordinate axis 0 (x), 1 (y) or 2 (z), without validation.
+
+    Parameters
+    ----------
+    axis : int
+        0, 1 or 2.
+    theta : ndarray
+        Angle(s) [rad] of any shape.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The elementary rotation(s) of chapter Eqs. 3.55–3.57.
+    """
     c, s = np.cos(theta), np.sin(theta)
     R = np.zeros((*np.shape(theta), 3, 3))
     i, j = (axis + 1) % 3, (axis + 2) % 3
@@ -34,30 +47,108 @@ def axis_rotation(axis: int, theta: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def rot_x(theta: ArrayLike) -> NDArray[np.float64]:
-    """Rotation about x by ``theta`` [rad] (Eq. 3.57)."""
+    """Rotation about the x axis by ``theta``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (N,)
+        Angle(s) [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix of chapter Eq. 3.57.
+
+    Raises
+    ------
+    KinematicsError
+        If ``theta`` is not finite or of a wrong shape.
+    """
     return axis_rotation(0, _angles(theta))
 
 
 def rot_y(theta: ArrayLike) -> NDArray[np.float64]:
-    """Rotation about y by ``theta`` [rad] (Eq. 3.56)."""
+    """Rotation about the y axis by ``theta``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (N,)
+        Angle(s) [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix of chapter Eq. 3.56.
+
+    Raises
+    ------
+    KinematicsError
+        If ``theta`` is not finite or of a wrong shape.
+    """
     return axis_rotation(1, _angles(theta))
 
 
 def rot_z(theta: ArrayLike) -> NDArray[np.float64]:
-    """Rotation about z by ``theta`` [rad] (Eq. 3.55)."""
+    """Rotation about the z axis by ``theta``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (N,)
+        Angle(s) [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The rotation matrix of chapter Eq. 3.55.
+
+    Raises
+    ------
+    KinematicsError
+        If ``theta`` is not finite or of a wrong shape.
+    """
     return axis_rotation(2, _angles(theta))
 
 
 def rot_2d(theta: ArrayLike) -> NDArray[np.float64]:
-    """Planar rotation by ``theta`` [rad]: ``(2, 2)`` or ``(N, 2, 2)`` (Eq. 3.103)."""
+    """Planar rotation by ``theta``.
+
+    Parameters
+    ----------
+    theta : float or array_like, shape (N,)
+        Angle(s) [rad].
+
+    Returns
+    -------
+    ndarray, shape (2, 2) or (N, 2, 2)
+        The rotation matrix of chapter Eq. 3.103.
+
+    Raises
+    ------
+    KinematicsError
+        If ``theta`` is not finite or of a wrong shape.
+    """
     return axis_rotation(2, _angles(theta))[..., :2, :2]
 
 
 def is_rotation_matrix(R: ArrayLike, tol: float = 1e-9) -> bool | NDArray[np.bool_]:
-    """True where ``R`` is orthonormal (``|RᵀR − I| <= tol``) with ``det R = +1`` within ``tol``.
+    """Test whether ``R`` is orthonormal with ``det R = +1``, within ``tol``.
 
-    ``R`` is ``(3, 3)`` (returns a bool) or ``(N, 3, 3)`` (returns an ``(N,)`` bool array).
-    Reflections (det −1) and non-orthonormal matrices give False.
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3)
+        The matrix or matrices to test.
+    tol : float, default 1e-9
+        Largest entry of ``|RᵀR − I|`` and largest ``|det R − 1|`` accepted (> 0).
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (N,)
+        True where ``R`` is a rotation; reflections (det −1) and non-orthonormal matrices give False.
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a finite array of a valid shape, or ``tol`` is not > 0.
     """
     R = check_array(R, "R", (3, 3))
     tol = check_scalar(tol, "tol", positive=True)
@@ -67,7 +158,23 @@ def is_rotation_matrix(R: ArrayLike, tol: float = 1e-9) -> bool | NDArray[np.boo
 
 
 def skew(v: ArrayLike) -> NDArray[np.float64]:
-    """The cross-product matrix ``[v]×`` with ``[v]× w = v × w``: ``(3, 3)`` or ``(N, 3, 3)``."""
+    """The cross-product matrix ``[v]×``, with ``[v]× w = v × w``.
+
+    Parameters
+    ----------
+    v : array_like, shape (3,) or (N, 3)
+        The vector(s).
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The skew-symmetric matrix ``[[0, −v_z, v_y], [v_z, 0, −v_x], [−v_y, v_x, 0]]``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``v`` is not finite or of a wrong shape.
+    """
     v = check_array(v, "v", (3,))
     S = np.zeros((*v.shape[:-1], 3, 3))
     S[..., 0, 1], S[..., 0, 2] = -v[..., 2], v[..., 1]
@@ -82,15 +189,31 @@ fraction of its largest singular value (``σ2 + sign(det M) σ3 <= PROJECTION_GA
 
 
 def project_to_rotation(M: ArrayLike) -> NDArray[np.float64]:
-    """The rotation nearest to the 3×3 matrix ``M`` in the Frobenius norm: ``(3, 3)`` or ``(N, 3, 3)``.
+    """The rotation nearest to a 3×3 matrix in the Frobenius norm.
 
     For a matrix that has drifted from a rotation (a long product of rotations in finite precision,
     a noisy estimate): with ``M = U Σ Vᵀ`` (SVD) the answer is ``U diag(1, 1, d) Vᵀ``, ``d = det(U Vᵀ)``,
     so that ``det = +1`` even when ``det M < 0`` (a reflection is never returned). A rotation is
-    returned as it is, to rounding. The nearest rotation is unique unless ``σ2 + d σ3 = 0`` (rank
-    below 2, or a reflection with two equal smallest singular values such as ``−I``): such a matrix
-    (within :data:`PROJECTION_GAP`) raises a :class:`~kinematics.errors.KinematicsError`.
+    returned as it is, to rounding.
 
+    Parameters
+    ----------
+    M : array_like, shape (3, 3) or (N, 3, 3)
+        The matrix or matrices.
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (N, 3, 3)
+        The nearest rotation(s).
+
+    Raises
+    ------
+    KinematicsError
+        If the nearest rotation is not unique, ``σ2 + d σ3 <= PROJECTION_GAP σ1`` (rank below 2, or a
+        reflection with two equal smallest singular values such as ``−I``), or ``M`` is not finite.
+
+    Examples
+    --------
     >>> M = rot_z(0.3) + 1e-3 * np.arange(9.0).reshape(3, 3)        # drifted off SO(3)
     >>> R = project_to_rotation(M)
     >>> bool(is_rotation_matrix(R)), bool(np.abs(R - M).max() < 1e-2)

@@ -64,17 +64,52 @@ def _coefficient(theta: NDArray[np.float64], closed: str) -> NDArray[np.float64]
 
 
 def twist(xi: ArrayLike, name: str = "xi") -> NDArray[np.float64]:
-    """A validated twist ``[v, ω]``: finite float64 ``(6,)`` or ``(N, 6)``."""
+    """Validate a twist ``[v, ω]``.
+
+    Parameters
+    ----------
+    xi : array_like, shape (6,) or (N, 6)
+        The twist, linear part first.
+    name : str, default "xi"
+        The argument's name in error messages.
+
+    Returns
+    -------
+    ndarray, shape (6,) or (N, 6)
+        The twist as finite float64.
+
+    Raises
+    ------
+    KinematicsError
+        If ``xi`` is not finite or of a wrong shape.
+    """
     return check_array(xi, name, (6,))
 
 
 def se3_exp(xi: ArrayLike) -> NDArray[np.float64]:
-    """The transform ``(4, 4)`` reached by holding the twist ``xi = [v, ω]`` for unit time.
+    """The transform reached by holding the twist ``xi = [v, ω]`` for unit time.
 
-    ``v`` [m] is the linear part and ``ω`` [rad] the rotation vector (linear first, as the Jacobian's
-    rows, Eq. 3.212); the result is the matrix exponential of ``[[ [ω]×, v ], [0, 0]]`` and its
-    rotation block is ``rotvec_to_matrix(ω)``. A batch ``(N, 6)`` gives ``(N, 4, 4)``.
+    The result is the matrix exponential of ``[[ [ω]×, v ], [0, 0]]`` (see the module docstring for the
+    closed form); its rotation block is ``rotvec_to_matrix(ω)``.
 
+    Parameters
+    ----------
+    xi : array_like, shape (6,) or (N, 6)
+        ``v`` [m] then ``ω`` [rad], the rotation vector: linear first, as the Jacobian's rows (chapter
+        Eq. 3.212).
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        The homogeneous transform (chapter Eq. 3.133).
+
+    Raises
+    ------
+    KinematicsError
+        If ``xi`` is not finite or of a wrong shape.
+
+    Examples
+    --------
     >>> H = se3_exp([1.0, 0.0, 0.0, 0.0, 0.0, np.pi / 2])    # a quarter turn about z, driven by vx = 1
     >>> H[:3, 3].round(6)                                   # the origin moves along an arc: (2/π, 2/π, 0)
     array([0.63662, 0.63662, 0.     ])
@@ -93,12 +128,29 @@ def se3_exp(xi: ArrayLike) -> NDArray[np.float64]:
 
 
 def se3_log(H: ArrayLike) -> NDArray[np.float64]:
-    """The twist ``[v, ω]`` (6,) with ``se3_exp(ξ) = H``, rotation angle ``|ω|`` in ``[0, π]``.
+    """The twist ``[v, ω]`` with ``se3_exp(ξ) = H``, rotation angle ``|ω|`` in [0, π].
 
-    ``ω`` is the rotation vector of ``H``'s rotation (as :func:`~kinematics.spatial.matrix_to_rotvec`
-    gives it, accurate near 0 and π); ``v = V⁻¹ p`` (see the module docstring). ``H`` is a
-    homogeneous transform (Eq. 3.133), or a batch ``(N, 4, 4)`` giving ``(N, 6)``.
+    ``ω`` is the rotation vector of ``H``'s rotation (as :func:`~kinematics.matrix_to_rotvec` gives it,
+    accurate near 0 and π); ``v = V⁻¹ p`` (see the module docstring). At a half turn the axis of
+    :func:`~kinematics.matrix_to_axis_angle` is taken, so ``se3_exp(se3_log(H)) = H`` always.
 
+    Parameters
+    ----------
+    H : array_like, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform(s) (chapter Eq. 3.133).
+
+    Returns
+    -------
+    ndarray, shape (6,) or (N, 6)
+        The twist, ``v`` [m] then ``ω`` [rad].
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a homogeneous transform.
+
+    Examples
+    --------
     >>> se3_log(se3_exp([0.1, 0.2, 0.3, 0.0, 0.0, 1.0])).round(12)
     array([0.1, 0.2, 0.3, 0. , 0. , 1. ])
     """
@@ -117,11 +169,26 @@ def _log(R: NDArray[np.float64], p: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def adjoint(H: ArrayLike) -> NDArray[np.float64]:
-    """The adjoint ``(6, 6)`` ``[[R, [p]× R], [0, R]]`` of ``H = H_B^A``: it maps a twist ``[v, ω]``
-    written in the axes of {B} (and about {B}'s origin) to the same motion written in {A}.
+    """The adjoint ``[[R, [p]× R], [0, R]]`` of a transform ``H = H_B^A``.
 
-    ``se3_exp(adjoint(H) @ ξ) = H · se3_exp(ξ) · H⁻¹``; for Jacobians, ``adjoint(H_B^A) @ J_B``
-    changes the frame a body Jacobian is written in. A batch ``(N, 4, 4)`` gives ``(N, 6, 6)``.
+    It maps a twist ``[v, ω]`` written in the axes of {B} (and about {B}'s origin) to the same motion
+    written in {A}: ``se3_exp(adjoint(H) @ ξ) = H · se3_exp(ξ) · H⁻¹``. For Jacobians,
+    ``adjoint(H_B^A) @ J_B`` changes the frame a body Jacobian is written in.
+
+    Parameters
+    ----------
+    H : array_like, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform(s) ``[[R, p], [0, 1]]``.
+
+    Returns
+    -------
+    ndarray, shape (6, 6) or (N, 6, 6)
+        The adjoint matrix, acting on twists linear first.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a homogeneous transform.
     """
     H = check_transform(H)
     R, p = H[..., :3, :3], H[..., :3, 3]
@@ -136,14 +203,32 @@ def adjoint(H: ArrayLike) -> NDArray[np.float64]:
 
 
 def transform_interpolate(H0: ArrayLike, H1: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
-    """The pose at fraction ``t`` of the screw motion from ``H0`` (t = 0) to ``H1`` (t = 1).
+    """The pose at fraction ``t`` of the screw motion from ``H0`` to ``H1``.
 
     ``H(t) = H0 · se3_exp(t · se3_log(H0⁻¹ H1))``: the frame turns about one fixed line at a constant
     rate while sliding along it at a constant speed, the constant-twist path (a helix in general).
-    Interpolating the position linearly and the rotation by :func:`~kinematics.spatial.quat_slerp`
-    gives the same orientations but a straight path of the origin instead. ``t`` in ``[0, 1]`` is a
-    number or an array ``(M,)``; ``H0``, ``H1`` and ``t`` broadcast (``(4, 4)``, ``(4, 4)`` and ``(M,)``
-    give ``(M, 4, 4)``). A relative half turn takes the axis :func:`se3_log` takes.
+    Interpolating the position linearly and the rotation by :func:`~kinematics.quat_slerp` gives the
+    same orientations but a straight path of the origin instead. A relative half turn takes the axis
+    :func:`se3_log` takes.
+
+    Parameters
+    ----------
+    H0, H1 : array_like, shape (4, 4) or (N, 4, 4)
+        The poses at ``t = 0`` and ``t = 1``.
+    t : float or array_like, shape (M,)
+        Fraction(s) in [0, 1]; ``H0``, ``H1`` and ``t`` broadcast (``(4, 4)``, ``(4, 4)`` and ``(M,)``
+        give ``(M, 4, 4)``).
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (M, 4, 4)
+        The interpolated pose(s).
+
+    Raises
+    ------
+    KinematicsError
+        If ``H0`` or ``H1`` is not a homogeneous transform, ``t`` lies outside [0, 1], or the batch sizes
+        differ.
     """
     H0, H1 = check_transform(H0, "H0"), check_transform(H1, "H1")
     t = check_fraction(t, "t")

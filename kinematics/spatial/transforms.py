@@ -17,7 +17,25 @@ FRAMES = ("current", "fixed")
 
 
 def make_transform(R: ArrayLike | None = None, p: ArrayLike | None = None) -> NDArray[np.float64]:
-    """``[[R, p], [0, 1]]`` from rotation ``R`` (default identity) and translation ``p`` [m] (default 0)."""
+    """Homogeneous transform ``[[R, p], [0, 1]]`` from a rotation and a translation.
+
+    Parameters
+    ----------
+    R : array_like, shape (3, 3) or (N, 3, 3), optional
+        Rotation matrix (orthonormal with det +1 within 1e-6); None is the identity.
+    p : array_like, shape (3,) or (N, 3), optional
+        Translation [m]; None is zero.
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        The transform of chapter Eq. 3.133 (batch shapes of ``R`` and ``p`` broadcast).
+
+    Raises
+    ------
+    KinematicsError
+        If ``R`` is not a rotation matrix, ``p`` not finite, or the batch sizes differ.
+    """
     R = np.eye(3) if R is None else check_rotation(R)
     p = np.zeros(3) if p is None else check_array(p, "p", (3,))
     batch = check_batch(("R", R.shape[:-2]), ("p", p.shape[:-1]))
@@ -29,7 +47,23 @@ def make_transform(R: ArrayLike | None = None, p: ArrayLike | None = None) -> ND
 
 
 def invert_transform(H: ArrayLike) -> NDArray[np.float64]:
-    """``H⁻¹ = [[Rᵀ, −Rᵀ p], [0, 1]]`` (Eq. 3.136), exact rather than a general matrix inverse."""
+    """Inverse ``[[Rᵀ, −Rᵀ p], [0, 1]]`` of a homogeneous transform, exact rather than a general inverse.
+
+    Parameters
+    ----------
+    H : array_like, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform(s) ``H_B^A``.
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        ``H_A^B = (H_B^A)⁻¹``, chapter Eq. 3.136.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a homogeneous transform.
+    """
     H = check_transform(H)
     Rt = np.swapaxes(H[..., :3, :3], -1, -2)
     out = np.zeros_like(H)
@@ -40,10 +74,28 @@ def invert_transform(H: ArrayLike) -> NDArray[np.float64]:
 
 
 def compose(H: ArrayLike, motion: ArrayLike, frame: str = "current") -> NDArray[np.float64]:
-    """Apply ``motion`` to pose ``H`` in the current frame (``H · motion``, Eqs. 3.72, 3.137)
-    or in the fixed frame (``motion · H``, Eqs. 3.73, 3.138).
+    """Apply ``motion`` to pose ``H`` in the current frame or in the fixed frame.
 
-    Both arguments are 4×4 transforms or both 3×3 rotations (or batches of them).
+    Parameters
+    ----------
+    H : array_like, shape (4, 4), (3, 3) or a batch of them
+        A pose (4×4 transform) or an orientation (3×3 rotation).
+    motion : array_like
+        A motion of the same kind as ``H``.
+    frame : {"current", "fixed"}, default "current"
+        ``"current"``: ``H · motion``, about the moved axes (chapter Eqs. 3.72, 3.137);
+        ``"fixed"``: ``motion · H``, about the fixed axes (Eqs. 3.73, 3.138).
+
+    Returns
+    -------
+    ndarray
+        The composed pose or orientation, of the shape of ``H`` (batches broadcast).
+
+    Raises
+    ------
+    KinematicsError
+        If ``frame`` is not one of the choices, the arguments are not both transforms or both rotations, or
+        the batch sizes differ.
     """
     check_choice(frame, "frame", FRAMES)
     H, motion = _same_kind(H, motion)
@@ -61,7 +113,25 @@ def _same_kind(H: ArrayLike, motion: ArrayLike) -> tuple[NDArray[np.float64], ND
 
 
 def transform_points(H: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
-    """``R p + t`` for point(s) [m], i.e. homogeneous coordinates with ``w = 1`` (Eq. 3.135)."""
+    """Apply a homogeneous transform to points: ``R p + t``.
+
+    Parameters
+    ----------
+    H : array_like, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform(s) ``H_B^A``.
+    points : array_like, shape (3,) or (N, 3)
+        Point(s) [m] in frame {B}.
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        The points in frame {A}: homogeneous coordinates with ``w = 1``, chapter Eq. 3.135.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a homogeneous transform, ``points`` not finite, or the batch sizes differ.
+    """
     H = check_transform(H)
     points = check_array(points, "points", (3,))
     check_batch(("H", H.shape[:-2]), ("points", points.shape[:-1]))
@@ -69,7 +139,25 @@ def transform_points(H: ArrayLike, points: ArrayLike) -> NDArray[np.float64]:
 
 
 def transform_directions(H: ArrayLike, directions: ArrayLike) -> NDArray[np.float64]:
-    """``R d`` for direction(s): homogeneous coordinates with ``w = 0``, untouched by translation."""
+    """Apply the rotation of a homogeneous transform to directions: ``R d``, untouched by translation.
+
+    Parameters
+    ----------
+    H : array_like, shape (4, 4) or (N, 4, 4)
+        Homogeneous transform(s) ``H_B^A``.
+    directions : array_like, shape (3,) or (N, 3)
+        Direction(s) in frame {B} (homogeneous coordinates with ``w = 0``).
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        The directions in the axes of frame {A}.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a homogeneous transform, ``directions`` not finite, or the batch sizes differ.
+    """
     H = check_transform(H)
     directions = check_array(directions, "directions", (3,))
     check_batch(("H", H.shape[:-2]), ("directions", directions.shape[:-1]))

@@ -27,11 +27,29 @@ _CHUNK = 1 << 20
 def read_bounded(
     path: str | os.PathLike[str], limit: int, what: str, error: type[KinematicsError] = KinematicsError
 ) -> bytes:
-    """The bytes of the regular file at ``path``, at most ``limit`` of them.
+    """Read the bytes of the regular file at ``path``, at most ``limit`` of them, without blocking.
 
-    ``what`` names the file in messages (``"URDF file 'a.urdf'"``); ``error`` is the exception type
-    raised for every problem: no such file, not a regular file, a pseudo file system, too large,
-    unreadable.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; symbolic links are followed.
+    limit : int
+        The most bytes accepted.
+    what : str
+        The file's name in messages (``"URDF file 'a.urdf'"``).
+    error : type, default KinematicsError
+        The KinematicsError subclass raised for every problem.
+
+    Returns
+    -------
+    bytes
+        The file's contents.
+
+    Raises
+    ------
+    KinematicsError
+        (or ``error``) If there is no such file, it is not a regular file (a FIFO, a device, a folder), it lies
+        in a pseudo file system (``/proc``, ``/sys``), it is larger than ``limit`` or it cannot be read.
     """
     try:
         real = os.path.realpath(path)
@@ -72,7 +90,20 @@ def read_bounded(
 
 
 def is_inside(path: str | os.PathLike[str], folder: str | os.PathLike[str]) -> bool:
-    """Whether ``path``, with every symbolic link followed, lies inside ``folder`` (also resolved)."""
+    """Test whether ``path``, with every symbolic link followed, lies inside ``folder`` (also resolved).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The path to test.
+    folder : str or os.PathLike
+        The folder.
+
+    Returns
+    -------
+    bool
+        True if it does; False also when either cannot be resolved.
+    """
     try:
         return Path(os.path.realpath(path)).is_relative_to(os.path.realpath(folder))
     except (OSError, ValueError):

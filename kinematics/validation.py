@@ -36,9 +36,29 @@ def _shape_text(shape: tuple[int | None, ...]) -> str:
 
 
 def check_array(value: ArrayLike, name: str, shape: tuple[int | None, ...], batch: bool = True) -> NDArray[np.float64]:
-    """Return ``value`` as a finite float64 array of ``shape``, or ``(N, *shape)`` if ``batch``.
+    """Validate an array argument: finite float64 of a given shape, or a batch of them.
 
-    ``shape`` entries may be ``None`` for "any length".
+    Parameters
+    ----------
+    value : array_like
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+    shape : tuple of int or None
+        The shape of one item; ``None`` entries take any length.
+    batch : bool, default True
+        Also accept ``(N, *shape)``.
+
+    Returns
+    -------
+    ndarray
+        ``value`` as a finite float64 array of ``shape`` (or ``(N, *shape)``); an array that already is one is
+        not copied.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not real and numeric, of another shape, or not finite (naming the first bad entry).
     """
     try:
         array = np.asarray(value)
@@ -64,7 +84,29 @@ def _matches(actual: tuple[int, ...], expected: tuple[int | None, ...]) -> bool:
 
 
 def check_scalar(value: object, name: str, positive: bool = False, nonnegative: bool = False) -> float:
-    """Return ``value`` as a finite Python float, optionally required to be > 0 or >= 0."""
+    """Validate a number argument: a finite Python float, optionally > 0 or >= 0.
+
+    Parameters
+    ----------
+    value : object
+        The argument as given; strings, bytes, booleans and complex numbers are refused.
+    name : str
+        The argument's name in error messages.
+    positive : bool, default False
+        Require ``value > 0``.
+    nonnegative : bool, default False
+        Require ``value >= 0``.
+
+    Returns
+    -------
+    float
+        ``value`` as a float.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not a finite real number, or breaks the sign requirement.
+    """
     try:
         if isinstance(value, (str, bytes, bool, complex, np.complexfloating, np.bool_)):
             raise TypeError
@@ -81,8 +123,29 @@ def check_scalar(value: object, name: str, positive: bool = False, nonnegative: 
 
 
 def check_count(value: object, name: str, minimum: int = 1, maximum: int | None = None) -> int:
-    """Return ``value`` as a Python int if it is an integer (not a bool) of at least ``minimum`` (and at most
-    ``maximum``, if given)."""
+    """Validate a count argument: an integer (not a bool) in ``minimum..maximum``.
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+    minimum : int, default 1
+        The smallest value accepted.
+    maximum : int, optional
+        The largest value accepted; None for no bound.
+
+    Returns
+    -------
+    int
+        ``value`` as a Python int.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not an integer or lies outside the range.
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise KinematicsError(f"{name} must be an integer >= {minimum}; got {_describe(value)}")
     if maximum is not None and value > maximum:
@@ -95,7 +158,25 @@ NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
 
 
 def check_name(value: object, name: str) -> str:
-    """Return ``value`` if it matches :data:`NAME_PATTERN`, else raise naming the argument ``name``."""
+    """Validate a name the package writes into URDF: it must match ``NAME_PATTERN``.
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+
+    Returns
+    -------
+    str
+        ``value``: a letter or ``_``, then letters, digits, ``_``, ``.`` or ``-``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not such a string.
+    """
     if not isinstance(value, str) or not NAME_PATTERN.fullmatch(value):
         raise KinematicsError(
             f"{name} must be a name of letters, digits, '_', '.' or '-' that starts with a letter or '_'; "
@@ -105,7 +186,25 @@ def check_name(value: object, name: str) -> str:
 
 
 def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
-    """A numpy Generator from ``rng``: None (fresh entropy), a non-negative integer seed or a Generator."""
+    """Validate a random-generator argument and return a numpy Generator.
+
+    Parameters
+    ----------
+    rng : None, int or numpy.random.Generator
+        None (fresh entropy), a non-negative integer seed, or a Generator (returned as it is).
+    name : str, default "rng"
+        The argument's name in error messages.
+
+    Returns
+    -------
+    numpy.random.Generator
+        The generator.
+
+    Raises
+    ------
+    KinematicsError
+        If ``rng`` is none of these.
+    """
     if isinstance(rng, np.random.Generator):
         return rng
     try:
@@ -119,7 +218,27 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
 
 
 def check_choice(value: object, name: str, choices: Collection[str]) -> str:
-    """Return ``value`` if it is one of ``choices``, else raise listing the valid ones."""
+    """Validate a string argument that must be one of ``choices``.
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+    choices : collection of str
+        The valid values, listed in the message.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not one of ``choices``.
+    """
     if not isinstance(value, str) or value not in choices:
         raise KinematicsError(f"{name} must be one of {', '.join(choices)}; got {value!r:.80}")
     return value
@@ -128,7 +247,20 @@ def check_choice(value: object, name: str, choices: Collection[str]) -> str:
 def rotation_errors(
     R: NDArray[np.float64],
 ) -> tuple[np.float64 | NDArray[np.float64], np.float64 | NDArray[np.float64]]:
-    """Per matrix: the largest entry of ``|RᵀR − I|`` and ``|det R − 1|``, shapes ``R.shape[:-2]``."""
+    """How far matrices are from rotations: ``max |RᵀR − I|`` and ``|det R − 1|`` per matrix.
+
+    Parameters
+    ----------
+    R : ndarray, shape (3, 3) or (..., 3, 3)
+        Finite float64 matrices.
+
+    Returns
+    -------
+    ortho : numpy.float64 or ndarray
+        The largest entry of ``|RᵀR − I|`` of each matrix, shape ``R.shape[:-2]``.
+    det : numpy.float64 or ndarray
+        ``|det R − 1|`` of each matrix, shape ``R.shape[:-2]``.
+    """
     if R.ndim == 2:  # on Python floats: a dozen numbers are cheaper there than in numpy
         *single_gram, single_det = _deviations(*zip(*R.tolist(), strict=True))
         return np.float64(max(map(abs, single_gram))), np.float64(abs(single_det))
@@ -167,7 +299,29 @@ def _dot(a: _Column, b: _Column) -> Entry:
 
 
 def check_rotation(value: ArrayLike, name: str = "R", tol: float = ROTATION_TOL, dim: int = 3) -> NDArray[np.float64]:
-    """Return a ``(dim, dim)`` or ``(N, dim, dim)`` rotation matrix: orthonormal, det +1 within ``tol``."""
+    """Validate a rotation-matrix argument: orthonormal with det +1 within ``tol``.
+
+    Parameters
+    ----------
+    value : array_like, shape (dim, dim) or (N, dim, dim)
+        The argument as given.
+    name : str, default "R"
+        The argument's name in error messages.
+    tol : float, default 1e-6
+        Largest deviation accepted in ``|RᵀR − I|`` and ``|det R − 1|`` (``ROTATION_TOL``).
+    dim : {3, 2}, default 3
+        The dimension of the rotation.
+
+    Returns
+    -------
+    ndarray, shape (dim, dim) or (N, dim, dim)
+        The rotation(s) as finite float64 (not re-orthonormalised).
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not finite, of a wrong shape, or not a rotation (a reflection included).
+    """
     R = check_array(value, name, (dim, dim))
     if dim == 2:
         R3 = np.zeros((*R.shape[:-2], 3, 3))
@@ -188,9 +342,26 @@ def check_rotation(value: ArrayLike, name: str = "R", tol: float = ROTATION_TOL,
 
 
 def check_unit_quaternion(value: ArrayLike, name: str = "q", tol: float = QUATERNION_TOL) -> NDArray[np.float64]:
-    """Return ``[w, x, y, z]`` quaternion(s) normalised to unit length.
+    """Validate a unit-quaternion argument ``[w, x, y, z]`` and normalise it.
 
-    Quaternions whose norm differs from 1 by more than ``tol`` are rejected.
+    Parameters
+    ----------
+    value : array_like, shape (4,) or (N, 4)
+        The argument as given.
+    name : str, default "q"
+        The argument's name in error messages.
+    tol : float, default 1e-6
+        Largest ``|‖q‖ − 1|`` accepted (``QUATERNION_TOL``).
+
+    Returns
+    -------
+    ndarray, shape (4,) or (N, 4)
+        The quaternion(s) normalised to unit length.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not finite, of a wrong shape, or its norm differs from 1 by more than ``tol``.
     """
     q, norm = normalised(check_array(value, name, (4,)))
     off = np.abs(norm - 1.0)
@@ -203,10 +374,30 @@ def check_unit_quaternion(value: ArrayLike, name: str = "q", tol: float = QUATER
 
 
 def check_transform(value: ArrayLike, name: str = "H", tol: float = ROTATION_TOL) -> NDArray[np.float64]:
-    """Return a ``(4, 4)`` or ``(N, 4, 4)`` homogeneous transform ``[[R, p], [0, 1]]`` (Eq. 3.133).
+    """Validate a homogeneous-transform argument ``[[R, p], [0, 1]]``, as chapter equation 3.133 writes it.
 
     One float64 4×4 array is tested on Python floats first (a dozen numbers are cheaper there than in
     numpy) and returned as it is when it passes; anything else goes through the full checks.
+
+    Parameters
+    ----------
+    value : array_like, shape (4, 4) or (N, 4, 4)
+        The argument as given.
+    name : str, default "H"
+        The argument's name in error messages.
+    tol : float, default 1e-6
+        Tolerance on the last row and on the rotation block (``ROTATION_TOL``).
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        The transform(s) as finite float64.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not finite, of a wrong shape, its last row is not ``[0, 0, 0, 1]`` or its rotation
+        block is not a rotation.
     """
     if (
         type(value) is np.ndarray
@@ -239,7 +430,27 @@ def _is_transform(rows: list[list[float]], tol: float) -> bool:
 
 
 def check_axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Return the normalised axis ``(..., 3)`` and angle ``(...)`` broadcast together; a zero axis is an error."""
+    """Validate an axis-angle pair: normalise the axis and broadcast it with the angle.
+
+    Parameters
+    ----------
+    axis : array_like, shape (3,) or (N, 3)
+        Rotation axis, non-zero.
+    angle : float or array_like, shape (N,)
+        Rotation angle [rad].
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3)
+        The unit axis, broadcast to the common batch shape.
+    angle : ndarray, shape (...)
+        The angle, broadcast to the same batch shape.
+
+    Raises
+    ------
+    KinematicsError
+        If ``axis`` is zero, an argument is not finite or of a wrong shape, or the batch sizes differ.
+    """
     k = check_array(axis, "axis", (3,))
     theta = check_array(angle, "angle", (), batch=True)
     k, norm = normalised(k)
@@ -250,7 +461,23 @@ def check_axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[NDArray[np.floa
 
 
 def check_batch(*named_shapes: tuple[str, tuple[int, ...]]) -> tuple[int, ...]:
-    """The broadcast of the batch shapes of several arguments, given as ``(name, shape)`` pairs."""
+    """The broadcast of the batch shapes of several arguments.
+
+    Parameters
+    ----------
+    *named_shapes : tuple of (str, tuple of int)
+        One ``(name, batch shape)`` pair per argument.
+
+    Returns
+    -------
+    tuple of int
+        The common batch shape.
+
+    Raises
+    ------
+    KinematicsError
+        If the batch shapes do not broadcast, naming every argument and its shape.
+    """
     try:
         return np.broadcast_shapes(*(shape for _, shape in named_shapes))
     except ValueError:
@@ -259,7 +486,25 @@ def check_batch(*named_shapes: tuple[str, tuple[int, ...]]) -> tuple[int, ...]:
 
 
 def check_fraction(value: ArrayLike, name: str = "t") -> NDArray[np.float64]:
-    """Return ``value`` as finite float64 number(s) in ``[0, 1]``: shape ``()`` or ``(N,)``."""
+    """Validate a fraction argument: finite float64 number(s) in [0, 1].
+
+    Parameters
+    ----------
+    value : float or array_like, shape (N,)
+        The argument as given.
+    name : str, default "t"
+        The argument's name in error messages.
+
+    Returns
+    -------
+    ndarray, shape () or (N,)
+        The fraction(s).
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not finite, of a wrong shape, or outside [0, 1].
+    """
     t = check_array(value, name, (), batch=True)
     outside = (t < 0.0) | (t > 1.0)
     if outside.any():

@@ -37,11 +37,35 @@ def _number(value: object, field: str) -> float:
 
 @dataclass(frozen=True)
 class DHLink:
-    """One row of a DH table: a, d [m]; alpha, theta, offset [rad] (offset [m] for prismatic).
+    """One row of a Denavit–Hartenberg table (chapter §3.7): a link and the joint that moves it.
 
-    ``joint`` is ``"revolute"`` (θ = theta + offset + q), ``"prismatic"`` (d = d + offset + q)
-    or ``"fixed"`` (no joint variable; offset must be 0, no limits). ``lower``/``upper`` bound q
-    [rad or m]; ``None`` means unbounded. ``name`` names the joint (default ``joint<k>``).
+    Immutable; the numbers are stored as floats.
+
+    Parameters
+    ----------
+    a : float
+        Link length [m], along x.
+    alpha : float
+        Link twist [rad], about x.
+    d : float
+        Link offset [m], along z.
+    theta : float
+        Joint angle [rad], about z.
+    joint : {"revolute", "prismatic", "fixed"}, default "revolute"
+        ``"revolute"``: θ = theta + offset + q; ``"prismatic"``: d = d + offset + q; ``"fixed"``: no joint
+        variable.
+    offset : float, default 0.0
+        Constant added to the joint variable [rad, or m for a prismatic joint]; 0 for a fixed link.
+    lower, upper : float, optional
+        Limits of q [rad or m]; None is unbounded (and required for a fixed link).
+    name : str, optional
+        The joint's name (default ``joint<k>`` for the k-th movable link).
+
+    Raises
+    ------
+    KinematicsError
+        If a number is not finite or beyond ±1e9, ``joint`` is not one of the types, a fixed link has an
+        offset or limits, ``lower > upper``, or ``name`` is not a valid name.
     """
 
     a: float
@@ -82,11 +106,35 @@ class DHLink:
 
 
 class DHTable:
-    """A serial arm given by DH rows (chapter §3.7); see the module docstring for the conventions.
+    """A serial arm given by Denavit–Hartenberg rows (chapter §3.7).
 
-    ``base`` (world ← frame {0}) and ``tool`` (frame {n} ← tool) are 4×4 transforms; the
-    table is immutable and its array properties return copies.
+    Forward kinematics is ``H = base · H_1(q_1) ⋯ H_n(q_n) · tool`` (chapter Eq. 3.159), each ``H_i`` the
+    transform of its row in the table's convention (see the module docstring). The table is immutable and
+    its array properties return copies.
 
+    Parameters
+    ----------
+    links : iterable of DHLink
+        The rows, from the base out; at least one.
+    convention : {"standard", "modified"}, default "standard"
+        ``"standard"``, the chapter's ``Rz(θ) Tz(d) Tx(a) Rx(α)`` (Eq. 3.162), or ``"modified"`` (Craig's)
+        ``Rx(α) Tx(a) Rz(θ) Tz(d)``, whose row i holds ``a_{i−1}, α_{i−1}, d_i, θ_i``.
+    name : str, default "dh_robot"
+        The robot's name (also the URDF's).
+    base : array_like, shape (4, 4), optional
+        Pose of frame {0} in the world; None is the identity.
+    tool : array_like, shape (4, 4), optional
+        Pose of the tool in frame {n}; None for no tool.
+
+    Raises
+    ------
+    KinematicsError
+        If ``links`` is empty or holds something other than DHLink, ``convention`` is not one of the
+        choices, ``base`` or ``tool`` is not a homogeneous transform, or joint names repeat or clash with the
+        names ``to_urdf`` generates.
+
+    Examples
+    --------
     >>> arm = DHTable([DHLink(0.5, 0, 0, 0), DHLink(0.5, 0, 0, 0)], name="planar_2r")
     >>> arm.fk([np.pi / 2, 0.0])[:2, 3].round(12)
     array([0., 1.])
@@ -120,24 +168,27 @@ class DHTable:
 
     @property
     def links(self) -> tuple[DHLink, ...]:
+        """The rows of the table, in order."""
         return self._links
 
     @property
     def convention(self) -> str:
+        """The convention of the rows, ``"standard"`` or ``"modified"``."""
         return self._convention
 
     @property
     def name(self) -> str:
+        """The robot's name."""
         return self._name
 
     @property
     def base(self) -> NDArray[np.float64]:
-        """World ← frame {0}, (4, 4)."""
+        """Pose ``(4, 4)`` of frame {0} in the world."""
         return self._base.copy()
 
     @property
     def tool(self) -> NDArray[np.float64] | None:
-        """Frame {n} ← tool, (4, 4), or None when the table has no tool."""
+        """Pose ``(4, 4)`` of the tool in frame {n}, or None when the table has no tool."""
         return None if self._tool is None else self._tool.copy()
 
     @property
@@ -147,17 +198,17 @@ class DHTable:
 
     @property
     def joint_names(self) -> tuple[str, ...]:
-        """One name per coordinate of q: ``link.name`` or ``joint<k>`` for the k-th movable link."""
+        """One name per coordinate of q: ``link.name``, or ``joint<k>`` for the k-th movable link."""
         return self._joint_names
 
     @property
     def lower(self) -> NDArray[np.float64]:
-        """Lower joint limits (dof,) [rad or m], −inf where unbounded."""
+        """Lower joint limits ``(dof,)`` [rad or m], −inf where unbounded."""
         return np.array([-np.inf if l.lower is None else l.lower for l in self._links if l.movable])
 
     @property
     def upper(self) -> NDArray[np.float64]:
-        """Upper joint limits (dof,) [rad or m], +inf where unbounded."""
+        """Upper joint limits ``(dof,)`` [rad or m], +inf where unbounded."""
         return np.array([np.inf if l.upper is None else l.upper for l in self._links if l.movable])
 
     @property
@@ -166,7 +217,23 @@ class DHTable:
         return "tool" if self._tool is not None else f"frame_{len(self._links)}"
 
     def link_transforms(self, q: ArrayLike) -> list[NDArray[np.float64]]:
-        """``H_i(q_i)`` of every link, frame {i−1} ← frame {i}: n arrays (4, 4), or (N, 4, 4) for Q (N, dof)."""
+        """The transform ``H_i(q_i)`` of every link, frame {i−1} ← frame {i}.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,) or (N, dof)
+            Joint coordinates [rad or m], one per movable link.
+
+        Returns
+        -------
+        list of ndarray
+            One array per link (fixed links included), ``(4, 4)`` or ``(N, 4, 4)``.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not finite or does not hold ``dof`` values per configuration.
+        """
         q = self._check_q(q)
         batch = q.shape[:-1]
         out, k = [], 0
@@ -183,7 +250,23 @@ class DHTable:
         return out
 
     def frames(self, q: ArrayLike) -> list[NDArray[np.float64]]:
-        """The n+1 DH frames {0}..{n} in world coordinates (base applied, tool not)."""
+        """The n + 1 DH frames {0} … {n} in world coordinates (base applied, tool not).
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,) or (N, dof)
+            Joint coordinates [rad or m].
+
+        Returns
+        -------
+        list of ndarray
+            ``n + 1`` poses, ``(4, 4)`` or ``(N, 4, 4)``.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not finite or does not hold ``dof`` values per configuration.
+        """
         transforms = self.link_transforms(q)
         current = np.broadcast_to(self._base, transforms[0].shape).copy()
         out = [current]
@@ -193,12 +276,39 @@ class DHTable:
         return out
 
     def fk(self, q: ArrayLike) -> NDArray[np.float64]:
-        """``base · H_1(q_1) ⋯ H_n(q_n) · tool`` (Eq. 3.159): q (dof,) → (4, 4); Q (N, dof) → (N, 4, 4)."""
+        """Forward kinematics of the table by its DH transforms, pure numpy.
+
+        ``base · H_1(q_1) ⋯ H_n(q_n) · tool`` (chapter Eq. 3.159): the reference that cross-checks Pinocchio.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,) or (N, dof)
+            Joint coordinates [rad or m].
+
+        Returns
+        -------
+        ndarray, shape (4, 4) or (N, 4, 4)
+            Pose of the tool (of frame {n} without one) in the world.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not finite or does not hold ``dof`` values per configuration.
+        """
         H = self.frames(q)[-1]
         return H if self._tool is None else H @ self._tool
 
     def to_urdf(self) -> str:
-        """URDF text with one link per DH frame (``frame_0``..``frame_n``, ``tool``); see :mod:`kinematics.dh.urdf`."""
+        """URDF text of the table, one link per DH frame.
+
+        The links are ``frame_0`` … ``frame_n`` (and ``tool``), under ``base_link``; Pinocchio and yourdfpy
+        both load it (layout in ``kinematics.dh.urdf``).
+
+        Returns
+        -------
+        str
+            The URDF document.
+        """
         return table_to_urdf(self)
 
     def _check_q(self, q: ArrayLike) -> NDArray[np.float64]:
@@ -232,7 +342,18 @@ def _single_transform(value: ArrayLike, name: str) -> NDArray[np.float64]:
 
 
 def reserved_names(n_links: int) -> set[str]:
-    """URDF link and joint names that ``to_urdf`` generates for a table of ``n_links`` links."""
+    """URDF link and joint names that ``to_urdf`` generates for a table of ``n_links`` links.
+
+    Parameters
+    ----------
+    n_links : int
+        Number of rows of the table.
+
+    Returns
+    -------
+    set of str
+        ``base_link``, ``tool``, ``tool_joint`` and ``frame_<k>``, ``frame_<k>_joint``, ``link_<k>``.
+    """
     names = {"base_link", "tool", "tool_joint"}
     for i in range(n_links + 1):
         names |= {f"frame_{i}", f"frame_{i}_joint", f"link_{i}"}

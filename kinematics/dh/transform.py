@@ -18,12 +18,36 @@ CONVENTIONS = ("standard", "modified")
 def dh_transform(
     a: ArrayLike, alpha: ArrayLike, d: ArrayLike, theta: ArrayLike, convention: str = "standard"
 ) -> NDArray[np.float64]:
-    """The 4×4 transform of one DH row; a, d [m], alpha, theta [rad].
+    """The 4×4 transform of one Denavit–Hartenberg row.
 
-    ``standard`` is Eq. 3.162, ``Rz(θ) Tz(d) Tx(a) Rx(α)``; ``modified`` is Craig's
-    ``Rx(α) Tx(a) Rz(θ) Tz(d)``. Each parameter is a number or a 1-D array of N numbers
-    (broadcast together), giving ``(4, 4)`` or ``(N, 4, 4)``.
+    ``"standard"`` is chapter Eq. 3.162, ``Rz(θ) Tz(d) Tx(a) Rx(α)``; ``"modified"`` is Craig's
+    ``Rx(α) Tx(a) Rz(θ) Tz(d)``.
 
+    Parameters
+    ----------
+    a : float or array_like, shape (N,)
+        Link length [m].
+    alpha : float or array_like, shape (N,)
+        Link twist [rad].
+    d : float or array_like, shape (N,)
+        Link offset [m].
+    theta : float or array_like, shape (N,)
+        Joint angle [rad].
+    convention : {"standard", "modified"}, default "standard"
+        The convention of the row.
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or (N, 4, 4)
+        The transform, the four parameters broadcast together.
+
+    Raises
+    ------
+    KinematicsError
+        If ``convention`` is not one of the choices, or a parameter is not finite or the batch sizes differ.
+
+    Examples
+    --------
     >>> dh_transform(1.0, 0.0, 0.0, np.pi / 2).round(12)[:2] + 0.0  # a 1 m link turned by 90°
     array([[ 0., -1.,  0.,  0.],
            [ 1.,  0.,  0.,  1.]])
@@ -45,7 +69,20 @@ def dh_rows_transform(
     theta: NDArray[np.float64],
     convention: str,
 ) -> NDArray[np.float64]:
-    """:func:`dh_transform` of parameters already validated and broadcast together (arrays of one shape)."""
+    """The transforms of :func:`dh_transform` for validated parameters.
+
+    Parameters
+    ----------
+    a, alpha, d, theta : ndarray
+        The row parameters [m, rad, m, rad], already validated and broadcast to one shape.
+    convention : {"standard", "modified"}
+        The convention of the rows.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+        One transform per entry.
+    """
     ct, st = np.cos(theta), np.sin(theta)
     ca, sa = np.cos(alpha), np.sin(alpha)
     H = np.zeros((*np.shape(theta), 4, 4))

@@ -23,8 +23,16 @@ where the C library cannot be asked."""
 
 
 def stack_bytes() -> int:
-    """The calling thread's stack size [bytes]: what the C library says (``pthread_getattr_np``), or, where it
-    cannot be asked, the main thread's limit (``RLIMIT_STACK``) and glibc's default for other threads."""
+    """The calling thread's stack size [bytes].
+
+    What the C library says (``pthread_getattr_np``), or, where it cannot be asked, the main thread's limit
+    (``RLIMIT_STACK``) and glibc's default for other threads.
+
+    Returns
+    -------
+    int
+        The stack size in bytes.
+    """
     size = _pthread_stack_size()
     if size:
         return size
@@ -63,5 +71,11 @@ def _pthread_stack_size() -> int:
 
 
 def tree_depth_limit() -> int:
-    """Most joints on one root-to-leaf path that the calling thread may hand to Pinocchio."""
+    """Most joints on one root-to-leaf path that the calling thread may hand to Pinocchio.
+
+    Returns
+    -------
+    int
+        ``min(MAX_TREE_DEPTH, stack_bytes() // STACK_PER_JOINT)``.
+    """
     return min(MAX_TREE_DEPTH, stack_bytes() // STACK_PER_JOINT)

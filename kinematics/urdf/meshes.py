@@ -27,8 +27,32 @@ _SCHEME = re.compile(r"[A-Za-z][A-Za-z0-9+.\-]*:")
 def resolve_mesh(
     filename: str, package_dirs: Iterable[str | os.PathLike[str]] | None = (), urdf_path: Path | None = None
 ) -> Path:
-    """Absolute path of mesh ``filename``; URDFError if it escapes its package or is not found (listing the
-    paths tried)."""
+    """Absolute path of a mesh file named in a URDF, never outside its package.
+
+    Search order for ``package://PKG/rel``: ``package_dirs``, then the folders around the URDF file (a
+    package there must hold a ``package.xml``), then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``. A
+    relative path resolves against the URDF's folder within the package that contains it.
+
+    Parameters
+    ----------
+    filename : str
+        The mesh's ``filename`` attribute: ``package://PKG/rel`` or a relative path.
+    package_dirs : iterable of str or os.PathLike, optional
+        Folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first.
+    urdf_path : pathlib.Path, optional
+        The URDF file, for relative paths and the folders around it; None for URDF text.
+
+    Returns
+    -------
+    pathlib.Path
+        The resolved path of the mesh file.
+
+    Raises
+    ------
+    URDFError
+        If ``filename`` is an absolute path or a URL, escapes its package, is relative without a URDF file,
+        or is not found (listing the paths tried).
+    """
     if not isinstance(filename, str):
         raise URDFError(f"mesh filename must be a string; got {type(filename).__name__} {filename!r:.60}")
     if "\x00" in filename:
@@ -77,8 +101,24 @@ def resolve_mesh(
 def find_package(
     package: str, package_dirs: Iterable[str | os.PathLike[str]] | None = (), near: Path | None = None
 ) -> tuple[Path | None, list[Path]]:
-    """The folder of ``package`` (None if not found) searched as for ``package://`` (``near``: the file whose
-    surroundings count, as ``urdf_path`` in :func:`resolve_mesh`), and the folders searched, in order."""
+    """The folder of a package, searched as for ``package://`` in :func:`resolve_mesh`.
+
+    Parameters
+    ----------
+    package : str
+        The package's name.
+    package_dirs : iterable of str or os.PathLike, optional
+        Folders that contain packages, searched first.
+    near : pathlib.Path, optional
+        The file whose surroundings count (``urdf_path`` of :func:`resolve_mesh`).
+
+    Returns
+    -------
+    folder : pathlib.Path or None
+        The package's folder, None if not found.
+    searched : list of pathlib.Path
+        The folders searched, in order.
+    """
     bases = _package_bases(package_dirs, near)
     for base, trusted in bases:
         for root in _roots(base, package, trusted):

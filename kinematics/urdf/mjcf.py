@@ -56,10 +56,19 @@ JOINT_TYPES = ("hinge", "slide", "free")
 
 @dataclass(frozen=True)
 class MJCF:
-    """An MJCF model checked and prepared for Pinocchio.
+    """An MJCF model checked and prepared for Pinocchio (see the module docstring).
 
-    ``text``: the prepared XML; ``limits``: joint name → (lower, upper) in rad or m (±inf where the joint
-    is not limited), for every hinge and slide joint; ``angle``: ``"degree"`` or ``"radian"``.
+    Parameters
+    ----------
+    name : str
+        The model's name (``<mujoco model>``).
+    text : str
+        The prepared XML.
+    limits : dict of str to tuple of float
+        Joint name → ``(lower, upper)`` [rad or m] of every hinge and slide joint, ±inf where the joint is not
+        limited.
+    angle : {"degree", "radian"}
+        The file's angle unit (``<compiler angle>``).
     """
 
     name: str
@@ -69,15 +78,41 @@ class MJCF:
 
 
 def read_mjcf(path: str | os.PathLike[str]) -> str:
-    """The MJCF text of the file at ``path``, its ``<include file>`` elements expanded (files within the folder
-    of ``path`` only); URDFError for a missing, unreadable or malformed file."""
+    """The MJCF text of a file, its ``<include file>`` elements expanded.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The MJCF file; included files must lie within its folder.
+
+    Returns
+    -------
+    str
+        The XML text with the includes in place.
+
+    Raises
+    ------
+    URDFError
+        If a file is missing, unreadable or malformed, or an include leaves the folder or nests too deep.
+    """
     path = Path(path)
     root = _read_file(path, path.parent.resolve(), 0, [0])
     return ET.tostring(root, encoding="unicode")
 
 
 def is_mjcf(text: str) -> bool:
-    """Whether XML ``text`` has the root element ``<mujoco>`` (a quick look at its first tag)."""
+    """Test whether XML text has the root element ``<mujoco>`` (a quick look at its first tag).
+
+    Parameters
+    ----------
+    text : str
+        XML text (or its first bytes, decoded).
+
+    Returns
+    -------
+    bool
+        True for MJCF.
+    """
     start = text.lstrip("\ufeff \t\r\n")
     while start.startswith(("<?", "<!--")):
         end = start.find("?>" if start.startswith("<?") else "-->")
@@ -112,8 +147,24 @@ def _read_file(path: Path, folder: Path, depth: int, count: list[int]) -> ET.Ele
 
 
 def parse_mjcf(text: str) -> MJCF:
-    """The checked and prepared model of MJCF ``text`` (see the module docstring); URDFError naming the first
-    problem."""
+    """Check MJCF text and prepare it for Pinocchio's parser (see the module docstring).
+
+    Parameters
+    ----------
+    text : str
+        MJCF XML text, untrusted; includes must already be expanded (:func:`read_mjcf`).
+
+    Returns
+    -------
+    MJCF
+        The prepared model and its joint limits.
+
+    Raises
+    ------
+    URDFError
+        Naming the first problem: malformed or oversized XML, a DOCTYPE/ENTITY, an include, an unsupported
+        element or joint type, a non-finite or out-of-range number, a zero axis, an inverted range.
+    """
     try:
         data = text.encode("utf-8")
     except UnicodeEncodeError as error:
@@ -341,9 +392,25 @@ def _joint(joint: ET.Element, default: dict[str, str], to_rad: float, autolimits
 
 
 def visual_mjcf(mjcf: MJCF, folder: Path | None) -> tuple[str, list[str]]:
-    """The prepared text of ``mjcf`` for reading its geoms (the viewer): mesh files found inside ``folder`` (the
-    model file's folder, where ``meshdir``/``assetdir`` point) with absolute paths; meshes that are missing or lie
-    outside it, with every geom that shows them, left out. Returns the text and the mesh files left out."""
+    """The prepared text of an MJCF model for reading its geoms (the viewer), with resolved mesh paths.
+
+    Mesh files found inside ``folder`` (the model file's folder, where ``meshdir``/``assetdir`` point) get
+    absolute paths; meshes that are missing or lie outside it are left out, with every geom that shows them.
+
+    Parameters
+    ----------
+    mjcf : MJCF
+        The prepared model (:func:`parse_mjcf`).
+    folder : pathlib.Path or None
+        The model file's folder; None for text (every mesh is left out).
+
+    Returns
+    -------
+    text : str
+        The XML text for the viewer.
+    left_out : list of str
+        The mesh files left out.
+    """
     root = parse_xml(mjcf.text.encode("utf-8"), "MJCF")
     compiler: dict[str, str] = {}
     for element in root.iter("compiler"):

@@ -68,7 +68,26 @@ _CHUNK = 1 << 16
 
 
 def read_urdf(source: str | os.PathLike[str] | bytes) -> tuple[str, Path | None]:
-    """URDF text and its file path (None for text) from a path, from XML text or from UTF-8 bytes."""
+    """URDF text and its file path, from a path, from XML text or from UTF-8 bytes.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or bytes
+        A URDF file path, URDF XML text (starting with ``<``), or UTF-8 bytes of it.
+
+    Returns
+    -------
+    text : str
+        The URDF text (a byte-order mark removed), not yet validated.
+    path : pathlib.Path or None
+        The file it was read from; None for text.
+
+    Raises
+    ------
+    URDFError
+        If the file is missing, not a regular file, larger than ``MAX_URDF_BYTES`` or not UTF-8, or
+        ``source`` is of another type.
+    """
     if isinstance(source, bytes):
         source = _decoded(_checked_size(source, "URDF bytes"), "URDF bytes")
     if isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
@@ -108,7 +127,25 @@ def _short(name: object, limit: int = 80) -> str:
 
 
 def parse_urdf(text: str) -> ET.Element:
-    """The validated ``<robot>`` element of URDF ``text``; raises URDFError naming the first problem."""
+    """Parse and validate URDF text as untrusted input; the validated ``<robot>`` element.
+
+    Parameters
+    ----------
+    text : str
+        URDF XML text.
+
+    Returns
+    -------
+    xml.etree.ElementTree.Element
+        The ``<robot>`` root element.
+
+    Raises
+    ------
+    URDFError
+        Naming the first problem (see the module docstring): declarations, unexpanded xacro, malformed or
+        oversized XML, missing or duplicate links and joints, unknown joint types, several roots, cycles,
+        zero axes, non-finite numbers, inverted limits.
+    """
     data = _checked_size(_encoded(text), "URDF text")
     if _DECLARATION.search(data):
         raise URDFError("URDF must not contain DOCTYPE or ENTITY declarations (they can expand or read files)")
@@ -140,9 +177,28 @@ def parse_urdf(text: str) -> ET.Element:
 
 
 def parse_xml(data: bytes, what: str = "URDF") -> ET.Element:
-    """The root element of XML ``data`` (``what`` names the format in messages), parsed with the limits of
-    this module: no DOCTYPE or ENTITY declaration, no XInclude or xacro element, bounded size, element count,
-    depth and attributes per element; any problem is a URDFError."""
+    """Parse XML with the limits of this module; the root element.
+
+    No DOCTYPE or ENTITY declaration, no XInclude or xacro element; bounded size, element count, depth and
+    attributes per element.
+
+    Parameters
+    ----------
+    data : bytes
+        The XML document.
+    what : str, default "URDF"
+        The format's name in messages.
+
+    Returns
+    -------
+    xml.etree.ElementTree.Element
+        The root element.
+
+    Raises
+    ------
+    URDFError
+        For any of the problems above, or malformed XML.
+    """
     if len(data) > MAX_URDF_BYTES:
         raise URDFError(f"{what} text is {len(data)} bytes; at most {MAX_URDF_BYTES} are accepted")
     if _DECLARATION.search(data):

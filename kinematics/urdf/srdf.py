@@ -31,12 +31,19 @@ MAX_STATE_VALUES = 7
 
 @dataclass(frozen=True)
 class SRDF:
-    """What the package reads of an SRDF.
+    """What the package reads of an SRDF: disabled collision pairs and named group states.
 
-    ``disabled``: the link pairs never checked for collision, each a sorted ``(link_a, link_b)``;
-    ``states``: group-state name → {joint name: its values} (one value for a revolute, continuous or
-    prismatic joint; ``x y θ`` for a planar one; ``x y z qx qy qz qw`` for a floating one);
-    ``groups``: group-state name → the groups that define it.
+    Parameters
+    ----------
+    name : str
+        The robot's name in the SRDF.
+    disabled : frozenset of tuple of str, default frozenset()
+        The link pairs never checked for collision, each a sorted ``(link_a, link_b)``.
+    states : dict, default {}
+        Group-state name → {joint name: its values}: one value [rad or m] for a revolute, continuous or
+        prismatic joint, ``x y θ`` for a planar one, ``x y z qx qy qz qw`` for a floating one.
+    groups : dict, default {}
+        Group-state name → the groups that define it.
     """
 
     name: str
@@ -46,7 +53,24 @@ class SRDF:
 
 
 def read_srdf(source: str | os.PathLike[str] | bytes) -> SRDF:
-    """The :class:`SRDF` of a file path, of SRDF XML text or of UTF-8 bytes; URDFError naming what is wrong."""
+    """Read an SRDF from a file path, from SRDF XML text or from UTF-8 bytes.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or bytes
+        A file path, XML text (starting with ``<``) or its UTF-8 bytes.
+
+    Returns
+    -------
+    SRDF
+        The disabled pairs and group states.
+
+    Raises
+    ------
+    URDFError
+        If the file is missing, unreadable or larger than ``MAX_SRDF_BYTES``, or the text is invalid
+        (see :func:`parse_srdf`).
+    """
     if isinstance(source, bytes):
         data = source
     elif isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<"):
@@ -70,7 +94,24 @@ def read_srdf(source: str | os.PathLike[str] | bytes) -> SRDF:
 
 
 def parse_srdf(data: bytes | str) -> SRDF:
-    """The :class:`SRDF` of SRDF text (bytes are UTF-8); raises URDFError naming the first problem."""
+    """Parse SRDF text as untrusted input.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The SRDF document (bytes are UTF-8).
+
+    Returns
+    -------
+    SRDF
+        The disabled pairs and group states.
+
+    Raises
+    ------
+    URDFError
+        Naming the first problem: a DOCTYPE/ENTITY, malformed or oversized XML, a missing name, a joint
+        value that is not 1 to 7 finite numbers, or one joint given two values in a state.
+    """
     if isinstance(data, str):
         data = data.encode("utf-8", errors="surrogatepass")
     if len(data) > MAX_SRDF_BYTES:

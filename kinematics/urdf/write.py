@@ -33,7 +33,18 @@ RPY: TypeAlias = tuple[float, float, float]
 
 
 def number(value: float) -> str:
-    """Shortest text that reads back as the same double; rounding noise below ZERO_SNAP becomes 0."""
+    """The shortest text that reads back as the same double; rounding noise below ``ZERO_SNAP`` becomes 0.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+
+    Returns
+    -------
+    str
+        Its text (integers without a decimal point).
+    """
     value = float(value)
     if abs(value) < ZERO_SNAP:
         return "0"
@@ -43,12 +54,34 @@ def number(value: float) -> str:
 
 
 def numbers(values: Iterable[float]) -> str:
-    """Numbers separated by spaces, as URDF attributes hold them (``xyz``, ``rpy``, ``size``)."""
+    """Numbers separated by spaces, as URDF attributes hold them (``xyz``, ``rpy``, ``size``).
+
+    Parameters
+    ----------
+    values : iterable of float
+        The numbers.
+
+    Returns
+    -------
+    str
+        Their texts (see :func:`number`), space-separated.
+    """
     return " ".join(number(v) for v in values)
 
 
 def rpy(R: NDArray[np.float64]) -> RPY:
-    """URDF ``(roll, pitch, yaw)`` of rotation R = Rz(yaw) Ry(pitch) Rx(roll); at gimbal lock one valid triple."""
+    """URDF ``(roll, pitch, yaw)`` of a rotation ``R = Rz(yaw) Ry(pitch) Rx(roll)``.
+
+    Parameters
+    ----------
+    R : ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Returns
+    -------
+    tuple of float
+        ``(roll, pitch, yaw)`` [rad]; at gimbal lock one valid triple (no warning).
+    """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GimbalLockWarning)  # one valid solution is returned, which reproduces R
         yaw, pitch, roll = matrix_to_euler(R, "ZYX", "current")
@@ -56,7 +89,20 @@ def rpy(R: NDArray[np.float64]) -> RPY:
 
 
 def origin(H: NDArray[np.float64], angles: RPY | None = None) -> str:
-    """``<origin xyz=… rpy=…/>`` of the 4×4 pose H; ``angles``, when given, is H's (roll, pitch, yaw) already."""
+    """An ``<origin xyz=… rpy=…/>`` element of a 4×4 pose.
+
+    Parameters
+    ----------
+    H : ndarray, shape (4, 4)
+        The pose.
+    angles : tuple of float, optional
+        ``H``'s ``(roll, pitch, yaw)`` [rad] when already known (exact); None computes them.
+
+    Returns
+    -------
+    str
+        The element.
+    """
     return f'<origin xyz="{numbers(H[:3, 3])}" rpy="{numbers(rpy(H[:3, :3]) if angles is None else angles)}"/>'
 
 
@@ -69,8 +115,31 @@ def joint(
     axis: Iterable[float] | None = None,
     limit: tuple[float | None, float | None] | None = None,
 ) -> list[str]:
-    """A ``<joint>`` element: ``placement`` is its ``<origin>``, ``axis`` (3,) and ``limit`` (lower, upper)
-    [rad or m] are written when given (effort and velocity as :data:`NO_LIMIT`; a None bound too)."""
+    """The lines of a ``<joint>`` element.
+
+    Parameters
+    ----------
+    name : str
+        The joint's name.
+    kind : str
+        Its URDF type (``revolute``, ``continuous``, ``prismatic``, ``fixed``, ``planar`` …).
+    parent : str
+        The parent link.
+    child : str
+        The child link.
+    placement : str
+        Its ``<origin>`` element.
+    axis : iterable of float, optional
+        The axis ``(3,)``, written when given.
+    limit : tuple of (float or None), optional
+        ``(lower, upper)`` [rad or m], written when given; effort and velocity as ``NO_LIMIT``, and a None
+        bound as ``∓NO_LIMIT``.
+
+    Returns
+    -------
+    list of str
+        The element's lines.
+    """
     lines = [f'  <joint name="{name}" type="{kind}">', f'    <parent link="{parent}"/>', f'    <child link="{child}"/>',
              f"    {placement}"]
     if axis is not None:
@@ -83,28 +152,96 @@ def joint(
 
 
 def link(name: str, visuals: list[str]) -> list[str]:
-    """A ``<link>`` element holding ``visuals`` (lines from :func:`visual`, and from :func:`collision`)."""
+    """The lines of a ``<link>`` element.
+
+    Parameters
+    ----------
+    name : str
+        The link's name.
+    visuals : list of str
+        Its ``<visual>`` and ``<collision>`` lines (from :func:`visual` and :func:`collision`).
+
+    Returns
+    -------
+    list of str
+        The element's lines (an empty element without visuals).
+    """
     return [f'  <link name="{name}"/>'] if not visuals else [f'  <link name="{name}">', *visuals, "  </link>"]
 
 
 def visual(geometry: str, placement: str, material: str, rgba: str) -> str:
-    """A ``<visual>`` of ``geometry`` (e.g. ``<box size="…"/>``) at ``placement`` (an ``<origin>``),
-    coloured ``rgba``."""
+    """A ``<visual>`` element of ``geometry`` at ``placement``, coloured ``rgba``.
+
+    Parameters
+    ----------
+    geometry : str
+        The geometry element (``<box size="…"/>``).
+    placement : str
+        Its ``<origin>`` element.
+    material : str
+        The material's name.
+    rgba : str
+        The colour, four numbers in [0, 1].
+
+    Returns
+    -------
+    str
+        The element, on one line.
+    """
     return (f"    <visual>{placement}<geometry>{geometry}</geometry>"
             f'<material name="{material}"><color rgba="{rgba}"/></material></visual>')
 
 
 def collision(geometry: str, placement: str) -> str:
-    """A ``<collision>`` of ``geometry`` at ``placement`` (an ``<origin>``), for Pinocchio's collision model."""
+    """A ``<collision>`` element of ``geometry`` at ``placement``, for Pinocchio's collision model.
+
+    Parameters
+    ----------
+    geometry : str
+        The geometry element.
+    placement : str
+        Its ``<origin>`` element.
+
+    Returns
+    -------
+    str
+        The element, on one line.
+    """
     return f"    <collision>{placement}<geometry>{geometry}</geometry></collision>"
 
 
 def comment(lines: list[str]) -> list[str]:
-    """An XML comment of ``lines``; ``--`` (not allowed inside a comment) is written ``- -``."""
+    """An XML comment of ``lines``; ``--`` (not allowed inside a comment) is written ``- -``.
+
+    Parameters
+    ----------
+    lines : list of str
+        The comment's lines.
+
+    Returns
+    -------
+    list of str
+        The comment's lines, opening and closing included.
+    """
     safe = [line.replace("--", "- -").replace("--", "- -") for line in lines]
     return [f"<!-- {safe[0]}", *(f"     {line}" for line in safe[1:]), "-->"]
 
 
 def document(name: str, header: list[str], body: list[str]) -> str:
-    """A whole URDF file: the XML declaration, the ``header`` comment, ``<robot name=…>`` around ``body``."""
+    """A whole URDF file: the XML declaration, the ``header`` comment, ``<robot name=…>`` around ``body``.
+
+    Parameters
+    ----------
+    name : str
+        The robot's name.
+    header : list of str
+        The lines of the leading comment.
+    body : list of str
+        The lines of the links and joints.
+
+    Returns
+    -------
+    str
+        The URDF text, ending with a newline.
+    """
     return "\n".join(['<?xml version="1.0"?>', *comment(header), f'<robot name="{name}">', *body, "</robot>", ""])

@@ -43,12 +43,33 @@ def expand_xacro(
     path: str | os.PathLike[str], args: Mapping[str, str] | None = None,
     package_dirs: tuple[Path, ...] = (),
 ) -> tuple[str, tuple[Path, ...]]:
-    """The URDF text that the xacro file at ``path`` expands to with ``args`` (``xacro:arg`` values,
-    ``{name: value}`` strings), and the package folders for its meshes (``package_dirs``, then the folders
-    that hold the packages ``$(find)`` found). Trusted input only (see the module docstring).
+    """Expand a xacro file to URDF text; trusted input only (see the module docstring).
 
-    A package that cannot be found is a KinematicsError naming it and the folders searched; a missing
-    argument, an expression error or malformed XML is a URDFError naming the file.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The xacro file.
+    args : mapping of str to str, optional
+        ``xacro:arg`` values, ``{name: value}``.
+    package_dirs : tuple of pathlib.Path, default ()
+        Folders that contain packages, searched first for ``$(find pkg)``.
+
+    Returns
+    -------
+    text : str
+        The expanded URDF text (then parsed as untrusted URDF by the caller).
+    package_dirs : tuple of pathlib.Path
+        The package folders for its meshes: ``package_dirs``, then the folders holding the packages that
+        ``$(find)`` found.
+
+    Raises
+    ------
+    KinematicsError
+        If a package cannot be found (naming it and the folders searched), ``args`` is not a dict of
+        strings, or the ``xacro`` package is missing.
+    URDFError
+        If the file does not exist, reads a file outside its package folders, or xacro fails (a missing
+        argument, an expression error, malformed XML).
     """
     path = Path(path)
     shown = repr(str(path))[:80]

@@ -25,9 +25,25 @@ KINDS = ("dh", "mobile_base", "mobile_manipulator")
 
 
 def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | MobileManipulator:
-    """The description in the file at ``path``: a DHTable, a MobileBase or a MobileManipulator (by its ``kind``).
+    """Load a robot description file (``robots/*.toml``), dispatching on its ``kind``.
 
     Files a description refers to (a manipulator's base and arm) are read relative to its folder.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The description file (format in ``robots/README.md``).
+
+    Returns
+    -------
+    DHTable, MobileBase or MobileManipulator
+        The description, by its ``kind`` (``"dh"``, ``"mobile_base"``, ``"mobile_manipulator"``); each has
+        ``to_urdf()``.
+
+    Raises
+    ------
+    KinematicsError
+        For any problem of the file or of the files it refers to, the message starting with the file name.
     """
     path = Path(path)
     data = read_toml(path)

@@ -20,7 +20,23 @@ LINK_OPTIONAL = ("joint", "offset", "lower", "upper", "name")
 
 
 def table_from_description(data: dict[str, Any]) -> DHTable:
-    """The :class:`~kinematics.dh.DHTable` of a parsed description (a dict as TOML gives it)."""
+    """The DH table of a parsed ``kind = "dh"`` description.
+
+    Parameters
+    ----------
+    data : dict
+        The description as TOML parses it; lengths in metres, angles in its ``angle_unit``.
+
+    Returns
+    -------
+    DHTable
+        The table, angles in radians.
+
+    Raises
+    ------
+    KinematicsError
+        If a key is unknown or missing or a value is invalid, naming the key (``links[2].alpha``).
+    """
     check_keys(data, TOP_REQUIRED, TOP_OPTIONAL, "the top level")
     string(data.get("description", ""), "description")
     to_rad = angle_unit(data)

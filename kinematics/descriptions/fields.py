@@ -35,12 +35,28 @@ ToRadians: TypeAlias = Callable[[float], float]
 
 
 def read_toml(path: str | os.PathLike[str], what: str = "description file") -> dict[str, Any]:
-    """The parsed TOML of the file at ``path``; ``what`` names it in messages.
+    """Read and parse a description file (TOML), within the limits of ``toml_limits``.
 
-    The one reader of every description file (and of the files a description refers to): a regular
-    file of at most :data:`~.toml_limits.MAX_TOML_BYTES`, read without blocking
-    (:func:`kinematics.files.read_bounded`), nesting and key lengths checked before parsing and every
-    integer after (:mod:`.toml_limits`).
+    The one reader of every description file and of the files a description refers to: a regular file of
+    at most ``MAX_TOML_BYTES``, read without blocking (``kinematics.files.read_bounded``), nesting and key
+    lengths checked before parsing and every integer after.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    what : str, default "description file"
+        The file's kind in messages.
+
+    Returns
+    -------
+    dict
+        The parsed TOML.
+
+    Raises
+    ------
+    KinematicsError
+        If the file is missing, unreadable, too large, not UTF-8 or not valid TOML, or breaks a limit.
     """
     if not _exists(path):
         raise KinematicsError(f"{what} not found: {os.fspath(path)!s:.200}")
@@ -66,7 +82,23 @@ def _exists(path: str | os.PathLike[str]) -> bool:
 
 
 def angle_unit(data: dict[str, Any]) -> ToRadians:
-    """The converter to radians for the file's ``angle_unit`` (``"rad"``, the default, or ``"deg"``)."""
+    """The converter to radians of a description's ``angle_unit``.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed description; its ``angle_unit`` is ``"rad"`` (the default) or ``"deg"``.
+
+    Returns
+    -------
+    callable
+        An angle in that unit → radians.
+
+    Raises
+    ------
+    KinematicsError
+        If ``angle_unit`` is not one of the units.
+    """
     unit = string(data.get("angle_unit", "rad"), "angle_unit")
     if unit not in ANGLE_UNITS:
         raise KinematicsError(f"angle_unit must be one of {', '.join(ANGLE_UNITS)}; got {unit!r:.80}")
@@ -80,7 +112,27 @@ def pose(section: dict[str, Any], where: str, to_rad: ToRadians) -> NDArray[np.f
 @overload
 def pose(section: object, where: str, to_rad: ToRadians) -> NDArray[np.float64] | None: ...
 def pose(section: object, where: str, to_rad: ToRadians) -> NDArray[np.float64] | None:
-    """``[base]``/``[tool]``: ``xyz`` [m] and ``rpy`` (URDF roll-pitch-yaw, R = Rz(y) Ry(p) Rx(r))."""
+    """The pose of a ``[base]`` or ``[tool]`` section: ``xyz`` [m] and URDF ``rpy``, ``R = Rz(y) Ry(p) Rx(r)``.
+
+    Parameters
+    ----------
+    section : dict or None
+        The TOML table, with the optional keys ``xyz`` and ``rpy`` (zeros by default).
+    where : str
+        The section's name in messages.
+    to_rad : callable
+        The file's angle unit → radians (:func:`angle_unit`).
+
+    Returns
+    -------
+    ndarray, shape (4, 4) or None
+        The homogeneous transform; None when ``section`` is None.
+
+    Raises
+    ------
+    KinematicsError
+        If ``section`` is not a table, has unknown keys, or a value is not 3 numbers.
+    """
     if section is None:
         return None
     if not isinstance(section, dict):
@@ -92,7 +144,24 @@ def pose(section: object, where: str, to_rad: ToRadians) -> NDArray[np.float64] 
 
 
 def check_keys(table: dict[str, Any], required: Sequence[str], optional: Sequence[str], where: str) -> None:
-    """No unknown keys and every required one in the TOML table ``table`` (named ``where``)."""
+    """Check the keys of a TOML table: every required one present, no unknown one.
+
+    Parameters
+    ----------
+    table : dict
+        The TOML table.
+    required : sequence of str
+        The keys it must have.
+    optional : sequence of str
+        The other keys it may have.
+    where : str
+        The table's name in messages.
+
+    Raises
+    ------
+    KinematicsError
+        Listing the unknown keys (and the valid ones) or the missing ones.
+    """
     unknown = sorted(set(table) - set(required) - set(optional))
     if unknown:
         valid = ", ".join((*required, *optional))
@@ -103,13 +172,42 @@ def check_keys(table: dict[str, Any], required: Sequence[str], optional: Sequenc
 
 
 def describe(value: object) -> str:
-    """The type and value of ``value``, for messages (cut to 100 characters: a hostile value stays short)."""
+    """The type and value of ``value``, for messages, cut to 100 characters.
+
+    Parameters
+    ----------
+    value : object
+        Any value (a hostile one stays short).
+
+    Returns
+    -------
+    str
+        ``"<type> <repr>"``.
+    """
     text = repr(value)
     return f"{type(value).__name__} {text if len(text) <= 100 else text[:96] + ' ...'}"
 
 
 def number(value: object, where: str) -> float:
-    """``value`` as a float: a finite TOML integer or float (not a bool)."""
+    """A finite TOML integer or float (not a bool) as a float.
+
+    Parameters
+    ----------
+    value : object
+        The TOML value.
+    where : str
+        Its key in messages.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not a number, not finite, or an integer beyond ±2**53.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise KinematicsError(f"{where} must be a number; got {describe(value)}")
     if isinstance(value, int) and not -MAX_EXACT_INT <= value <= MAX_EXACT_INT:
@@ -121,14 +219,50 @@ def number(value: object, where: str) -> float:
 
 
 def string(value: object, where: str) -> str:
-    """``value`` if it is a string."""
+    """A TOML value that must be a string.
+
+    Parameters
+    ----------
+    value : object
+        The TOML value.
+    where : str
+        Its key in messages.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not a string.
+    """
     if not isinstance(value, str):
         raise KinematicsError(f"{where} must be a string; got {describe(value)}")
     return value
 
 
 def vector(value: object, where: str) -> list[float]:
-    """``value`` as 3 floats."""
+    """A TOML array of 3 numbers as floats.
+
+    Parameters
+    ----------
+    value : object
+        The TOML value.
+    where : str
+        Its key in messages.
+
+    Returns
+    -------
+    list of float
+        The 3 numbers.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not an array of 3 finite numbers.
+    """
     if not isinstance(value, list) or len(value) != 3:
         raise KinematicsError(f"{where} must be an array of 3 numbers; got {describe(value)}")
     return [number(v, f"{where}[{i}]") for i, v in enumerate(value)]

@@ -55,8 +55,23 @@ _Description = TypeVar("_Description")
 
 @dataclass(frozen=True)
 class Wheel:
-    """One wheel: ``position`` (x, y) [m] of its ground contact and ``yaw`` [rad] of its rolling direction,
-    in the base frame."""
+    """One wheel of a mobile base, in the base frame.
+
+    Parameters
+    ----------
+    name : str
+        The wheel's name (its URDF link).
+    type : {"fixed", "steered", "caster", "omni"}
+        The kind of wheel.
+    position : tuple of float
+        ``(x, y)`` [m] of its ground contact.
+    yaw : float
+        Direction [rad] of its rolling direction (its x axis).
+    radius : float
+        Wheel radius [m].
+    width : float
+        Wheel width [m].
+    """
 
     name: str
     type: str
@@ -67,19 +82,39 @@ class Wheel:
 
     @property
     def x_axis(self) -> NDArray[np.float64]:
-        """Rolling direction in the base frame ``(2,)``."""
+        """Rolling direction ``(2,)`` in the base frame."""
         return np.array([math.cos(self.yaw), math.sin(self.yaw)])
 
     @property
     def y_axis(self) -> NDArray[np.float64]:
-        """Axle direction in the base frame ``(2,)``: the line of possible rotation centres (Fig. 3.6a)."""
+        """Axle direction ``(2,)`` in the base frame: the line of possible rotation centres (chapter figure 3.6a)."""
         return np.array([-math.sin(self.yaw), math.cos(self.yaw)])
 
 
 @dataclass(frozen=True)
 class MobileBase:
-    """A wheeled base: ``drive`` is one of ``DRIVES``; ``footprint_size`` (l, w, h) [m] of the chassis box
-    centred at ``footprint_xyz``."""
+    """A wheeled base, checked to make its drive.
+
+    Parameters
+    ----------
+    name : str
+        The base's name.
+    drive : {"differential", "ackermann", "omnidirectional"}
+        The drive its wheels make.
+    wheels : tuple of Wheel
+        The wheels, in file order.
+    footprint_size : tuple of float
+        ``(l, w, h)`` [m] of the chassis box.
+    footprint_xyz : tuple of float
+        Centre [m] of the chassis box in the base frame.
+    description : str, default ""
+        Free text.
+
+    Raises
+    ------
+    KinematicsError
+        If the wheels do not make the drive (see :attr:`drive_length`).
+    """
 
     name: str
     drive: str
@@ -94,14 +129,28 @@ class MobileBase:
         _ = self.drive_length  # the wheels must make the drive
 
     def wheels_of(self, *types: str) -> tuple[Wheel, ...]:
-        """The wheels of the given types (``WHEEL_TYPES``), in file order."""
+        """The wheels of the given types, in file order.
+
+        Parameters
+        ----------
+        *types : str
+            Wheel types (``"fixed"``, ``"steered"``, ``"caster"``, ``"omni"``).
+
+        Returns
+        -------
+        tuple of Wheel
+            The wheels of those types.
+        """
         return tuple(w for w in self.wheels if w.type in types)
 
     @property
     def drive_length(self) -> float | None:
-        """[m] The drive's parameter b: the distance between the two fixed wheels of a differential drive
-        (Eq. 3.25), the wheelbase from the rear axle to the steered axle of an Ackermann drive (Fig. 3.8);
-        None for an omnidirectional base. Raises KinematicsError if the wheels do not make the drive."""
+        """The drive's parameter b [m]; None for an omnidirectional base.
+
+        The distance between the two fixed wheels of a differential drive (chapter Eq. 3.25), or the
+        wheelbase from the rear axle to the steered axle of an Ackermann drive (Fig. 3.8). Raises
+        KinematicsError if the wheels do not make the drive.
+        """
         fixed, steered = self.wheels_of("fixed"), self.wheels_of("steered")
         if self.drive == "omnidirectional":
             if fixed or steered:
@@ -130,14 +179,39 @@ class MobileBase:
         return b
 
     def to_urdf(self) -> str:
-        """URDF text: ``world`` —``base`` (planar)→ ``base_footprint`` with the chassis and one fixed link per wheel."""
+        """URDF text of the base: ``world`` —``base`` (planar)→ ``base_footprint``, the chassis and the wheels.
+
+        Returns
+        -------
+        str
+            The URDF document; one fixed link per wheel, whose frame is the chapter's wheel frame.
+        """
         return base_to_urdf(self)
 
 
 @dataclass(frozen=True)
 class MobileManipulator:
-    """An arm (URDF text ``arm_urdf``, from a DH table ``arm_table`` or a URDF file) mounted at ``mount`` (4×4)
-    on ``base``."""
+    """An arm mounted on a mobile base.
+
+    Parameters
+    ----------
+    name : str
+        The robot's name.
+    base : MobileBase
+        The base.
+    arm_urdf : str
+        URDF text of the arm (from a DH table or a URDF file).
+    mount : ndarray, shape (4, 4)
+        Pose of the arm's root link in ``base_footprint``.
+    prefix : str, default ""
+        Prepended to the arm's link and joint names.
+    arm_table : DHTable, optional
+        The arm's DH table, when it is one.
+    description : str, default ""
+        Free text.
+    arm_path : pathlib.Path, optional
+        The arm's URDF file, when it is one: its relative and ``package://`` mesh paths resolve from there.
+    """
 
     name: str
     base: MobileBase
@@ -165,8 +239,18 @@ class MobileManipulator:
         return self.base.drive_length
 
     def to_urdf(self) -> str:
-        """URDF text: the base's tree, a fixed joint ``<prefix>mount`` from ``base_footprint`` to the arm's root,
-        the arm."""
+        """URDF text of the robot: the base, a fixed joint ``<prefix>mount`` from ``base_footprint``, the arm.
+
+        Returns
+        -------
+        str
+            The URDF document.
+
+        Raises
+        ------
+        KinematicsError
+            If the arm's names clash with the base's.
+        """
         return manipulator_to_urdf(self)
 
 
@@ -183,7 +267,24 @@ def _on_rear_axle(wheels: Sequence[Wheel], what: str) -> None:
 
 
 def base_from_description(data: dict[str, Any]) -> MobileBase:
-    """The :class:`MobileBase` of a parsed ``kind = "mobile_base"`` description."""
+    """The mobile base of a parsed ``kind = "mobile_base"`` description.
+
+    Parameters
+    ----------
+    data : dict
+        The description as TOML parses it.
+
+    Returns
+    -------
+    MobileBase
+        The base, angles in radians.
+
+    Raises
+    ------
+    KinematicsError
+        If a key is unknown or missing, a value is invalid, wheel names repeat, or the wheels do not make the
+        drive.
+    """
     check_keys(data, BASE_REQUIRED, BASE_OPTIONAL, "the top level")
     to_rad = angle_unit(data)
     drive = string(data["drive"], "drive")
@@ -229,8 +330,25 @@ def _wheel(row: dict[str, Any], where: str, to_rad: ToRadians) -> Wheel:
 
 
 def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileManipulator:
-    """The :class:`MobileManipulator` of a parsed ``kind = "mobile_manipulator"`` description; the files of its
-    base and arm are read relative to ``folder``."""
+    """The mobile manipulator of a parsed ``kind = "mobile_manipulator"`` description.
+
+    Parameters
+    ----------
+    data : dict
+        The description as TOML parses it.
+    folder : pathlib.Path
+        The description's folder, from which its base and arm files are read.
+
+    Returns
+    -------
+    MobileManipulator
+        The base with its arm.
+
+    Raises
+    ------
+    KinematicsError
+        If a key or a referenced file is invalid (naming it), or the arm's names clash with the base's.
+    """
     check_keys(data, MANIPULATOR_REQUIRED, MANIPULATOR_OPTIONAL, "the top level")
     to_rad = angle_unit(data)
     base_path = referenced_path(folder, data["base"], "base")
@@ -265,8 +383,27 @@ def manipulator_from_description(data: dict[str, Any], folder: Path) -> MobileMa
 
 
 def referenced_path(folder: Path, value: object, key: str) -> Path:
-    """The file that ``value`` (the string under ``key``) names, relative to the description's ``folder``; it must
-    stay inside that folder once every symbolic link is followed (no absolute paths, no ``..`` out of it)."""
+    """The file that a description names under ``key``, kept inside the description's folder.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The description's folder.
+    value : object
+        The TOML value: a path relative to ``folder``.
+    key : str
+        Its key in messages.
+
+    Returns
+    -------
+    pathlib.Path
+        The file's path (``folder / value``).
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not a relative path, or leads outside ``folder`` once every symbolic link is followed.
+    """
     name = string(value, key)
     if not name or "\x00" in name or os.path.isabs(name) or name.startswith("~"):
         raise KinematicsError(f"{key} must be a path relative to the description's folder; got {name!r:.80}")

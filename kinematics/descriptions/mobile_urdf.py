@@ -119,12 +119,39 @@ def _header(kind: str, name: str, detail: str) -> list[str]:
 
 
 def base_to_urdf(base: _Base) -> str:
-    """URDF text of a :class:`~kinematics.descriptions.mobile.MobileBase`."""
+    """URDF text of a mobile base (layout in the module docstring).
+
+    Parameters
+    ----------
+    base : MobileBase
+        The base.
+
+    Returns
+    -------
+    str
+        The URDF document.
+    """
     return write.document(base.name, _header("mobile-base", base.name, f"{base.drive} drive"), _base_body(base))
 
 
 def manipulator_to_urdf(manipulator: _Manipulator) -> str:
-    """URDF text of a :class:`~kinematics.descriptions.mobile.MobileManipulator`."""
+    """URDF text of a mobile manipulator (layout in the module docstring).
+
+    Parameters
+    ----------
+    manipulator : MobileManipulator
+        The robot.
+
+    Returns
+    -------
+    str
+        The URDF document.
+
+    Raises
+    ------
+    KinematicsError
+        If the arm's names clash with the base's (set ``arm.prefix``).
+    """
     arm = ET.fromstring(manipulator.arm_urdf.encode("utf-8"))
     prefix = manipulator.prefix
     kept = [e for e in arm if e.tag in ("link", "joint", "material")]

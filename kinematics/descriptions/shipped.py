@@ -19,8 +19,16 @@ SUFFIX = ".toml"
 
 @lru_cache(maxsize=1)
 def shipped_dir() -> Path | None:
-    """The folder of the shipped description files: the installed ``kinematics/_robots``, else a checkout's
-    ``robots/`` (beside the package folder, with the project's ``pyproject.toml``); None if neither exists."""
+    """The folder of the shipped description files, or None.
+
+    The installed ``kinematics/_robots``, else a checkout's ``robots/`` (beside the package folder, with the
+    project's ``pyproject.toml``).
+
+    Returns
+    -------
+    pathlib.Path or None
+        The folder; None if neither exists.
+    """
     package = Path(__file__).resolve().parents[1]
     installed, checkout = package / "_robots", package.parent / "robots"
     if installed.is_dir():
@@ -31,13 +39,35 @@ def shipped_dir() -> Path | None:
 
 
 def shipped_names() -> list[str]:
-    """Names of the shipped robots, sorted (``"planar_2r"``, ``"puma560"``, …)."""
+    """Names of the shipped robots, sorted (``"planar_2r"``, ``"puma560"`` …).
+
+    Returns
+    -------
+    list of str
+        The file stems of the shipped descriptions.
+    """
     folder = shipped_dir()
     return [] if folder is None else sorted(path.stem for path in folder.glob(f"*{SUFFIX}"))
 
 
 def shipped_path(name: str) -> Path:
-    """The description file of shipped robot ``name``; an unknown name lists the shipped ones."""
+    """The description file of a shipped robot.
+
+    Parameters
+    ----------
+    name : str
+        A name of :func:`shipped_names`.
+
+    Returns
+    -------
+    pathlib.Path
+        The file.
+
+    Raises
+    ------
+    KinematicsError
+        If ``name`` is not a shipped robot (listing the shipped ones).
+    """
     folder = shipped_dir()
     if folder is not None and name in shipped_names():
         return folder / f"{name}{SUFFIX}"

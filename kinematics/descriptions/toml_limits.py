@@ -39,11 +39,23 @@ _TOKEN_PATTERN = (
 
 
 def check_structure(text: str, where: str) -> None:
-    """Refuse ``text`` (named ``where``) if it nests deeper than MAX_NESTING or has a key of more than
-    MAX_KEY_PARTS parts.
+    """Refuse TOML text that nests too deep or has a dotted key of too many parts, before it is parsed.
 
     Outside strings and comments, a value holds at most one dot (``1.5``, ``07:32:00.25``), so the dots
     between two separators (``=``, ``,``, a bracket, a line end) count the parts of a dotted key.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    where : str
+        The file's name in messages.
+
+    Raises
+    ------
+    KinematicsError
+        If arrays or inline tables nest deeper than ``MAX_NESTING`` or a key has more than ``MAX_KEY_PARTS``
+        parts (naming the line).
     """
     depth = dots = 0
     for match in _token().finditer(text):
@@ -65,7 +77,22 @@ def check_structure(text: str, where: str) -> None:
 
 
 def check_numbers(data: Any, where: str, key: str = "") -> None:
-    """Refuse an integer anywhere in the parsed ``data`` that a 64-bit TOML integer cannot hold, naming its key."""
+    """Refuse an integer of parsed TOML that a 64-bit TOML integer cannot hold.
+
+    Parameters
+    ----------
+    data : object
+        The parsed TOML (dicts, lists and values), searched recursively.
+    where : str
+        The file's name in messages.
+    key : str, default ""
+        The key of ``data`` (for the recursion).
+
+    Raises
+    ------
+    KinematicsError
+        Naming the key of the first such integer.
+    """
     if isinstance(data, dict):
         for name, value in data.items():
             check_numbers(value, where, f"{key}.{name}" if key else str(name))

@@ -81,14 +81,36 @@ class RobotLike(Protocol):
     def jacobian(self, q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
 
 
+# robot is the self of the method Robot.jacobian_dot: the docstring documents the parameters after it
 def jacobian_dot(robot: RobotLike, q: ArrayLike, qdot: ArrayLike, frame: str | None = None,
-                 reference: str = "world") -> NDArray[np.float64]:
-    """``J̇ = dJ/dt`` (6, dof) of ``robot.jacobian(q, frame, reference)`` as q moves with velocity ``qdot``.
+                 reference: str = "world") -> NDArray[np.float64]:  # numpydoc ignore=PR01
+    """Time derivative ``J̇ = dJ/dt`` of the geometric Jacobian as q moves with velocity ``qdot``.
 
-    Rows ``[vx, vy, vz, ωx, ωy, ωz]`` like the Jacobian's; ``reference`` ``"world"`` or ``"local"``
-    as for :meth:`~kinematics.robot.Robot.jacobian`, and the derivative is of that very matrix (so
-    ``[v̇; ω̇] = J q̈ + J̇ q̇`` for ``"world"``). ``q`` and ``qdot`` are user coordinates and their rates
-    [rad/s, m/s]; continuous, planar and free joints included. Units: those of J per second.
+    Bound as ``robot.jacobian_dot(q, qdot, frame=None, reference="world")``. The derivative is of the very
+    matrix ``robot.jacobian(q, frame, reference)`` (rows ``[vx, vy, vz, ωx, ωy, ωz]``, chapter Eq. 3.212),
+    so ``[v̇; ω̇] = J q̈ + J̇ q̇`` for ``"world"``; continuous, planar and free joints included.
+
+    Parameters
+    ----------
+    q : array_like, shape (dof,)
+        Joint coordinates [rad or m].
+    qdot : array_like, shape (dof,)
+        Joint velocities [rad/s or m/s].
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    reference : {"world", "local"}, default "world"
+        As for :meth:`kinematics.Robot.jacobian`.
+
+    Returns
+    -------
+    ndarray, shape (6, dof)
+        ``J̇``, in the units of J per second.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` or ``qdot`` is not ``dof`` finite numbers, ``frame`` is unknown or ``reference`` is not one
+        of the choices.
     """
     q = robot.check_q(q)
     qdot = robot.check_q(qdot, "qdot")
@@ -112,16 +134,40 @@ def _same_coordinates(coordinates: CoordinatesLike) -> bool:
     return all(joint.kind in ("revolute", "prismatic") for joint in coordinates.joints)
 
 
+# robot is the self of the method Robot.analytic_jacobian: the docstring documents the parameters after it
 def analytic_jacobian(robot: RobotLike, q: ArrayLike, frame: str | None = None, order: str = "ZYX",
-                      euler_frame: str = "current", lock_tol: float = LOCK_TOL) -> NDArray[np.float64]:
-    """The analytic Jacobian (6, dof): rows ``[ẋ, ẏ, ż, α̇, β̇, γ̇]`` per unit joint rate.
+                      euler_frame: str = "current",
+                      lock_tol: float = LOCK_TOL) -> NDArray[np.float64]:  # numpydoc ignore=PR01
+    """The analytic Jacobian: rows ``[ẋ, ẏ, ż, α̇, β̇, γ̇]`` per unit joint rate.
 
-    Rows 0–2 are the velocity of the origin of ``frame`` in world axes (those of the geometric
-    world Jacobian); rows 3–5 the rates of the Euler angles ``matrix_to_euler(R, order, euler_frame)``
-    of its orientation R, ``E⁻¹ J_ω`` (see :func:`~kinematics.spatial.euler.euler_rate_matrix`).
-    Near gimbal lock these rates grow like ``1/cos β`` (``1/sin β`` for proper Euler orders); at
-    lock — where :func:`~kinematics.spatial.matrix_to_euler` would warn ``GimbalLockWarning``
-    (within ``lock_tol``) — they do not exist and a :class:`~kinematics.errors.KinematicsError` says so.
+    Bound as ``robot.analytic_jacobian(q, frame=None, order="ZYX", euler_frame="current")``. Rows 0–2 are the
+    velocity of the origin of ``frame`` in world axes (those of the geometric world Jacobian); rows 3–5 the
+    rates of the Euler angles ``matrix_to_euler(R, order, euler_frame)`` of its orientation R, ``E⁻¹ J_ω``
+    (chapter Eqs. 3.80–3.82). Near gimbal lock these rates grow like ``1/cos β`` (``1/sin β`` for proper
+    Euler orders); at lock they do not exist.
+
+    Parameters
+    ----------
+    q : array_like, shape (dof,)
+        Joint coordinates [rad or m].
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    order : str, default "ZYX"
+        One of the 12 Euler orders, as for :func:`kinematics.matrix_to_euler`.
+    euler_frame : {"current", "fixed"}, default "current"
+        The Euler frame, as ``frame`` of :func:`kinematics.matrix_to_euler`.
+    lock_tol : float, default 1e-10
+        Gimbal-lock threshold, as for :func:`kinematics.matrix_to_euler`.
+
+    Returns
+    -------
+    ndarray, shape (6, dof)
+        The analytic Jacobian [m/s and rad/s per rad/s or m/s].
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is at gimbal lock of the chosen angles (within ``lock_tol``), or an argument is invalid.
     """
     i, j, k = map("XYZ".index, check_choice(order, "order", ORDERS))
     check_choice(euler_frame, "euler_frame", FRAMES)

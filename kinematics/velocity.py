@@ -45,12 +45,33 @@ class RobotLike(Protocol):
 def point_velocity(
     v_B: ArrayLike, R_B: ArrayLike, omega_B: ArrayLike, p_A_B: ArrayLike, v_A_B: ArrayLike = (0.0, 0.0, 0.0)
 ) -> NDArray[np.float64]:
-    """Velocity ``V_A^G`` [m/s] of a point A seen from the fixed frame {G} (Eq. 3.195).
+    """Velocity of a point A seen from the fixed frame {G}, through a moving frame {B}.
 
-    ``V_A^G = V_B^G + R_B^G V_A^B + Ω_B^G × R_B^G P_A^B``: frame {B} has origin velocity
-    ``v_B`` [m/s], orientation ``R_B`` and angular velocity ``omega_B`` [rad/s], all in {G};
-    A sits at ``p_A_B`` [m] and moves with ``v_A_B`` [m/s], both in {B} coordinates. With
-    ``omega_B = 0`` this is Eq. 3.192; with ``v_B = v_A_B = 0`` it is Eq. 3.194.
+    ``V_A^G = V_B^G + R_B^G V_A^B + Ω_B^G × R_B^G P_A^B`` (chapter Eq. 3.195); with ``omega_B = 0`` this is
+    Eq. 3.192, with ``v_B = v_A_B = 0`` Eq. 3.194.
+
+    Parameters
+    ----------
+    v_B : array_like, shape (3,) or (N, 3)
+        Velocity [m/s] of the origin of {B}, in {G}.
+    R_B : array_like, shape (3, 3) or (N, 3, 3)
+        Orientation ``R_B^G`` of {B} in {G}.
+    omega_B : array_like, shape (3,) or (N, 3)
+        Angular velocity [rad/s] of {B}, in {G}.
+    p_A_B : array_like, shape (3,) or (N, 3)
+        Position [m] of A in {B} coordinates.
+    v_A_B : array_like, shape (3,) or (N, 3), default (0, 0, 0)
+        Velocity [m/s] of A relative to {B}, in {B} coordinates.
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        ``V_A^G`` [m/s].
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not finite or of a wrong shape, or ``R_B`` is not a rotation.
     """
     v_B, omega_B = check_array(v_B, "v_B", (3,)), check_array(omega_B, "omega_B", (3,))
     p, v_A = check_array(p_A_B, "p_A_B", (3,)), check_array(v_A_B, "v_A_B", (3,))
@@ -67,18 +88,32 @@ def _matrix(J: ArrayLike) -> NDArray[np.float64]:
 
 
 def inverse_velocity(J: ArrayLike, xdot: ArrayLike, method: str = "pinv", damping: float = 0.0) -> NDArray[np.float64]:
-    """Joint velocities ``q̇`` (n,) for a task velocity ``ẋ`` (m,) through ``J`` (m, n) (Eq. 3.223).
+    """Joint velocities ``q̇`` for a task velocity ``ẋ`` through a Jacobian.
 
-    ``method``:
+    Parameters
+    ----------
+    J : array_like, shape (m, n) or (N, m, n)
+        The Jacobian (any rows, e.g. the 6 × dof manipulator Jacobian).
+    xdot : array_like, shape (m,) or (N, m)
+        Task velocity ``J q̇`` ([m/s] and [rad/s] for the rows of a manipulator Jacobian).
+    method : {"pinv", "inverse", "transpose", "dls"}, default "pinv"
+        ``"inverse"``: ``J⁻¹ ẋ`` (chapter Eq. 3.223), J square and of full rank; ``"pinv"``: ``J⁺ ẋ``, the
+        least-squares, minimum-norm solution; ``"transpose"``: ``Jᵀ ẋ``, the chapter's cheap stand-in for
+        ``J⁻¹`` (a descent direction of ``|ẋ − J q̇|²``, not a solution); ``"dls"``: damped least squares
+        ``Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ``, which stays bounded near singularities.
+    damping : float, default 0.0
+        ``λ`` [units of J] of ``"dls"``, > 0 there; must be 0 for the other methods.
 
-    * ``"inverse"``: ``J⁻¹ ẋ`` (Eq. 3.223); ``J`` must be square and of full rank;
-    * ``"pinv"``: ``J⁺ ẋ``, the least-squares, minimum-norm solution;
-    * ``"transpose"``: ``Jᵀ ẋ``, the chapter's cheap stand-in for ``J⁻¹`` (a descent direction
-      of ``|ẋ − J q̇|²``, not a solution);
-    * ``"dls"``: damped least squares ``Jᵀ (J Jᵀ + λ² I)⁻¹ ẋ`` with ``λ = damping > 0``, which
-      stays bounded near singularities.
+    Returns
+    -------
+    ndarray, shape (n,) or (N, n)
+        ``q̇`` [rad/s or m/s].
 
-    ``damping`` [same units as J] is used by ``"dls"`` only and must be 0 for the others.
+    Raises
+    ------
+    KinematicsError
+        If ``method`` is unknown, ``damping`` does not suit it, the shapes do not match, or ``"inverse"`` is
+        given a non-square or rank-deficient J (a singular configuration).
     """
     check_choice(method, "method", METHODS)
     J = _matrix(J)
@@ -113,10 +148,26 @@ def _apply(A: NDArray[np.floating[Any]], x: NDArray[np.floating[Any]]) -> NDArra
 
 
 def null_space(J: ArrayLike, tol: float = NULL_SPACE_TOL) -> NDArray[np.float64]:
-    """Orthonormal basis ``N`` (n, k) of the null space of ``J`` (m, n): ``J N = 0``, ``Nᵀ N = I``.
+    """Orthonormal basis ``N`` of the null space of ``J``: ``J N = 0``, ``Nᵀ N = I``.
 
-    ``k = n − rank J``, the rank counting singular values above ``tol`` times the largest one.
     Joint velocities ``q̇ = N z`` move the joints without moving the task (§3.9.3, redundancy).
+
+    Parameters
+    ----------
+    J : array_like, shape (m, n)
+        The Jacobian.
+    tol : float, default 1e-10
+        Singular values at most ``tol`` times the largest one count as zero (``NULL_SPACE_TOL``).
+
+    Returns
+    -------
+    ndarray, shape (n, k)
+        The basis, ``k = n − rank J`` columns.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is empty, not finite or not 2-D, or ``tol`` is negative.
     """
     J = check_array(J, "J", (None, None), batch=False)
     if 0 in J.shape:
@@ -131,17 +182,50 @@ def manipulability(J: ArrayLike) -> np.float64 | NDArray[np.float64]:
     """Yoshikawa's manipulability ``w = sqrt(det(J Jᵀ))``, the product of the singular values of J.
 
     ``w`` is proportional to the volume of the velocity ellipsoid ``{J q̇ : |q̇| <= 1}`` and is zero
-    exactly at a singular configuration. For a J with more rows than columns (e.g. the 6 × 2
-    Jacobian of a planar 2R arm) ``det(J Jᵀ)`` vanishes identically; the product of the singular
-    values, ``sqrt(det(Jᵀ J))``, is returned instead — select the task rows first (``J[[0, 1]]``)
-    to measure the chapter's ``J_V``. Returns a float, or an array ``(N,)`` for a batch.
+    exactly at a singular configuration. For a J with more rows than columns (the 6 × 2 Jacobian of a
+    planar 2R arm) ``det(J Jᵀ)`` vanishes identically; the product of the singular values,
+    ``sqrt(det(Jᵀ J))``, is returned instead — select the task rows first (``J[[0, 1]]``) to measure the
+    chapter's ``J_V``.
+
+    Parameters
+    ----------
+    J : array_like, shape (m, n) or (N, m, n)
+        The Jacobian(s).
+
+    Returns
+    -------
+    numpy.float64 or ndarray, shape (N,)
+        The manipulability, in the units of J to the power ``min(m, n)``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is empty, not finite or of a wrong shape.
     """
     s = np.linalg.svd(_matrix(J), compute_uv=False)
     return np.prod(s, axis=-1)
 
 
 def is_singular(J: ArrayLike, tol: float = SINGULARITY_TOL) -> bool | NDArray[np.bool_]:
-    """True where the smallest singular value of ``J`` (of its min(m, n)) is below ``tol``, i.e. J loses rank."""
+    """Test whether ``J`` loses rank: its smallest singular value (of min(m, n)) is below ``tol``.
+
+    Parameters
+    ----------
+    J : array_like, shape (m, n) or (N, m, n)
+        The Jacobian(s).
+    tol : float, default 1e-6
+        Threshold [units of J] on the smallest singular value (``SINGULARITY_TOL``).
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (N,)
+        True where singular.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is empty, not finite or of a wrong shape, or ``tol`` is negative.
+    """
     tol = check_scalar(tol, "tol", nonnegative=True)
     s = np.linalg.svd(_matrix(J), compute_uv=False)
     singular = s[..., -1] < tol
@@ -149,7 +233,25 @@ def is_singular(J: ArrayLike, tol: float = SINGULARITY_TOL) -> bool | NDArray[np
 
 
 def task_rows(J: NDArray[np.float64], rows: Sequence[int] | None = None) -> NDArray[np.float64]:
-    """The rows ``rows`` (distinct indices into the 6 rows ``[vx, vy, vz, ωx, ωy, ωz]``) of ``J``; None keeps all."""
+    """Select task rows of a Jacobian; None keeps all.
+
+    Parameters
+    ----------
+    J : ndarray, shape (..., 6, n)
+        Jacobian(s) with rows ``[vx, vy, vz, ωx, ωy, ωz]``.
+    rows : sequence of int, optional
+        Distinct row indices in 0..5 (``(0, 1)`` for the planar ``J_V`` of chapter Eq. 3.208).
+
+    Returns
+    -------
+    ndarray, shape (..., len(rows), n)
+        The selected rows.
+
+    Raises
+    ------
+    KinematicsError
+        If ``rows`` are not distinct integers in 0..5.
+    """
     if rows is None:
         return J
     try:
@@ -169,7 +271,20 @@ def task_rows(J: NDArray[np.float64], rows: Sequence[int] | None = None) -> NDAr
 
 
 def pose_error(H_target: NDArray[np.float64], H: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``[p* − p; log(R* Rᵀ)]`` (6,): position [m] and rotation-vector [rad] error in world axes."""
+    """Pose error ``[p* − p; log(R* Rᵀ)]``: position and rotation vector in world axes.
+
+    Parameters
+    ----------
+    H_target : ndarray, shape (4, 4)
+        The target pose.
+    H : ndarray, shape (4, 4)
+        The current pose.
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        Position error [m] then rotation-vector error [rad].
+    """
     return np.concatenate([H_target[:3, 3] - H[:3, 3], matrix_to_rotvec(H_target[:3, :3] @ H[:3, :3].T)])
 
 
@@ -177,17 +292,47 @@ def null_space_motion(robot: RobotLike, q: ArrayLike, steps: int, step: float = 
                       joints: ArrayLike | None = None, rows: Sequence[int] | None = None,
                       direction: ArrayLike | None = None, tol: float = POSE_TOL,
                       max_corrections: int = 10) -> NDArray[np.float64]:
-    """Self-motion of a redundant arm: a joint path ``(steps + 1, dof)`` along which ``frame`` stays put.
+    """Self-motion of a redundant arm: a joint path along which ``frame`` stays put.
 
-    A predictor–corrector continuation on the set ``{q : fk(q) = fk(q0)}``. Predictor: a step of
-    length ``step`` [rad or m, joint-space norm] along the null space of the world Jacobian
-    (§3.9.3): the previous direction (at first ``direction``, default the first null-space
-    basis vector) projected onto the current null space, so the path does not turn back.
-    Corrector: Newton steps ``Δq = J⁺ e`` on the pose error ``e`` (position, rotation vector)
-    until ``|e| <= tol``, which removes the drift a straight step makes on the curved set.
-    ``joints`` (indices into q, default all) are the joints allowed to move; the others stay fixed.
-    ``rows`` (see :func:`task_rows`) restricts the task, e.g. ``(0, 1)`` holds only the x, y
-    position of a planar arm's tip. Joint limits are not enforced.
+    A predictor–corrector continuation on the set ``{q : fk(q) = fk(q0)}``. Predictor: a step of length
+    ``step`` along the null space of the world Jacobian (§3.9.3): the previous direction (at first
+    ``direction``, default the first null-space basis vector) projected onto the current null space, so
+    the path does not turn back. Corrector: Newton steps ``Δq = J⁺ e`` on the pose error ``e`` until
+    ``|e| <= tol``, which removes the drift a straight step makes on the curved set. Joint limits are
+    not enforced.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``dof``, ``ee_frame``, ``fk``, ``jacobian`` are used).
+    q : array_like, shape (dof,)
+        The start configuration [rad or m].
+    steps : int
+        Number of steps (>= 0).
+    step : float, default 0.01
+        Step length [rad or m, joint-space norm], > 0.
+    frame : str, optional
+        The frame held still; None is ``robot.ee_frame``.
+    joints : array_like of int, optional
+        Indices into q of the joints allowed to move; None is all.
+    rows : sequence of int, optional
+        Task rows held (see :func:`task_rows`): ``(0, 1)`` holds only the x, y position of a planar arm's tip.
+    direction : array_like, shape (len(joints),), optional
+        The first direction; None is the first null-space basis vector.
+    tol : float, default 1e-13
+        Pose error [m, rad] to which each step is corrected (``POSE_TOL``).
+    max_corrections : int, default 10
+        Most Newton steps per step.
+
+    Returns
+    -------
+    ndarray, shape (steps + 1, dof)
+        The path, starting at ``q``.
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is invalid, or the Jacobian has no null space (or ``direction`` no component in it).
     """
     # ndarray.copy() is Any to mypy on Python 3.10 (numpy's stubs use typing.Self)
     q = cast("NDArray[np.float64]", check_array(q, "q", (robot.dof,), batch=False).copy())

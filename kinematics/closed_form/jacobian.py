@@ -18,12 +18,31 @@ if TYPE_CHECKING:
 def geometric_jacobian(
     axes: ArrayLike, origins: ArrayLike, kinds: Iterable[str], p_end: ArrayLike
 ) -> NDArray[np.float64]:
-    """The column-by-column manipulator Jacobian ``(6, n)`` of Eqs. 3.213–3.217, rows linear first.
+    """The column-by-column manipulator Jacobian of any chain, rows linear first.
 
-    ``axes (n, 3)`` are the unit joint axes ``ẑ_{i−1}`` in world axes, ``origins (n, 3)``
-    points on them (``P_{i−1}``) [m], ``kinds`` one of ``"revolute"`` / ``"prismatic"`` per
-    joint, ``p_end (3,)`` the point whose velocity is wanted (``P_n``) [m]. A revolute joint
-    contributes ``[ẑ × (P_n − P_{i−1}); ẑ]`` (Eq. 3.217), a prismatic one ``[ẑ; 0]`` (Eq. 3.214).
+    Chapter Eqs. 3.213–3.217: a revolute joint contributes ``[ẑ × (P_n − P_{i−1}); ẑ]`` (Eq. 3.217), a
+    prismatic one ``[ẑ; 0]`` (Eq. 3.214).
+
+    Parameters
+    ----------
+    axes : array_like, shape (n, 3)
+        Unit joint axes ``ẑ_{i−1}`` in world axes.
+    origins : array_like, shape (n, 3)
+        A point ``P_{i−1}`` [m] on each axis.
+    kinds : iterable of str
+        ``"revolute"`` or ``"prismatic"``, one per joint.
+    p_end : array_like, shape (3,)
+        The point ``P_n`` [m] whose velocity is wanted.
+
+    Returns
+    -------
+    ndarray, shape (6, n)
+        The Jacobian, rows ``[vx, vy, vz, ωx, ωy, ωz]``.
+
+    Raises
+    ------
+    KinematicsError
+        If the shapes do not match or ``kinds`` holds another kind.
     """
     axes = check_array(axes, "axes", (None, 3), batch=False)
     origins = check_array(origins, "origins", (len(axes), 3), batch=False)
@@ -40,11 +59,28 @@ def geometric_jacobian(
 
 
 def dh_geometric_jacobian(table: DHTable, q: ArrayLike) -> NDArray[np.float64]:
-    """Eqs. 3.213–3.217 applied to the DH frames of ``table`` at ``q``: ``(6, dof)`` at the end frame.
+    """The column-by-column Jacobian of a DH table at its end frame.
 
-    Joint i moves about (or along) ``ẑ_{i−1}`` through the origin of DH frame {i−1}
-    (standard convention) or about ``ẑ_i`` through frame {i} (modified convention); the
-    point is the origin of ``table.fk(q)`` (tool included).
+    Chapter Eqs. 3.213–3.217 on the DH frames: joint i moves about (or along) ``ẑ_{i−1}`` through the
+    origin of DH frame {i−1} (standard convention) or about ``ẑ_i`` through frame {i} (modified convention);
+    the point is the origin of ``table.fk(q)`` (tool included).
+
+    Parameters
+    ----------
+    table : DHTable
+        The arm.
+    q : array_like, shape (dof,)
+        Joint coordinates [rad or m].
+
+    Returns
+    -------
+    ndarray, shape (6, dof)
+        The world Jacobian, rows ``[vx, vy, vz, ωx, ωy, ωz]``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not ``dof`` finite numbers.
     """
     frames = table.frames(q)
     H_end = table.fk(q)

@@ -53,8 +53,27 @@ def _ur_parameters(arm: str | ArrayLike) -> tuple[float, ...]:
 
 
 def ur_fk(q: ArrayLike, arm: str | ArrayLike = "ur5") -> NDArray[np.float64]:
-    """Pose (4, 4) of DH frame {6} in frame {0} of a UR arm at ``q`` (6,) [rad]: the product of its six
-    standard DH transforms multiplied out by hand (see :func:`_fk_entries`)."""
+    """Pose of DH frame {6} in frame {0} of a Universal Robots arm, multiplied out by hand.
+
+    The product of its six standard DH transforms (chapter Eq. 3.162), written entry by entry.
+
+    Parameters
+    ----------
+    q : array_like, shape (6,)
+        Joint angles [rad].
+    arm : str or array_like, default "ur5"
+        A name in ``UR_PARAMETERS`` (``"ur3"``, ``"ur5"``, ``"ur10"``) or ``(d1, a2, a3, d4, d5, d6)`` [m].
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+        The pose.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not 6 finite numbers or ``arm`` is unknown (or has a2, a3 or d5 zero).
+    """
     q = check_array(q, "q", (6,), batch=False)
     q1, q2, q3, q4, q5, q6 = q.tolist()
     H = _fk_entries(cos(q1), sin(q1), cos(q2), sin(q2), cos(q3), sin(q3),
@@ -160,17 +179,36 @@ def ur_ik(
     upper: ArrayLike | None = None,
     tol: float = UR_RESIDUAL_TOL,
 ) -> NDArray[np.float64]:
-    """Every joint vector (k, 6) [rad], k <= 8, that puts DH frame {6} of a UR arm at ``target`` (4, 4).
+    """Every joint vector that puts DH frame {6} of a Universal Robots arm at ``target``.
 
-    ``target`` is the pose of frame {6} in DH frame {0} (for example-robot-data's ``ur5``: of
-    ``tool0`` in the ``base`` link, see :func:`ur_fk`). ``arm`` is a name in ``UR_PARAMETERS``
-    or a tuple ``(d1, a2, a3, d4, d5, d6)`` [m]. The branches are shoulder (θ1), wrist (±θ5) and
-    elbow (±θ3). Each solution is checked by forward kinematics (:func:`ur_fk`) and dropped if an
-    entry of its pose misses the target by more than ``tol``; with ``lower``/``upper`` (6,) [rad]
-    each angle is moved by ±2π into the limits, and a solution that cannot be is dropped. Angles
-    are in (−π, π] where no limit moves them. At a wrist singularity (sin θ5 = 0) only θ4 + θ6 is
-    determined and θ6 = 0 is returned. An unreachable target gives an empty (0, 6) array.
+    The branches are shoulder (θ1), wrist (±θ5) and elbow (±θ3): joints 2–4 parallel make joints 2–3 a
+    planar 2R problem (chapter Eqs. 3.170–3.184). Each solution is checked by forward kinematics
+    (:func:`ur_fk`). At a wrist singularity (sin θ5 = 0) only θ4 + θ6 is determined and θ6 = 0 is returned.
     For many targets, :func:`ur_ik_batch` is vectorised.
+
+    Parameters
+    ----------
+    target : array_like, shape (4, 4)
+        Pose of frame {6} in DH frame {0} (for example-robot-data's ``ur5``: of ``tool0`` in ``base``).
+    arm : str or array_like, default "ur5"
+        A name in ``UR_PARAMETERS`` or ``(d1, a2, a3, d4, d5, d6)`` [m].
+    lower, upper : array_like, shape (6,), optional
+        Joint limits [rad] (±inf for none): each angle is moved by ±2π into them, and a solution that cannot
+        be is dropped.
+    tol : float, default 1e-9
+        Largest entry of ``|ΔH|`` of a kept solution (``UR_RESIDUAL_TOL``).
+
+    Returns
+    -------
+    ndarray, shape (k, 6)
+        The solutions [rad], ``k <= 8``, angles in (−π, π] where no limit moves them; ``(0, 6)`` for an
+        unreachable target.
+
+    Raises
+    ------
+    KinematicsError
+        If ``target`` is not a homogeneous transform, ``arm`` is unknown, the limits are invalid or inverted,
+        or ``tol`` is not > 0.
     """
     d1, a2, a3, d4, d5, d6 = params = _ur_parameters(arm)
     tol = _tol(tol)
@@ -234,12 +272,33 @@ def ur_ik_batch(
     upper: ArrayLike | None = None,
     tol: float = UR_RESIDUAL_TOL,
 ) -> NDArray[np.float64]:
-    """:func:`ur_ik` for many targets at once, vectorised: ``targets`` (N, 4, 4) → (N, 8, 6) [rad].
+    """Every branch of :func:`ur_ik` for many targets at once, vectorised.
 
-    Row ``8·n + b`` of the flattened result is branch b (shoulder θ1, wrist ±θ5, elbow ±θ3, in the
-    order of :func:`ur_ik`) for target n, or NaN where that branch has no solution, misses the target
-    by more than ``tol`` (checked by forward kinematics) or cannot be brought into the limits. Unlike
-    :func:`ur_ik`, branches that coincide (at the boundary of a branch's range) are not merged.
+    Row ``8·n + b`` of the flattened result is branch b (shoulder θ1, wrist ±θ5, elbow ±θ3, in the order of
+    :func:`ur_ik`) for target n. Unlike :func:`ur_ik`, branches that coincide (at the boundary of a
+    branch's range) are not merged.
+
+    Parameters
+    ----------
+    targets : array_like, shape (N, 4, 4)
+        Poses of frame {6} in DH frame {0}.
+    arm : str or array_like, default "ur5"
+        A name in ``UR_PARAMETERS`` or ``(d1, a2, a3, d4, d5, d6)`` [m].
+    lower, upper : array_like, shape (6,), optional
+        Joint limits [rad], as for :func:`ur_ik`.
+    tol : float, default 1e-9
+        Residual tolerance, as for :func:`ur_ik`.
+
+    Returns
+    -------
+    ndarray, shape (N, 8, 6)
+        The branches [rad]; NaN where a branch has no solution, misses the target by more than ``tol`` or
+        cannot be brought into the limits.
+
+    Raises
+    ------
+    KinematicsError
+        As :func:`ur_ik`.
     """
     params = _ur_parameters(arm)
     tol = _tol(tol)

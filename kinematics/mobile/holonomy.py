@@ -42,7 +42,24 @@ found)."""
 def directional_derivative(
     f: VectorField, q: ArrayLike, direction: ArrayLike, step: float = DIFFERENCE_STEP
 ) -> NDArray[np.float64]:
-    """``Df(q) · direction`` by a central difference along ``direction``."""
+    """Directional derivative ``Df(q) · direction`` of a vector field, by a central difference.
+
+    Parameters
+    ----------
+    f : callable
+        The vector field, ``q → (n,)``.
+    q : array_like, shape (n,)
+        The configuration.
+    direction : array_like, shape (n,)
+        The direction; zero gives zero.
+    step : float, default 1e-4
+        Difference step along the unit direction, in q's units (``DIFFERENCE_STEP``).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The derivative.
+    """
     q, direction = np.asarray(q, dtype=float), np.asarray(direction, dtype=float)
     size = np.linalg.norm(direction)
     if size == 0.0:
@@ -52,7 +69,23 @@ def directional_derivative(
 
 
 def lie_bracket(f: VectorField, g: VectorField, step: float = DIFFERENCE_STEP) -> VectorField:
-    """The vector field ``[f, g](q) = Dg(q) f(q) − Df(q) g(q)``."""
+    """The Lie bracket ``[f, g](q) = Dg(q) f(q) − Df(q) g(q)`` of two vector fields.
+
+    Switching between the two motions nets ``[f, g] · t²`` (forward along f, along g, back along f, back
+    along g), the direction that decides holonomy (§3.2.1).
+
+    Parameters
+    ----------
+    f, g : callable
+        Vector fields, ``q → (n,)``.
+    step : float, default 1e-4
+        Difference step of the derivatives (``DIFFERENCE_STEP``).
+
+    Returns
+    -------
+    callable
+        The bracket, a vector field ``q → (n,)``.
+    """
 
     def bracket(q: ArrayLike) -> NDArray[np.float64]:
         q = np.asarray(q, dtype=float)
@@ -62,8 +95,21 @@ def lie_bracket(f: VectorField, g: VectorField, step: float = DIFFERENCE_STEP) -
 
 
 def span_rank(vectors: ArrayLike, tol: float = RANK_TOL) -> int:
-    """Rank of the columns of ``vectors`` ``(n, k)``, each normalised first; columns shorter than ``tol``
-    are zero."""
+    """Rank of a set of vectors, each normalised first; vectors shorter than ``tol`` count as zero.
+
+    Parameters
+    ----------
+    vectors : array_like, shape (n, k)
+        The vectors, as columns.
+    tol : float, default 1e-6
+        Length below which a column is zero, and singular-value threshold of the normalised span
+        (``RANK_TOL``).
+
+    Returns
+    -------
+    int
+        The rank.
+    """
     vectors = np.asarray(vectors, dtype=float)
     if vectors.size == 0:
         return 0
@@ -77,12 +123,32 @@ def span_rank(vectors: ArrayLike, tol: float = RANK_TOL) -> int:
 def lie_algebra_rank(
     fields: Sequence[VectorField], q: ArrayLike, tol: float = RANK_TOL, step: float = DIFFERENCE_STEP
 ) -> int:
-    """Dimension at ``q`` of the span of ``fields`` and all their iterated Lie brackets.
+    """Dimension at ``q`` of the span of vector fields and all their iterated Lie brackets.
 
-    Brackets are added level by level, ``[g_i, b]`` for every field g_i and every bracket b of
-    the previous level (these left-nested brackets span the whole Lie algebra), until the
-    rank reaches ``len(q)`` or a level adds no direction (then the span is closed under
-    brackets and no deeper level can add one; ``q`` should be a generic configuration).
+    Brackets are added level by level, ``[g_i, b]`` for every field g_i and every bracket b of the previous
+    level (these left-nested brackets span the whole Lie algebra), until the rank reaches ``len(q)`` or a
+    level adds no direction (then the span is closed under brackets and no deeper level can add one).
+
+    Parameters
+    ----------
+    fields : sequence of callable
+        The vector fields, ``q → (n,)``: the columns ``g_i`` of ``G(q)`` (chapter Eq. 3.5).
+    q : array_like, shape (n,)
+        A generic configuration.
+    tol : float, default 1e-6
+        Rank tolerance, as for :func:`span_rank`.
+    step : float, default 1e-4
+        Difference step of the brackets.
+
+    Returns
+    -------
+    int
+        The rank of the Lie algebra at ``q``: the reachable degrees of freedom.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not a finite vector.
     """
     q = check_array(q, "q", (None,), batch=False)
     fields = list(fields)
@@ -101,5 +167,20 @@ def lie_algebra_rank(
 def generic_rank(
     fields: Sequence[VectorField], samples: ArrayLike = SAMPLE_CONFIGURATIONS, tol: float = RANK_TOL
 ) -> int:
-    """The number of reachable degrees of freedom: the largest :func:`lie_algebra_rank` over ``samples``."""
+    """The number of reachable degrees of freedom: the largest :func:`lie_algebra_rank` over sample configurations.
+
+    Parameters
+    ----------
+    fields : sequence of callable
+        The vector fields, ``q → (3,)``.
+    samples : array_like, shape (k, 3), default SAMPLE_CONFIGURATIONS
+        Configurations ``(x, y, θ)`` at which the rank is taken.
+    tol : float, default 1e-6
+        Rank tolerance, as for :func:`span_rank`.
+
+    Returns
+    -------
+    int
+        The largest rank found.
+    """
     return max(lie_algebra_rank(fields, q, tol) for q in np.atleast_2d(samples))

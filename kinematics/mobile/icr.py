@@ -28,17 +28,23 @@ CONSISTENCY_TOL = 1e-9
 
 @dataclass(frozen=True)
 class ICRResult:
-    """Result of :func:`instantaneous_center`.
+    """Result of :func:`instantaneous_center`: the solution of chapter equations 3.19–3.24.
 
-    t: ``(n,)`` the line parameters of Eq. 3.24 (in units of each |y_i|);
-    residual: ``(2(n−1),)`` ``A t − b`` [m], zero when consistent;
-    consistent: whether one centre serves every wheel;
-    center: ``(2,)`` that centre ``p_1 − t_1 y_1`` [m], or None when inconsistent.
+    Parallel axles have no finite centre: a pair on one line (a shared axle, chapter figure 3.6d) is
+    consistent — every point of the line is a centre and the minimum-norm t picks one — while distinct
+    parallel lines (the cart of figure 3.6c) are inconsistent, although the body can still translate (a
+    rotation about a point at infinity).
 
-    Parallel axles have no finite centre: a pair on one line (a shared axle, Fig. 3.6d) is
-    consistent — every point of the line is a centre and the minimum-norm t picks one — while
-    distinct parallel lines (the cart of Fig. 3.6c) are inconsistent, although the body can
-    still translate (a rotation about a point at infinity).
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        The line parameters of Eq. 3.24, in units of each ``|y_i|``.
+    residual : ndarray, shape (2(n−1),)
+        ``A t − b`` [m], zero when consistent.
+    consistent : bool
+        Whether one centre serves every wheel.
+    center : ndarray, shape (2,) or None
+        That centre ``p_1 − t_1 y_1`` [m], or None when inconsistent.
     """
 
     t: NDArray[np.float64]
@@ -48,8 +54,27 @@ class ICRResult:
 
 
 def icr_system(positions: ArrayLike, y_axes: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(A, b)`` of Eqs. 3.19–3.20: A ``(2(n−1), n)``, b ``(2(n−1),)``, from wheel positions and y-axes
-    ``(n, 2)``."""
+    """The linear system ``A t = b`` of chapter equations 3.19–3.20 for the common centre of n wheels.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2)
+        Wheel contact points ``p_i`` [m], n >= 2.
+    y_axes : array_like, shape (n, 2)
+        Axle directions ``y_i``, non-zero.
+
+    Returns
+    -------
+    A : ndarray, shape (2(n−1), n)
+        Rows ``2i−3, 2i−2``: ``t_1 y_1 − t_i y_i`` (i = 2 … n).
+    b : ndarray, shape (2(n−1),)
+        ``p_1 − p_i`` [m].
+
+    Raises
+    ------
+    KinematicsError
+        If there are fewer than 2 wheels, the shapes differ, or an axle direction is zero.
+    """
     p = check_array(positions, "positions", (None, 2), batch=False)
     y = check_array(y_axes, "y_axes", (len(p), 2), batch=False)
     if len(p) < 2:
@@ -69,12 +94,30 @@ def icr_system(positions: ArrayLike, y_axes: ArrayLike) -> tuple[NDArray[np.floa
 
 
 def instantaneous_center(positions: ArrayLike, y_axes: ArrayLike, tol: float = CONSISTENCY_TOL) -> ICRResult:
-    """The common centre of rotation of ``n`` wheels at ``positions`` ``(n, 2)`` [m] with axle directions
-    ``y_axes`` ``(n, 2)``.
+    """The common centre of rotation of n wheels, by the pseudoinverse of chapter equations 3.19–3.24.
 
-    Solves A t = b of Eqs. 3.19–3.24 by the pseudoinverse (``numpy.linalg.lstsq``), with the
-    residual ``A t − b`` and the centre ``p_1 − t_1 y_1`` when the residual vanishes.
-    The y-axes need not be unit vectors (t scales with them).
+    Solves ``A t = b`` (:func:`icr_system`) in the least-squares sense (``numpy.linalg.lstsq``), with the
+    residual ``A t − b`` and the centre ``p_1 − t_1 y_1`` when the residual vanishes. The y-axes need not be
+    unit vectors (t scales with them).
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2)
+        Wheel contact points [m].
+    y_axes : array_like, shape (n, 2)
+        Axle directions.
+    tol : float, default 1e-9
+        Largest ``|A t − b|`` relative to ``max(1, |b|)`` of a consistent set (``CONSISTENCY_TOL``).
+
+    Returns
+    -------
+    ICRResult
+        ``t``, ``residual``, ``consistent`` and ``center``.
+
+    Raises
+    ------
+    KinematicsError
+        If the arguments are invalid (see :func:`icr_system`) or ``tol`` is negative.
     """
     A, b = icr_system(positions, y_axes)
     tol = check_scalar(tol, "tol", nonnegative=True)

@@ -44,7 +44,11 @@ def _frame(theta: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 class WheeledRobot:
-    """Base of the planar models: subclasses set ``controls``, ``B`` (3 × m) and ``W_body`` (n × 3)."""
+    """Base of the planar wheeled models: subclasses set ``controls``, ``B`` (3 × m) and ``W_body`` (n × 3).
+
+    Configurations are ``q = (x, y, θ)`` [m, m, rad] (chapter Eq. 3.4); the body moves with the body-frame
+    velocity ``(v_x, v_y, ω) = B u`` of its controls ``u``.
+    """
 
     controls: tuple[str, ...] = ()
     """Names of the controls u, in order."""
@@ -68,20 +72,89 @@ class WheeledRobot:
         return check_array(u, f"u ({', '.join(self.controls)})", (self.m,))
 
     def G(self, q: ArrayLike) -> NDArray[np.float64]:
-        """Instantaneous freedoms ``(3, m)`` (or ``(N, 3, m)``): columns g_i(q) of Eq. 3.5."""
+        """Instantaneous freedoms: the columns ``g_i(q)`` of chapter equation 3.5, ``q̇ = G(q) u``.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,) or (N, 3)
+            Configuration(s) ``(x, y, θ)`` [m, m, rad].
+
+        Returns
+        -------
+        ndarray, shape (3, m) or (N, 3, m)
+            ``G(q) = R(θ) B``.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not finite or of a wrong shape.
+        """
         return _frame(self._q(q)[..., 2]) @ self.B
 
     def W(self, q: ArrayLike) -> NDArray[np.float64]:
-        """Velocity constraints ``(n, 3)`` (or ``(N, n, 3)``): rows w_i(q) of Eq. 3.6."""
+        """Velocity constraints: the rows ``w_i(q)`` of chapter equation 3.6, ``W(q) q̇ = 0``.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,) or (N, 3)
+            Configuration(s) ``(x, y, θ)`` [m, m, rad].
+
+        Returns
+        -------
+        ndarray, shape (n, 3) or (N, n, 3)
+            The body-frame forbidden directions turned into world axes; ``W(q) G(q) = 0``.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not finite or of a wrong shape.
+        """
         return self.W_body @ np.swapaxes(_frame(self._q(q)[..., 2]), -1, -2)
 
     def qdot(self, q: ArrayLike, u: ArrayLike) -> NDArray[np.float64]:
-        """``q̇ = G(q) u`` ``(3,)`` [m/s, m/s, rad/s] (Eq. 3.5)."""
+        """Configuration rate ``q̇ = G(q) u`` of chapter equation 3.5.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,) or (N, 3)
+            Configuration(s) ``(x, y, θ)`` [m, m, rad].
+        u : array_like, shape (m,) or (N, m)
+            Controls, in the order of ``controls``.
+
+        Returns
+        -------
+        ndarray, shape (3,) or (N, 3)
+            ``(ẋ, ẏ, θ̇)`` [m/s, m/s, rad/s].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite or of a wrong shape.
+        """
         return np.einsum("...ij,...j->...i", self.G(q), self._u(u))
 
     def satisfies_constraints(self, q: ArrayLike, qdot: ArrayLike, tol: float = CONSTRAINT_TOL) -> bool:
-        """Whether ``qdot`` obeys every constraint ``w_i(q) · q̇ = 0`` (Eq. 3.6), within ``tol`` relative to
-        ``max(1, |q̇|)``."""
+        """Test whether a configuration rate obeys every constraint ``w_i(q) · q̇ = 0`` of chapter equation 3.6.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Configuration ``(x, y, θ)`` [m, m, rad].
+        qdot : array_like, shape (3,)
+            Rate ``(ẋ, ẏ, θ̇)`` [m/s, m/s, rad/s].
+        tol : float, default 1e-9
+            Largest ``|W(q) q̇|`` relative to ``max(1, |q̇|)`` (``CONSTRAINT_TOL``).
+
+        Returns
+        -------
+        bool
+            True if every constraint holds within ``tol``.
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite or of a wrong shape, or ``tol`` is not > 0.
+        """
         q = check_array(q, "q", (3,), batch=False)
         qdot = check_array(qdot, "qdot", (3,), batch=False)
         tol = check_scalar(tol, "tol", positive=True)
@@ -89,7 +162,13 @@ class WheeledRobot:
         return bool(violation <= tol * max(1.0, float(np.linalg.norm(qdot))))
 
     def vector_fields(self) -> list[holonomy.VectorField]:
-        """The instantaneous freedoms as functions ``g_i(q) -> (3,)``."""
+        """The instantaneous freedoms as vector fields.
+
+        Returns
+        -------
+        list of callable
+            One function ``g_i(q) → (3,)`` per control: column i of :meth:`G`.
+        """
         fields: list[holonomy.VectorField] = []
         for i in range(self.m):
 
@@ -101,26 +180,66 @@ class WheeledRobot:
 
     @cached_property
     def instantaneous_dof(self) -> int:
-        """Rank of G(q) at a generic configuration: the directions the robot can move in right now."""
+        """Rank of ``G(q)`` at a generic configuration: the directions the robot can move in right now."""
         return max(holonomy.span_rank(self.G(q)) for q in holonomy.SAMPLE_CONFIGURATIONS)
 
     @cached_property
     def reachable_dof(self) -> int:
-        """Rank of the Lie algebra of G's columns (brackets included): the dimensions it can reach."""
+        """Rank of the Lie algebra of the columns of ``G``, brackets included: the dimensions it can reach."""
         return holonomy.generic_rank(self.vector_fields())
 
     def is_holonomic(self) -> bool:
-        """True when every velocity constraint integrates to a position constraint: reachable = instantaneous
-        DOF."""
+        """Test whether every velocity constraint integrates to a position constraint.
+
+        Returns
+        -------
+        bool
+            True when ``reachable_dof == instantaneous_dof`` (§3.2.1, chapter Eq. 3.15).
+        """
         return self.reachable_dof == self.instantaneous_dof
 
     def body_velocity(self, u: ArrayLike) -> NDArray[np.float64]:
-        """Body-frame velocity ``(v_x, v_y, ω)`` [m/s, m/s, rad/s] of controls ``u``."""
+        """Body-frame velocity of controls: ``(v_x, v_y, ω) = B u``.
+
+        Parameters
+        ----------
+        u : array_like, shape (m,) or (N, m)
+            Controls, in the order of ``controls``.
+
+        Returns
+        -------
+        ndarray, shape (3,) or (N, 3)
+            ``(v_x, v_y, ω)`` [m/s, m/s, rad/s].
+
+        Raises
+        ------
+        KinematicsError
+            If ``u`` is not finite or of a wrong shape.
+        """
         return np.einsum("ij,...j->...i", self.B, self._u(u))
 
     def step(self, q: ArrayLike, u: ArrayLike, dt: float) -> NDArray[np.float64]:
-        """Pose after holding controls ``u`` for ``dt`` [s] from ``q``: exact (an arc, or a line when ω = 0);
-        θ in (−π, π]."""
+        """Pose after holding the controls ``u`` for ``dt`` from ``q``, exactly: an arc, or a line when ω = 0.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,) or (N, 3)
+            Start configuration(s) ``(x, y, θ)`` [m, m, rad].
+        u : array_like, shape (m,) or (N, m)
+            Controls, held constant.
+        dt : float
+            Duration [s].
+
+        Returns
+        -------
+        ndarray, shape (3,) or (N, 3)
+            The pose(s), θ in (−π, π].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite or of a wrong shape.
+        """
         return integrate_body_velocity(self._q(q), self.body_velocity(u), dt)
 
 
@@ -129,8 +248,10 @@ _NO_SIDEWAYS = np.array([[0.0, 1.0, 0.0]])
 
 
 class Unicycle(WheeledRobot):
-    """A single upright wheel (Fig. 3.4): controls ``(v, ω)`` [m/s, rad/s]; it cannot slide sideways
-    (Eqs. 3.7–3.10)."""
+    """A single upright wheel, chapter figure 3.4: controls ``(v, ω)`` [m/s, rad/s].
+
+    It cannot slide sideways (chapter Eqs. 3.7–3.10).
+    """
 
     controls = ("v", "omega")
     B = _TURNING
@@ -138,18 +259,36 @@ class Unicycle(WheeledRobot):
 
 
 class UnsteeredCart(WheeledRobot):
-    """Four wheels fixed parallel to the body x-axis (Fig. 3.5): control ``(v,)`` [m/s]; no sideways motion,
-    no turning (Eqs. 3.11–3.14)."""
+    """Four wheels fixed parallel to the body x-axis, chapter figure 3.5: the one control ``(v,)`` [m/s].
+
+    No sideways motion and no turning (chapter Eqs. 3.11–3.14).
+    """
 
     controls = ("v",)
     B = np.array([[1.0], [0.0], [0.0]])
     W_body = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
 
     def integrated_constraints(self, q: ArrayLike, q0: ArrayLike) -> NDArray[np.float64]:
-        """The two constraints integrated from ``q0`` (Eqs. 3.16–3.17): ``(2,)``, zero on every pose reachable
-        from ``q0``.
+        """The two constraints of the cart integrated from ``q0``, zero on every pose reachable from it.
 
-        ``[(y − y₀) cos θ₀ − (x − x₀) sin θ₀,  θ − θ₀]`` [m, rad], the angle difference wrapped to (−π, π].
+        Chapter Eqs. 3.16–3.17: ``[(y − y₀) cos θ₀ − (x − x₀) sin θ₀,  θ − θ₀]``.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,) or (N, 3)
+            Configuration(s) ``(x, y, θ)`` [m, m, rad].
+        q0 : array_like, shape (3,) or (N, 3)
+            The start configuration(s).
+
+        Returns
+        -------
+        ndarray, shape (2,) or (N, 2)
+            The lateral offset [m] and the heading change [rad], wrapped to (−π, π].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite or of a wrong shape.
         """
         q, q0 = self._q(q), check_array(q0, "q0", (3,))
         dx, dy = q[..., 0] - q0[..., 0], q[..., 1] - q0[..., 1]
@@ -169,9 +308,20 @@ class Omnidirectional(WheeledRobot):
 
 
 class DifferentialDrive(Unicycle):
-    """Two driven wheels on one axle, ``b`` [m] apart, the body origin midway (Fig. 3.8a); controls ``(v, ω)``.
+    """Two driven wheels on one axle, the body origin midway: controls ``(v, ω)``.
 
-    Kinematically a unicycle; ``forward``/``inverse`` convert wheel ground speeds (v_ℓ, v_r) [m/s].
+    Kinematically a unicycle (chapter figure 3.8a); :meth:`forward` and :meth:`inverse` convert wheel
+    ground speeds ``(v_ℓ, v_r)`` [m/s].
+
+    Parameters
+    ----------
+    b : float
+        Track width [m], the distance between the wheels; > 0.
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0.
     """
 
     def __init__(self, b: float) -> None:
@@ -181,38 +331,118 @@ class DifferentialDrive(Unicycle):
         return f"DifferentialDrive(b={self.b!r})"
 
     def forward(self, v_l: ArrayLike, v_r: ArrayLike) -> tuple[_Real, _Real]:
-        """``(v, ω)`` of wheel speeds: v = (v_r + v_ℓ)/2 (Eq. 3.35), ω = (v_r − v_ℓ)/b (Eq. 3.40)."""
+        """Body velocity ``(v, ω)`` of wheel speeds.
+
+        ``v = (v_r + v_ℓ)/2`` (chapter Eq. 3.35) and ``ω = (v_r − v_ℓ)/b`` (Eq. 3.40).
+
+        Parameters
+        ----------
+        v_l, v_r : float or array_like
+            Left and right wheel ground speeds [m/s]; broadcast together.
+
+        Returns
+        -------
+        v : numpy.float64 or ndarray
+            Forward speed [m/s].
+        omega : numpy.float64 or ndarray
+            Turning rate [rad/s].
+
+        Raises
+        ------
+        KinematicsError
+            If a speed is not finite.
+        """
         v_l, v_r = _numbers(v_l, "v_l"), _numbers(v_r, "v_r")
         return _out(0.5 * (v_r + v_l)), _out((v_r - v_l) / self.b)
 
     def inverse(self, v: ArrayLike, omega: ArrayLike) -> tuple[_Real, _Real]:
-        """``(v_ℓ, v_r)`` for a body velocity: v ∓ bω/2 (Eqs. 3.42–3.43)."""
+        """Wheel speeds ``(v_ℓ, v_r)`` of a body velocity: ``v ∓ bω/2`` (chapter equations 3.42–3.43).
+
+        Parameters
+        ----------
+        v : float or array_like
+            Forward speed [m/s].
+        omega : float or array_like
+            Turning rate [rad/s].
+
+        Returns
+        -------
+        v_l : numpy.float64 or ndarray
+            Left wheel ground speed [m/s].
+        v_r : numpy.float64 or ndarray
+            Right wheel ground speed [m/s].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite.
+        """
         v, omega = _numbers(v, "v"), _numbers(omega, "omega")
         return _out(v - 0.5 * self.b * omega), _out(v + 0.5 * self.b * omega)
 
     def curvature(self, v_l: ArrayLike, v_r: ArrayLike) -> _Real:
-        """κ = 2(v_r − v_ℓ) / (b(v_r + v_ℓ)) [1/m] (Eq. 3.41), the reciprocal of the turning radius
-        (Eq. 3.18).
+        """Path curvature ``κ = 2(v_r − v_ℓ) / (b(v_r + v_ℓ))`` of wheel speeds, chapter equation 3.41.
 
-        Turning on the spot (v_r = −v_ℓ ≠ 0) gives ±inf; standing still (both 0) has no path and gives
-        nan.
+        The reciprocal of the turning radius (chapter Eq. 3.18).
+
+        Parameters
+        ----------
+        v_l, v_r : float or array_like
+            Left and right wheel ground speeds [m/s].
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            The curvature κ [1/m]; ±inf turning on the spot (``v_r = −v_ℓ ≠ 0``), nan standing still.
+
+        Raises
+        ------
+        KinematicsError
+            If a speed is not finite.
         """
         v, omega = self.forward(v_l, v_r)
         with np.errstate(divide="ignore", invalid="ignore"):
             return _out(np.divide(omega, v))
 
     def steering_response(self, v_l: ArrayLike = 0.0, v_r: ArrayLike = 0.0) -> _Real:
-        """∂ω/∂v_r = 1/b [1/m] (Fig. 3.9d), the same at every wheel speed (∂ω/∂v_ℓ = −1/b)."""
+        """Sensitivity ``∂ω/∂v_r = 1/b`` of the turning rate to a wheel speed (chapter figure 3.9d).
+
+        The same at every wheel speed (``∂ω/∂v_ℓ = −1/b``).
+
+        Parameters
+        ----------
+        v_l, v_r : float or array_like, default 0.0
+            Wheel speeds [m/s], for the shape of the result.
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            ``1/b`` [1/m].
+
+        Raises
+        ------
+        KinematicsError
+            If a speed is not finite.
+        """
         v_l, v_r = _numbers(v_l, "v_l"), _numbers(v_r, "v_r")
         return _out(np.full(np.broadcast_shapes(v_l.shape, v_r.shape), 1.0 / self.b))
 
 
 class Bicycle(Unicycle):
-    """Rear wheel fixed and driven at the body origin, front wheel steered ``b`` [m] ahead (Fig. 3.8b);
-    controls ``(v, ω)``.
+    """The half model of Ackermann steering: a rear wheel driven at the body origin, a front wheel steered ahead.
 
-    The half model of Ackermann steering. ``v`` [m/s] is the rear wheel's speed; the steering
-    angle α [rad] sets ω through ``omega`` and back through ``steering_angle``.
+    Controls ``(v, ω)`` (chapter figure 3.8b): ``v`` [m/s] is the rear wheel's speed; the steering angle α
+    [rad] sets ω through :meth:`omega` and back through :meth:`steering_angle`.
+
+    Parameters
+    ----------
+    b : float
+        Wheelbase [m], from the rear to the front wheel; > 0.
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0.
     """
 
     def __init__(self, b: float) -> None:
@@ -222,17 +452,52 @@ class Bicycle(Unicycle):
         return f"Bicycle(b={self.b!r})"
 
     def omega(self, v: ArrayLike, alpha: ArrayLike) -> _Real:
-        """ω = v tan α / b [rad/s] (Eq. 3.46)."""
+        """Turning rate ``ω = v tan α / b`` of a speed and a steering angle, chapter equation 3.46.
+
+        Parameters
+        ----------
+        v : float or array_like
+            Rear-wheel speed [m/s].
+        alpha : float or array_like
+            Steering angle [rad].
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            The turning rate ω [rad/s].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite.
+        """
         v, alpha = _numbers(v, "v"), _numbers(alpha, "alpha")
         return _out(v * np.tan(alpha) / self.b)
 
     def steering_angle(self, v: ArrayLike, omega: ArrayLike) -> _Real:
-        """The steering angle α [rad] in [−π/2, π/2] with ``omega(v, α) = ω``: α = atan(bω / v) (Eq. 3.47).
+        """The steering angle α in [−π/2, π/2] with ``omega(v, α) = ω``: ``α = atan(bω / v)``.
 
-        Eq. 3.47 writes atan2(bω, v), which for reversing (v < 0) gives |α| > π/2; a steered wheel
-        turns less than a quarter turn either way, and tan has period π, so the angle returned is the
-        one in (−π/2, π/2) — the same line of rolling, the same ω. Pivoting about the rear wheel
-        (v = 0, ω ≠ 0) is the limit ±π/2 (sign of ω); standing still (v = ω = 0) gives 0.
+        Chapter Eq. 3.47 writes ``atan2(bω, v)``, which for reversing (v < 0) gives ``|α| > π/2``; a steered
+        wheel turns less than a quarter turn either way, and tan has period π, so the angle returned is the one
+        in (−π/2, π/2) — the same line of rolling, the same ω.
+
+        Parameters
+        ----------
+        v : float or array_like
+            Rear-wheel speed [m/s].
+        omega : float or array_like
+            Turning rate [rad/s].
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            The steering angle α [rad]; ±π/2 (the sign of ω) when pivoting about the rear wheel (v = 0), 0
+            standing still.
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite.
         """
         v, omega = _numbers(v, "v"), _numbers(omega, "omega")
         # atan2 of (bω, v) turned into the half plane v ≥ 0: the same tan, the steering range
@@ -240,8 +505,27 @@ class Bicycle(Unicycle):
         return _out(alpha + 0.0)  # + 0.0: −0.0 becomes 0.0
 
     def steering_response(self, v: ArrayLike, alpha: ArrayLike) -> _Real:
-        """∂ω/∂α = v / (b cos²α) [rad/s per rad] (Fig. 3.9b): small near straight ahead, growing without
-        bound near ±π/2."""
+        """Sensitivity ``∂ω/∂α = v / (b cos²α)`` of the turning rate to the steering angle (chapter figure 3.9b).
+
+        Small near straight ahead, growing without bound near ±π/2.
+
+        Parameters
+        ----------
+        v : float or array_like
+            Rear-wheel speed [m/s].
+        alpha : float or array_like
+            Steering angle [rad].
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            ∂ω/∂α [rad/s per rad].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite.
+        """
         v, alpha = _numbers(v, "v"), _numbers(alpha, "alpha")
         return _out(v / (self.b * np.cos(alpha) ** 2))
 
@@ -251,8 +535,19 @@ DRIVES = {"differential": DifferentialDrive, "ackermann": Bicycle}
 
 
 def drive_model(description: MobileBase | MobileManipulator) -> WheeledRobot:
-    """The kinematic model of a mobile base's drive: ``DifferentialDrive(b)``, ``Bicycle(b)`` (Ackermann) or
-    ``Omnidirectional()``, for a :class:`~kinematics.descriptions.mobile.MobileBase` or ``MobileManipulator``."""
+    """The kinematic model of a described mobile base's drive.
+
+    Parameters
+    ----------
+    description : MobileBase or MobileManipulator
+        A ``robots/`` description (``kinematics.load_description``).
+
+    Returns
+    -------
+    WheeledRobot
+        ``DifferentialDrive(b)``, ``Bicycle(b)`` (Ackermann) or ``Omnidirectional()``, with ``b`` the base's
+        drive length.
+    """
     if description.drive == "omnidirectional":
         return Omnidirectional()
     # not None: only an omnidirectional base has no drive length b

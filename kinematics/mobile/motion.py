@@ -35,11 +35,28 @@ class _Model(Protocol):
 
 
 def integrate_body_velocity(q: ArrayLike, xi: ArrayLike, dt: float) -> NDArray[np.float64]:
-    """Pose ``(x, y, θ)`` after moving from ``q`` with constant body velocity ``xi = (v_x, v_y, ω)`` for
-    ``dt`` [s].
+    """Pose after moving from ``q`` with a constant body velocity for ``dt``, exactly.
 
-    ``q`` and ``xi`` are ``(3,)`` or ``(N, 3)`` (broadcast against each other); units m, rad,
-    m/s, rad/s. Exact for every ω, including ω = 0 (see the module docstring).
+    Exact for every ω, including ω = 0 (see the module docstring).
+
+    Parameters
+    ----------
+    q : array_like, shape (3,) or (N, 3)
+        Start configuration(s) ``(x, y, θ)`` [m, m, rad].
+    xi : array_like, shape (3,) or (N, 3)
+        Body-frame velocity ``(v_x, v_y, ω)`` [m/s, m/s, rad/s]; broadcast against ``q``.
+    dt : float
+        Duration [s].
+
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        The pose(s), θ in (−π, π].
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not finite or of a wrong shape.
     """
     q = check_array(q, "q", (3,))
     xi = check_array(xi, "xi", (3,))
@@ -57,11 +74,30 @@ def integrate_body_velocity(q: ArrayLike, xi: ArrayLike, dt: float) -> NDArray[n
 
 
 def simulate(model: _Model, q0: ArrayLike, controls: ArrayLike, dt: ArrayLike) -> NDArray[np.float64]:
-    """Poses ``(N + 1, 3)`` visited by ``model`` from ``q0`` under ``controls`` ``(N, m)``, each held for
-    ``dt`` [s].
+    """Poses visited by a wheeled model under a sequence of controls, each held for ``dt``.
 
-    ``dt`` is a number or one duration per control row ``(N,)``. Row 0 is ``q0`` (heading
-    wrapped); every step is exact (``model.step``).
+    Every step is exact (``model.step``).
+
+    Parameters
+    ----------
+    model : WheeledRobot
+        The model (``m`` and ``step`` are used).
+    q0 : array_like, shape (3,)
+        Start configuration ``(x, y, θ)`` [m, m, rad].
+    controls : array_like, shape (N, m)
+        One row of controls per step.
+    dt : float or array_like, shape (N,)
+        Duration of each step [s].
+
+    Returns
+    -------
+    ndarray, shape (N + 1, 3)
+        The poses; row 0 is ``q0`` (heading wrapped into (−π, π]).
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not finite or of a wrong shape.
     """
     q = check_array(q0, "q0", (3,), batch=False)
     controls = check_array(controls, "controls", (None, model.m), batch=False)

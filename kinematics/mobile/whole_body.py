@@ -39,7 +39,30 @@ def _base_joint(robot: Robot) -> JointCoordinates:
 
 
 def whole_body_velocity_map(robot: Robot, base: WheeledRobot, q: ArrayLike) -> NDArray[np.float64]:
-    """``T(q)`` ``(dof, dof − 3 + m)``: (base controls u, other joint rates) → q̇ of every coordinate."""
+    """The map ``T(q)`` from (base controls, other joint rates) to the rates of every coordinate.
+
+    ``T(q) = [[G(q_base), 0], [0, I]]``, with ``G`` of the base's wheeled model (chapter Eq. 3.5) in the place
+    of the planar base joint's three coordinates.
+
+    Parameters
+    ----------
+    robot : Robot
+        A robot with exactly one planar base joint.
+    base : WheeledRobot
+        The base's kinematic model.
+    q : array_like, shape (dof,)
+        Joint coordinates [m, rad].
+
+    Returns
+    -------
+    ndarray, shape (dof, dof − 3 + m)
+        ``T(q)``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` has not exactly one planar joint, or ``q`` is not ``dof`` finite numbers.
+    """
     q = check_array(q, "q", (robot.dof,), batch=False)
     u = _base_joint(robot).idx_user
     m = base.m
@@ -52,7 +75,25 @@ def whole_body_velocity_map(robot: Robot, base: WheeledRobot, q: ArrayLike) -> N
 
 
 def whole_body_names(robot: Robot, base: WheeledRobot) -> list[str]:
-    """Names of the columns of :func:`whole_body_jacobian`: the base controls, then the other joints."""
+    """Names of the columns of :func:`whole_body_jacobian`: the base controls, then the other joints.
+
+    Parameters
+    ----------
+    robot : Robot
+        A robot with exactly one planar base joint.
+    base : WheeledRobot
+        The base's kinematic model.
+
+    Returns
+    -------
+    list of str
+        ``<base joint>_<control>`` in the base's place, the other names of ``robot.joint_names`` around it.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` has not exactly one planar joint.
+    """
     joint = _base_joint(robot)
     names = robot.joint_names
     u = joint.idx_user
@@ -62,10 +103,33 @@ def whole_body_names(robot: Robot, base: WheeledRobot) -> list[str]:
 def whole_body_jacobian(
     robot: Robot, base: WheeledRobot, q: ArrayLike, frame: str | None = None, reference: str = "world"
 ) -> NDArray[np.float64]:
-    """``J_wb = J(q) T(q)`` ``(6, dof − 3 + m)``, rows ``[vx, vy, vz, ωx, ωy, ωz]`` of ``frame``.
+    """The whole-body Jacobian ``J_wb = J(q) T(q)`` of a manipulator on a wheeled base.
 
-    ``reference`` as for ``robot.jacobian`` (``"world"``: frame-origin velocity and angular
-    velocity in world axes). Columns: see :func:`whole_body_names`; units per unit of each
-    control (m/s, rad/s) and of each joint rate.
+    Every velocity it produces honours the base's constraints, the nonholonomic ones of a differential
+    drive included (see the module docstring).
+
+    Parameters
+    ----------
+    robot : Robot
+        A robot with exactly one planar base joint.
+    base : WheeledRobot
+        The base's kinematic model.
+    q : array_like, shape (dof,)
+        Joint coordinates [m, rad].
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    reference : {"world", "local"}, default "world"
+        As for :meth:`kinematics.Robot.jacobian`.
+
+    Returns
+    -------
+    ndarray, shape (6, dof − 3 + m)
+        Rows ``[vx, vy, vz, ωx, ωy, ωz]`` of ``frame``; columns :func:`whole_body_names`, per unit of each
+        control (m/s, rad/s) and of each joint rate.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` has not exactly one planar joint, or an argument is invalid.
     """
     return robot.jacobian(q, frame, reference) @ whole_body_velocity_map(robot, base, q)

@@ -34,14 +34,25 @@ class _Robot(Protocol):
 class ConfigurationSpace:
     """A robot's configuration space as a product of ℝ and 𝕊 factors, one per coordinate (§3.6).
 
-    ``external`` coordinates place the robot as a whole (a planar base: ℝ² × 𝕊, Eq. 3.153;
-    a free-flying base: ℝ³ × SO(3), Eq. 3.154, which the chapter writes ℝ³ × 𝕊³);
-    ``internal`` ones are joint angles and displacements (Eq. 3.155). ``topology`` names the
-    surface of a two-joint robot (§3.6.5): plane (ℝ × ℝ), cylinder (ℝ × 𝕊) or torus (𝕊 × 𝕊); None
-    otherwise. Two revolute joints always give the torus T² = 𝕊 × 𝕊, also when their axes meet in a
-    point (a pan-tilt): both angles still wrap independently. ``spherical_pair`` marks that case —
-    the torus then maps onto the sphere of pointing directions (the chapter's Fig. 3.20 draws that
-    image, not the configuration space), two configurations to a direction away from the poles.
+    Two revolute joints always give the torus T² = 𝕊 × 𝕊, also when their axes meet in a point (a
+    pan-tilt): both angles still wrap independently. The torus then maps onto the sphere of pointing
+    directions (the chapter's figure 3.20 draws that image, not the configuration space), two
+    configurations to a direction away from the poles. ``str(space)`` writes it in the chapter's notation.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The coordinates' names (``robot.joint_names``).
+    factors : tuple of str
+        One per coordinate: ``"R"`` (a line), ``"S"`` (a circle) or ``"SO3"`` (a coordinate of an
+        orientation).
+    external : tuple of str
+        The coordinates that place the robot as a whole: a planar base, ℝ² × 𝕊 (chapter Eq. 3.153), or a
+        free-flying base, ℝ³ × SO(3) (Eq. 3.154, which the chapter writes ℝ³ × 𝕊³).
+    topology : {"plane", "cylinder", "torus"} or None
+        The surface of a two-joint robot (§3.6.5): ℝ × ℝ, ℝ × 𝕊 or 𝕊 × 𝕊; None otherwise.
+    spherical_pair : bool, default False
+        Whether the two joints of a torus have axes that meet in one point.
     """
 
     names: tuple[str, ...]
@@ -52,15 +63,35 @@ class ConfigurationSpace:
 
     @property
     def dimension(self) -> int:
+        """Number of coordinates."""
         return len(self.factors)
 
     @property
     def internal(self) -> tuple[str, ...]:
+        """The joint angles and displacements, chapter equation 3.155: the coordinates that are not external."""
         return tuple(n for n in self.names if n not in self.external)
 
     def difference(self, q1: ArrayLike, q0: ArrayLike) -> NDArray[np.float64]:
-        """``q1 − q0`` with every 𝕊 coordinate wrapped to (−π, π] (the short way round the circle) and,
-        for a free-flying base, the orientation part replaced by the rotation vector of ``R(q0)ᵀ R(q1)``."""
+        """The difference ``q1 − q0`` taken in the space, the short way round every circle.
+
+        Every 𝕊 coordinate is wrapped to (−π, π]; for a free-flying base the orientation part is the rotation
+        vector of ``R(q0)ᵀ R(q1)``, the turn from q0 to q1 in q0's axes.
+
+        Parameters
+        ----------
+        q1, q0 : array_like, shape (dimension,) or (N, dimension)
+            Configurations [rad or m].
+
+        Returns
+        -------
+        ndarray, shape (dimension,) or (N, dimension)
+            The difference [rad or m].
+
+        Raises
+        ------
+        KinematicsError
+            If an argument is not finite or of a wrong shape.
+        """
         q1, q0 = check_array(q1, "q1", (self.dimension,)), check_array(q0, "q0", (self.dimension,))
         d = q1 - q0
         angular = np.array([f == "S" for f in self.factors], dtype=bool)
@@ -95,6 +126,18 @@ class ConfigurationSpace:
 
     @classmethod
     def of(cls, robot: _Robot) -> ConfigurationSpace:
+        """The configuration space of a robot.
+
+        Parameters
+        ----------
+        robot : Robot
+            The robot (its ``model`` and ``coordinates`` are read).
+
+        Returns
+        -------
+        ConfigurationSpace
+            Its factors, external coordinates and two-joint topology.
+        """
         coordinates = robot.coordinates
         factors = tuple(s for joint in coordinates.joints for s in joint.spaces)
         external = tuple(

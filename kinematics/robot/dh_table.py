@@ -74,14 +74,43 @@ def robot_to_dh(
     parallel_tol: float = PARALLEL_TOL,
     intersect_tol: float = INTERSECT_TOL,
 ) -> DHTable:
-    """The DH table of the chain of movable joints from frame ``base`` to frame ``tip``.
+    """The Denavit–Hartenberg table of a robot's chain of movable joints from ``base`` to ``tip``.
 
-    ``tip`` defaults to ``robot.ee_frame`` and ``base`` to the world (the root); ``base``
-    must lie on the path from the root to ``tip``. ``table.fk(q)`` is the pose of ``tip`` in
-    ``base`` for the chain's joint values ``q`` (``table.joint_names`` order). Revolute and
-    continuous joints become revolute links, prismatic joints prismatic links; joint names
-    and limits are copied. See the module docstring for the frame assignment.
+    Frames are assigned by the chapter's procedure (§3.7.1; the cases are in the module docstring).
+    ``table.fk(q)`` is the pose of ``tip`` in ``base`` for the chain's joint values ``q`` (in
+    ``table.joint_names`` order); revolute and continuous joints become revolute links, prismatic joints
+    prismatic links, and joint names and limits are copied. Also known as ``dh_from_robot``.
 
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    tip : str, optional
+        The last frame; None is ``robot.ee_frame``.
+    base : str, optional
+        The first frame, on the path from the root to ``tip``; None is the world (the root).
+    convention : {"standard", "modified"}, default "standard"
+        The table's convention (chapter Eq. 3.162, or Craig's).
+    parallel_tol : float, default 1e-9
+        Two axes are parallel when the sine of the angle between them is below this.
+    intersect_tol : float, default 1e-9
+        Two axes meet (or coincide, or the tip is on the last axis) when closer than this [m].
+
+    Returns
+    -------
+    DHTable
+        The table, with ``base`` the pose of frame {0} in ``base`` and ``tool`` the pose of ``tip`` in {n};
+        it reproduces the robot to rounding (to about ``parallel_tol`` × arm length for axes within
+        ``parallel_tol`` of parallel).
+
+    Raises
+    ------
+    KinematicsError
+        If a frame is unknown, ``base`` is not on the path to ``tip``, there is no movable joint between them,
+        a joint is neither revolute, continuous nor prismatic, or a tolerance is not > 0.
+
+    Examples
+    --------
     >>> import kinematics as kin
     >>> table = robot_to_dh(kin.load("ur5"))  # |a|, |d| as in Universal Robots' published table
     >>> [round(abs(link.a), 6) for link in table.links], [round(abs(link.d), 6) for link in table.links]

@@ -34,16 +34,50 @@ MJCF_PEEK = 4096
 def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = None, ee_frame: str | None = None,
          xacro_args: Mapping[str, str] | None = None,
          srdf: str | os.PathLike[str] | bytes | bool | None = None) -> Robot:
-    """A Robot from an example-robot-data name, a shipped robot's name, a ``.toml`` description, a ``.xacro``
-    file, an MJCF file or text (root ``<mujoco>``), or a URDF file or text.
+    """Load a robot from whatever names or holds a robot description.
 
-    ``package_dirs``: folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first;
-    ``ee_frame``: the end-effector frame (default: :func:`kinematics.robot.frames.default_ee_frame`);
-    ``xacro_args``: ``{name: value}`` strings for a xacro file's ``xacro:arg``; ``srdf``: an SRDF path or text
-    for the disabled collision pairs and named states (None: the one an example-robot-data robot ships, or
-    ``NAME.srdf`` beside a URDF file; False: none). URDF, MJCF and TOML are
-    untrusted input; a xacro file is a program, loaded only as trusted input (see
-    :func:`kinematics.urdf.xacro.expand_xacro`).
+    Sources, tried in this order: an example-robot-data name (``"panda"``); the name of a robot shipped with
+    the package (``"puma560"``); a description file (``.toml``); a xacro file (``.xacro``); MJCF text or a
+    file whose root element is ``<mujoco>``; URDF XML text; a URDF file. URDF, MJCF and TOML are untrusted
+    input; a xacro file is a program (it evaluates expressions and reads the files it includes), loaded only
+    as trusted input with includes confined to the package folders. The base is as the file writes it
+    (fixed), also for example-robot-data robots.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or bytes
+        A name of :func:`kinematics.robot_names`, a path, or URDF/MJCF XML text.
+    package_dirs : str, os.PathLike or iterable of them, optional
+        Folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first, then the folders
+        beside the file, then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``.
+    ee_frame : str, optional
+        The end-effector frame; None picks the tip of the tree.
+    xacro_args : mapping of str to str, optional
+        ``{name: value}`` for a xacro file's ``xacro:arg`` (a ``.xacro`` source only).
+    srdf : str, os.PathLike, bytes or bool, optional
+        An SRDF path or text for the disabled collision pairs and named states; None takes the one an
+        example-robot-data robot ships, or ``NAME.srdf`` beside a URDF file; False, none.
+
+    Returns
+    -------
+    Robot
+        The robot.
+
+    Raises
+    ------
+    URDFError
+        If ``source`` names no robot, or its description does not give a valid model (see
+        :meth:`kinematics.Robot.from_urdf`).
+    KinematicsError
+        If a description file is invalid, ``xacro_args`` is given for another source, or ``ee_frame`` is
+        unknown.
+
+    Examples
+    --------
+    >>> import kinematics as kin
+    >>> robot = kin.load("planar_2r")
+    >>> robot.dof, robot.joint_names
+    (2, ['joint1', 'joint2'])
     """
     folders = _folders(package_dirs)
     text = isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<")
@@ -84,14 +118,24 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
 
 
 def robot_names() -> list[str]:
-    """Every name :func:`load` accepts: the shipped robots' and example-robot-data's, sorted (they never
-    coincide)."""
+    """Every name :func:`load` accepts: the shipped robots' and example-robot-data's, sorted.
+
+    Returns
+    -------
+    list of str
+        The names; a shipped name never equals an example-robot-data name.
+    """
     return sorted({*shipped_names(), *ROBOTS})
 
 
 def robot_sources() -> dict[str, str]:
-    """Name → where it comes from, ``"shipped"`` or ``"example-robot-data"``, for every name of
-    :func:`robot_names`."""
+    """Where each name of :func:`robot_names` comes from.
+
+    Returns
+    -------
+    dict of str to str
+        Name → ``"shipped"`` or ``"example-robot-data"``, sorted by name.
+    """
     sources = dict.fromkeys(ROBOTS, "example-robot-data")
     sources.update(dict.fromkeys(shipped_names(), "shipped"))
     return {name: sources[name] for name in sorted(sources)}

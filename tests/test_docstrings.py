@@ -131,3 +131,12 @@ def test_bound_methods_document_every_parameter_after_the_robot(member):
     function = getattr(kin.Robot, member)
     documented = [parameter.name for parameter in FunctionDoc(function)["Parameters"]]
     assert documented == list(inspect.signature(function).parameters)[1:]
+
+
+def test_every_public_name_has_a_page_in_the_api_reference():
+    """docs/api.md lists every name of ``kinematics.__all__`` (the pages of the API reference are generated from
+    those lists)."""
+    listed = set(re.findall(r"^   (\w+)$", (_RULES_FILE.parent / "api.md").read_text(encoding="utf-8"), re.MULTILINE))
+    missing = [name for name in kin.__all__ if name not in listed
+               and (SKIPPED is None or not SKIPPED.search(f"kinematics.{name}"))]
+    assert not missing, missing

@@ -1,8 +1,8 @@
 """Hand-derived closed forms from the chapter: the cross-check side, independent of Pinocchio.
 
-* :mod:`.planar` — planar 2R/3R FK (Eq. 3.198), Jacobian (Eq. 3.212), IK (Eqs. 3.170–3.189);
-* :mod:`.jacobian` — the column-by-column Jacobian of Eqs. 3.213–3.217;
-* :mod:`.ur` — analytic IK of the Universal Robots arms.
+* ``planar`` — planar 2R/3R FK (Eq. 3.198), Jacobian (Eq. 3.212), IK (Eqs. 3.170–3.189);
+* ``jacobian`` — the column-by-column Jacobian of Eqs. 3.213–3.217;
+* ``ur`` — analytic IK of the Universal Robots arms.
 """
 
 from .jacobian import dh_geometric_jacobian, geometric_jacobian

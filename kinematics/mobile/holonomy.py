@@ -136,7 +136,7 @@ def lie_algebra_rank(
     q : array_like, shape (n,)
         A generic configuration.
     tol : float, default 1e-6
-        Rank tolerance, as for :func:`span_rank`.
+        Rank tolerance, as for ``span_rank``.
     step : float, default 1e-4
         Difference step of the brackets.
 
@@ -176,7 +176,7 @@ def generic_rank(
     samples : array_like, shape (k, 3), default SAMPLE_CONFIGURATIONS
         Configurations ``(x, y, θ)`` at which the rank is taken.
     tol : float, default 1e-6
-        Rank tolerance, as for :func:`span_rank`.
+        Rank tolerance, as for ``span_rank``.
 
     Returns
     -------

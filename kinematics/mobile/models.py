@@ -44,18 +44,24 @@ def _frame(theta: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 class WheeledRobot:
-    """Base of the planar wheeled models: subclasses set ``controls``, ``B`` (3 × m) and ``W_body`` (n × 3).
+    """Base of the planar wheeled models: subclasses set ``controls``, ``B`` and ``W_body``.
 
     Configurations are ``q = (x, y, θ)`` [m, m, rad] (chapter Eq. 3.4); the body moves with the body-frame
     velocity ``(v_x, v_y, ω) = B u`` of its controls ``u``.
+
+    Attributes
+    ----------
+    controls : tuple of str
+        Names of the controls u, in order.
+    B : ndarray, shape (3, m)
+        Body-frame velocity ``(v_x, v_y, ω)`` per unit of each control.
+    W_body : ndarray, shape (n, 3)
+        Forbidden body-frame velocity directions.
     """
 
     controls: tuple[str, ...] = ()
-    """Names of the controls u, in order."""
     B: NDArray[np.float64]
-    """Body-frame velocity ``(v_x, v_y, ω)`` per unit of each control, ``(3, m)``."""
     W_body: NDArray[np.float64]
-    """Forbidden body-frame velocity directions, ``(n, 3)``."""
 
     @property
     def m(self) -> int:

@@ -152,8 +152,7 @@ def robot_to_dh(
     return DHTable(links, convention=convention, name=name, base=frames[0], tool=tool)
 
 
-dh_from_robot = robot_to_dh
-"""The contract's older name of :func:`robot_to_dh`."""
+dh_from_robot = robot_to_dh  # the contract's older name (its docstring is robot_to_dh's)
 
 
 def _chain(model: pin.Model, base_id: int | None, tip_id: int, base: str | None, tip: str) -> list[int]:

@@ -20,8 +20,9 @@ from kinematics.exercises import notebooks as nbtools
 NOTEBOOK_DIR = Path(__file__).resolve().parent.parent / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
 LESSONS = {"01_rigid_bodies_and_rotations.ipynb", "02_homogeneous_transforms.ipynb", "03_configuration_spaces.ipynb",
-           "04_forward_kinematics_dh.ipynb", "06_velocity_kinematics.ipynb", "07_mobile_robots.ipynb"}
-"""Notebooks that must already be full lessons (the others follow)."""
+           "04_forward_kinematics_dh.ipynb", "05_inverse_kinematics.ipynb", "06_velocity_kinematics.ipynb",
+           "07_mobile_robots.ipynb"}
+"""Notebooks that must be full lessons: all seven."""
 MIN_DPI = 110
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
@@ -37,6 +38,10 @@ def lessons():
 
 
 LESSON_PATHS = lessons()
+
+
+def test_every_notebook_is_a_lesson():
+    assert {p.name for p in NOTEBOOKS} == LESSONS
 
 
 def png_dpi(data):
@@ -113,7 +118,7 @@ def test_lessons_have_explorers():
     found = {p.name for p in LESSON_PATHS
              if re.search(r"plotting\.\w+_explorer\(", "\n".join(nbtools.source(c) for c in read(p)["cells"]))}
     assert {"01_rigid_bodies_and_rotations.ipynb", "03_configuration_spaces.ipynb", "04_forward_kinematics_dh.ipynb",
-            "06_velocity_kinematics.ipynb", "07_mobile_robots.ipynb"} <= found
+            "05_inverse_kinematics.ipynb", "06_velocity_kinematics.ipynb", "07_mobile_robots.ipynb"} <= found
 
 
 def names(text):

@@ -13,6 +13,9 @@ from ..validation import check_array, check_scalar
 from ._axes import axes_for, is_3d
 from .chains import plot_chain
 
+ANGLE_SHOWN = 1e-6
+"""Angles [rad] below this are drawn (a zero-length arc) but not labelled: on the boundary of the workspace ψ = 0."""
+
 
 def _arc_2d(ax: Any, centre: np.ndarray, radius: float, start: float, turn: float, colour: str, gid: str) -> None:
     t = start + np.linspace(0.0, turn, 40)
@@ -29,8 +32,9 @@ def plot_2r_ik_geometry(
 
     Artists: ``f"{gid}:solution0"`` (θ2 ≤ 0) and ``f"{gid}:solution1"`` (the base, elbow and hand of each
     solution), ``f"{gid}:reach"`` (base → hand), ``f"{gid}:beta"`` and ``f"{gid}:psi"`` (arcs at the base, of the
-    solution drawn solid), labels ``f"{gid}:label:β"`` …. ``closed_form.planar_2r_ik_geometric`` gives the
-    angles; out of reach it raises UnreachableError. Returns the axes."""
+    solution drawn solid), labels ``f"{gid}:label:β"`` … (of the angles that are not zero: on the boundary of the
+    workspace ψ = 0). ``closed_form.planar_2r_ik_geometric`` gives the angles; out of reach it raises
+    UnreachableError. Returns the axes."""
     l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
     x, y = check_scalar(x, "x"), check_scalar(y, "y")
     solutions = sorted(planar_2r_ik_geometric(l1, l2, x, y), key=lambda s: s[1])  # θ2 ≤ 0 first
@@ -49,10 +53,12 @@ def plot_2r_ik_geometry(
     _arc_2d(ax, np.zeros(2), 0.25 * r, 0.0, beta, "tab:blue", f"{gid}:beta")
     _arc_2d(ax, np.zeros(2), 0.4 * r, beta, psi, "tab:purple", f"{gid}:psi")
     ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)
-    ax.text(0.3 * r * np.cos(beta / 2), 0.3 * r * np.sin(beta / 2), "β", color="tab:blue", fontsize=12,
-            gid=f"{gid}:label:β")
-    ax.text(0.47 * r * np.cos(beta + psi / 2), 0.47 * r * np.sin(beta + psi / 2), "ψ", color="tab:purple",
-            fontsize=12, gid=f"{gid}:label:ψ")
+    if abs(beta) > ANGLE_SHOWN:  # a zero angle gets no label (it would sit on the arm)
+        ax.text(0.3 * r * np.cos(beta / 2), 0.3 * r * np.sin(beta / 2), "β", color="tab:blue", fontsize=12,
+                gid=f"{gid}:label:β")
+    if abs(psi) > ANGLE_SHOWN:
+        ax.text(0.47 * r * np.cos(beta + psi / 2), 0.47 * r * np.sin(beta + psi / 2), "ψ", color="tab:purple",
+                fontsize=12, gid=f"{gid}:label:ψ")
     elbow = l1 * np.array([np.cos(t1), np.sin(t1)])
     to_base, to_hand = -elbow, hand - elbow
     start = float(np.arctan2(to_base[1], to_base[0]))

@@ -333,6 +333,7 @@ def test_figs_3_25_and_3_26_the_geometric_2r_solution():
 def test_fig_3_26a_the_stretched_arm_has_a_straight_elbow_and_no_zero_angle_labels():
     ax = plotting.plot_2r_ik_geometry(None, 0.6, 0.4, 1.0, 0.0)  # on the outer boundary: θ2 = 0, β = ψ = 0
     base, elbow, hand = drawn(ax, "ik:solution0")
+    np.testing.assert_allclose([base, elbow, hand], [[0, 0], [0.6, 0], [1.0, 0]], atol=1e-12)  # stretched along x
     assert abs(abs(arc_angle(drawn(ax, "ik:elbow"), elbow)) - np.pi) < 1e-9  # 180° + θ2 with θ2 = 0 (Fig. 3.26a)
     assert "ik:label:elbow" in plotting.gids(ax)
     assert "ik:label:β" not in plotting.gids(ax) and "ik:label:ψ" not in plotting.gids(ax)

@@ -140,6 +140,9 @@ def test_dh_steps_end_in_eq_3_162_and_the_drawing_shows_the_four_parameters():
     assert "dh:d" in plotting.gids(partial) and "dh:a" not in plotting.gids(partial)
     with pytest.raises(kin.KinematicsError, match="upto"):
         plotting.plot_dh_construction(None, upto=5)
+    # step 1 only turns: {i−1} and the frame of step 1 share their origin, and their names do not sit on each other
+    turned = plotting.plot_dh_construction(None, a=a, alpha=alpha, d=d, theta=theta, s=0.2, upto=1)
+    assert np.linalg.norm(drawn(turned, "dh:frame1:name") - drawn(turned, "dh:frame0:name")) > 0.2
 
 
 def test_plot_dh_frames_draws_the_frames_that_pinocchio_computes():

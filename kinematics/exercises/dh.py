@@ -107,8 +107,9 @@ def planar_2r(answer: Any) -> str:
 
 
 @exercise("04.2", "the DH table of the Stanford arm",
-          "a DHTable (or list of rows) of the Stanford arm, RRPRRR: d1 = 0.412, d2 = 0.154, d6 = 0.263 m, a = 0, "
-          "joint 3 prismatic (d3 = q3) with θ3 = −90°, a spherical wrist")
+          "a DHTable (or a list of six rows (a, alpha, d, theta, joint), m and rad) of the Stanford arm, RRPRRR "
+          "with a spherical wrist: the standard DH table of the joint axes and the tool frame that the exercise "
+          "gives at q = 0")
 def stanford(answer: Any) -> str:
     return check_table(answer, STANFORD, "Stanford arm")
 

@@ -209,7 +209,11 @@ def plot_dh_construction(
     for k, H in enumerate(frames[: upto + 1]):
         if k in (0, upto):
             name = "{i−1}" if k == 0 else ("{i}" if k == 4 else f"step {k}")
-            plot_transform(ax, H, s=s, name=name, gid=f"{gid}:frame{k}", labels=True)
+            shared = k > 0 and np.linalg.norm(H[:3, 3] - o0) < 0.3 * s  # its origin is {i−1}'s: names would overlap
+            plot_transform(ax, H, s=s, name=None if shared else name, gid=f"{gid}:frame{k}", labels=True)
+            if shared:  # name it beside its own x axis instead
+                ax.text(*(H[:3, 3] + 1.3 * s * H[:3, 0] - 0.25 * s * H[:3, 2]), name, fontsize=9, ha="left",
+                        va="center", gid=f"{gid}:frame{k}:name")
         elif intermediate:
             plot_transform(ax, H, s=0.6 * s, lw=1.0, alpha=0.45, gid=f"{gid}:frame{k}")
     if ax.get_autoscale_on():

@@ -347,3 +347,6 @@ def test_plot_vector_2d_and_3d():
     np.testing.assert_allclose(drawn(ax, "vector"), [[1.0, 2.0], [2.0, 1.0]])
     ax = plotting.plot_vector(axes3d(), (0.0, 0.0, 1.0), (0.0, 0.3, 0.0), label="ω × r")
     np.testing.assert_allclose(drawn(ax, "vector"), [[0, 0, 1], [0, 0.3, 1]])
+    assert "vector:head" in plotting.gids(ax)  # a filled cone, visible from every side
+    assert all(np.isfinite(lim).all() and np.ptp(lim) < 10 for lim in (ax.get_xlim3d(), ax.get_ylim3d(),
+                                                                       ax.get_zlim3d()))

@@ -72,6 +72,36 @@ def plot_2r_ik_geometry(
     return ax
 
 
+HEAD_LENGTH = 0.2
+"""Length of a 3D arrowhead, as a fraction of the arrow (at least :data:`HEAD_MIN` of the axes' span)."""
+HEAD_MIN = 0.05
+HEAD_WIDTH = 0.35
+"""Radius of a 3D arrowhead's cone, as a fraction of its length."""
+
+
+def _cone_head(ax: Any, origin: np.ndarray, tip: np.ndarray, color: str, gid: str) -> None:
+    """A filled cone at ``tip`` pointing from ``origin``: seen from any direction (a quiver's two-line head vanishes
+    when the view looks along the arrow's plane). Its length is :data:`HEAD_LENGTH` of the arrow, at least
+    :data:`HEAD_MIN` of the axes' current span, at most half the arrow."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]  # no stubs
+
+    v = tip - origin
+    length = float(np.linalg.norm(v))
+    if length == 0.0:
+        return
+    span = max(float(np.ptp(lim)) for lim in (ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()))
+    head = min(max(HEAD_LENGTH * length, HEAD_MIN * span), 0.5 * length)
+    u = v / length
+    a = np.cross(u, [1.0, 0.0, 0.0] if abs(u[0]) < 0.9 else [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(u, a)
+    t = np.linspace(0.0, 2.0 * np.pi, 13)
+    rim = tip - head * u + HEAD_WIDTH * head * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b)
+    faces = [[tip, rim[k], rim[k + 1]] for k in range(12)] + [list(rim[:-1])]
+    cone = Poly3DCollection(faces, facecolors=color, edgecolors=color, linewidths=0.3, gid=gid)
+    ax.add_collection3d(cone, autolim=False)  # the shaft already holds the limits (autolim breaks them in mpl 3.11)
+
+
 def plot_vector(
     ax: Any = None, origin: ArrayLike = (0.0, 0.0), vector: ArrayLike = (1.0, 0.0), scale: float = 1.0,
     color: str = "tab:red", label: str | None = None, lw: float = 2.0, gid: str = "vector",
@@ -89,7 +119,7 @@ def plot_vector(
     if is_3d(ax):
         o3, tip3 = (np.append(o, 0.0), np.append(tip, 0.0)) if dim == 2 else (o, tip)
         ax.plot(*np.column_stack([o3, tip3]), color=color, lw=lw, gid=gid)
-        ax.quiver(*(0.8 * tip3 + 0.2 * o3), *(0.2 * (tip3 - o3)), color=color, lw=lw, arrow_length_ratio=1.0)
+        _cone_head(ax, o3, tip3, color, f"{gid}:head")
         if label:
             ax.text(*tip3, label, color=color, fontsize=10)
         return ax

@@ -1,7 +1,8 @@
 """Instantaneous centre of rotation of n wheels (chapter §3.2.2, Eqs. 3.19–3.34, Fig. 3.7).
 
-The chapter's printed numbers for the two tricycles contain misprints; the values asserted
-here are those of its own equations, worked by hand below:
+The chapter's printed numbers for the two tricycles hold one misprint (Eq. 3.29) and one sign that
+differs from its table (Eq. 3.30, the same axle line; docs/misprints.md); the values asserted here are
+those of its own equations, worked by hand below:
 
 * Fig. 3.7a: A and b (Eqs. 3.25–3.26) are printed correctly, but t is printed as
   (1.3333, −0.5, −0.6667) (Eq. 3.29). Solving A t = b row by row: −t1 + t2 = −2 and
@@ -9,8 +10,9 @@ here are those of its own equations, worked by hand below:
   t = (1, −1, −1), with A t − b = 0 as printed, and the centre p_1 − t_1 y_1 = (0, 0).
   (The printed t does not solve the system: A t_printed − b = (0.1667, −0.8333, −0.3333, 0).)
 * Fig. 3.7b: wheel 3's y-axis is (−1, 0), so row 3 of A is (y_x1, 0, −y_x3) = (−1, 0, +1);
-  Eq. 3.30 prints (−1, 0, −1). With the equations' A the least-squares t is (4/3, −1, +1/3);
-  Eq. 3.34 prints t3 = −0.3333. The printed residual (−1/3, −1/3, 0, 2/3) is right.
+  Eq. 3.30 prints (−1, 0, −1), the row of y3 = (+1, 0). With the equations' A the least-squares t is
+  (4/3, −1, +1/3); Eq. 3.34 prints t3 = −0.3333, which is right for the printed (3.30). The printed
+  residual (−1/3, −1/3, 0, 2/3) belongs to both.
 """
 
 import numpy as np

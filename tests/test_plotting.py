@@ -140,6 +140,9 @@ def test_dh_steps_end_in_eq_3_162_and_the_drawing_shows_the_four_parameters():
     assert "dh:d" in plotting.gids(partial) and "dh:a" not in plotting.gids(partial)
     with pytest.raises(kin.KinematicsError, match="upto"):
         plotting.plot_dh_construction(None, upto=5)
+    # step 1 only turns: {i−1} and the frame of step 1 share their origin, and their names do not sit on each other
+    turned = plotting.plot_dh_construction(None, a=a, alpha=alpha, d=d, theta=theta, s=0.2, upto=1)
+    assert np.linalg.norm(drawn(turned, "dh:frame1:name") - drawn(turned, "dh:frame0:name")) > 0.2
 
 
 def test_plot_dh_frames_draws_the_frames_that_pinocchio_computes():
@@ -330,8 +333,20 @@ def test_figs_3_25_and_3_26_the_geometric_2r_solution():
         plotting.plot_2r_ik_geometry(None, l1, l2, 1.5, 0.0)
 
 
+def test_fig_3_26a_the_stretched_arm_has_a_straight_elbow_and_no_zero_angle_labels():
+    ax = plotting.plot_2r_ik_geometry(None, 0.6, 0.4, 1.0, 0.0)  # on the outer boundary: θ2 = 0, β = ψ = 0
+    base, elbow, hand = drawn(ax, "ik:solution0")
+    np.testing.assert_allclose([base, elbow, hand], [[0, 0], [0.6, 0], [1.0, 0]], atol=1e-12)  # stretched along x
+    assert abs(abs(arc_angle(drawn(ax, "ik:elbow"), elbow)) - np.pi) < 1e-9  # 180° + θ2 with θ2 = 0 (Fig. 3.26a)
+    assert "ik:label:elbow" in plotting.gids(ax)
+    assert "ik:label:β" not in plotting.gids(ax) and "ik:label:ψ" not in plotting.gids(ax)
+
+
 def test_plot_vector_2d_and_3d():
     ax = plotting.plot_vector(None, (1.0, 2.0), (0.5, -0.5), scale=2.0, label="v")
     np.testing.assert_allclose(drawn(ax, "vector"), [[1.0, 2.0], [2.0, 1.0]])
     ax = plotting.plot_vector(axes3d(), (0.0, 0.0, 1.0), (0.0, 0.3, 0.0), label="ω × r")
     np.testing.assert_allclose(drawn(ax, "vector"), [[0, 0, 1], [0, 0.3, 1]])
+    assert "vector:head" in plotting.gids(ax)  # a filled cone, visible from every side
+    assert all(np.isfinite(lim).all() and np.ptp(lim) < 10 for lim in (ax.get_xlim3d(), ax.get_ylim3d(),
+                                                                       ax.get_zlim3d()))

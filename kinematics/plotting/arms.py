@@ -13,6 +13,9 @@ from ..validation import check_array, check_scalar
 from ._axes import axes_for, is_3d
 from .chains import plot_chain
 
+ANGLE_SHOWN = 1e-6
+"""Angles [rad] below this are drawn (a zero-length arc) but not labelled: on the boundary of the workspace ψ = 0."""
+
 
 def _arc_2d(ax: Any, centre: np.ndarray, radius: float, start: float, turn: float, colour: str, gid: str) -> None:
     t = start + np.linspace(0.0, turn, 40)
@@ -29,8 +32,9 @@ def plot_2r_ik_geometry(
 
     Artists: ``f"{gid}:solution0"`` (θ2 ≤ 0) and ``f"{gid}:solution1"`` (the base, elbow and hand of each
     solution), ``f"{gid}:reach"`` (base → hand), ``f"{gid}:beta"`` and ``f"{gid}:psi"`` (arcs at the base, of the
-    solution drawn solid), labels ``f"{gid}:label:β"`` …. ``closed_form.planar_2r_ik_geometric`` gives the
-    angles; out of reach it raises UnreachableError. Returns the axes."""
+    solution drawn solid), labels ``f"{gid}:label:β"`` … (of the angles that are not zero: on the boundary of the
+    workspace ψ = 0). ``closed_form.planar_2r_ik_geometric`` gives the angles; out of reach it raises
+    UnreachableError. Returns the axes."""
     l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
     x, y = check_scalar(x, "x"), check_scalar(y, "y")
     solutions = sorted(planar_2r_ik_geometric(l1, l2, x, y), key=lambda s: s[1])  # θ2 ≤ 0 first
@@ -49,10 +53,12 @@ def plot_2r_ik_geometry(
     _arc_2d(ax, np.zeros(2), 0.25 * r, 0.0, beta, "tab:blue", f"{gid}:beta")
     _arc_2d(ax, np.zeros(2), 0.4 * r, beta, psi, "tab:purple", f"{gid}:psi")
     ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)
-    ax.text(0.3 * r * np.cos(beta / 2), 0.3 * r * np.sin(beta / 2), "β", color="tab:blue", fontsize=12,
-            gid=f"{gid}:label:β")
-    ax.text(0.47 * r * np.cos(beta + psi / 2), 0.47 * r * np.sin(beta + psi / 2), "ψ", color="tab:purple",
-            fontsize=12, gid=f"{gid}:label:ψ")
+    if abs(beta) > ANGLE_SHOWN:  # a zero angle gets no label (it would sit on the arm)
+        ax.text(0.3 * r * np.cos(beta / 2), 0.3 * r * np.sin(beta / 2), "β", color="tab:blue", fontsize=12,
+                gid=f"{gid}:label:β")
+    if abs(psi) > ANGLE_SHOWN:
+        ax.text(0.47 * r * np.cos(beta + psi / 2), 0.47 * r * np.sin(beta + psi / 2), "ψ", color="tab:purple",
+                fontsize=12, gid=f"{gid}:label:ψ")
     elbow = l1 * np.array([np.cos(t1), np.sin(t1)])
     to_base, to_hand = -elbow, hand - elbow
     start = float(np.arctan2(to_base[1], to_base[0]))
@@ -64,6 +70,36 @@ def plot_2r_ik_geometry(
     ax.set(xlabel="x [m]", ylabel="y [m]")
     ax.legend(fontsize=8, loc="best")
     return ax
+
+
+HEAD_LENGTH = 0.2
+"""Length of a 3D arrowhead, as a fraction of the arrow (at least :data:`HEAD_MIN` of the axes' span)."""
+HEAD_MIN = 0.05
+HEAD_WIDTH = 0.35
+"""Radius of a 3D arrowhead's cone, as a fraction of its length."""
+
+
+def _cone_head(ax: Any, origin: np.ndarray, tip: np.ndarray, color: str, gid: str) -> None:
+    """A filled cone at ``tip`` pointing from ``origin``: seen from any direction (a quiver's two-line head vanishes
+    when the view looks along the arrow's plane). Its length is :data:`HEAD_LENGTH` of the arrow, at least
+    :data:`HEAD_MIN` of the axes' current span, at most half the arrow."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]  # no stubs
+
+    v = tip - origin
+    length = float(np.linalg.norm(v))
+    if length == 0.0:
+        return
+    span = max(float(np.ptp(lim)) for lim in (ax.get_xlim3d(), ax.get_ylim3d(), ax.get_zlim3d()))
+    head = min(max(HEAD_LENGTH * length, HEAD_MIN * span), 0.5 * length)
+    u = v / length
+    a = np.cross(u, [1.0, 0.0, 0.0] if abs(u[0]) < 0.9 else [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(u, a)
+    t = np.linspace(0.0, 2.0 * np.pi, 13)
+    rim = tip - head * u + HEAD_WIDTH * head * (np.cos(t)[:, None] * a + np.sin(t)[:, None] * b)
+    faces = [[tip, rim[k], rim[k + 1]] for k in range(12)] + [list(rim[:-1])]
+    cone = Poly3DCollection(faces, facecolors=color, edgecolors=color, linewidths=0.3, gid=gid)
+    ax.add_collection3d(cone, autolim=False)  # the shaft already holds the limits (autolim breaks them in mpl 3.11)
 
 
 def plot_vector(
@@ -83,7 +119,7 @@ def plot_vector(
     if is_3d(ax):
         o3, tip3 = (np.append(o, 0.0), np.append(tip, 0.0)) if dim == 2 else (o, tip)
         ax.plot(*np.column_stack([o3, tip3]), color=color, lw=lw, gid=gid)
-        ax.quiver(*(0.8 * tip3 + 0.2 * o3), *(0.2 * (tip3 - o3)), color=color, lw=lw, arrow_length_ratio=1.0)
+        _cone_head(ax, o3, tip3, color, f"{gid}:head")
         if label:
             ax.text(*tip3, label, color=color, fontsize=10)
         return ax

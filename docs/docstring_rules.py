@@ -20,11 +20,7 @@ CHECKS = {
 }
 """``numpydoc_validation_checks``: all of numpydoc's checks but ES01, EX01, SA01 and SS05."""
 
-PART_B = (
-    r"^kinematics\.(ik|workspace|viewer|cli|plotting|exercises)(\.|$)",
-    r"^kinematics\.IK(Batch)?Result(\.|$)",
-    r"^kinematics\.(robot\.(robot\.)?)?Robot\.(ik|ik_solutions|ik_batch|ik_path)$",
-)
+PART_B: tuple[str, ...] = ()
 """Names (regular expressions) whose docstrings part B of issue 16 rewrites, skipped until then: the packages
 ``ik``, ``workspace``, ``viewer``, ``cli``, ``plotting`` and ``exercises`` and what ``Robot`` binds from ``ik``.
 Part B empties this tuple."""

@@ -33,7 +33,8 @@ MODULES = ("kinematics", "kinematics.errors", "kinematics.validation", "kinemati
            "kinematics.jacobians")
 """Modules whose every public function, class and method is validated."""
 PACKAGES = ("kinematics.spatial", "kinematics.dh", "kinematics.urdf", "kinematics.descriptions",
-            "kinematics.closed_form", "kinematics.mobile")
+            "kinematics.closed_form", "kinematics.mobile", "kinematics.ik", "kinematics.workspace", "kinematics.viewer",
+            "kinematics.cli", "kinematics.plotting", "kinematics.exercises")
 """Packages whose every module is validated as those of MODULES are."""
 EXPORTS = ("kinematics.robot",)
 """Packages of which the names in ``__all__`` (and their members) are validated."""
@@ -81,7 +82,8 @@ def public_names():
     for package in PACKAGES:
         modules.append(package)
         modules += [info.name for info in pkgutil.walk_packages(importlib.import_module(package).__path__,
-                                                                f"{package}.")]
+                                                                f"{package}.")
+                    if not info.name.endswith(".__main__")]  # `python -m kinematics.cli` runs the command on import
     for module in modules:
         names += _module_names(module)
     for package in EXPORTS:

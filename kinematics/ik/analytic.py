@@ -122,17 +122,47 @@ class AnalyticRobot(Protocol):
 
 
 def hold_value(lower: float, upper: float) -> float:
-    """The value within [lower, upper] nearest 0: where a joint that does not move the frame is held."""
+    """The value within ``[lower, upper]`` nearest 0: where a joint that does not move the frame is held.
+
+    Parameters
+    ----------
+    lower : float
+        Lower limit [rad or m] (may be −inf).
+    upper : float
+        Upper limit [rad or m] (may be inf).
+
+    Returns
+    -------
+    float
+        0 clipped to the limits.
+    """
     return min(max(0.0, lower), upper)
 
 
 def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
                     centre: NDArray[np.float64] | float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """Each angle of ``Q`` (..., n) moved by whole turns to the representative within [lower, upper] nearest
-    ``centre`` (0, or angles that broadcast with ``Q``); and per row whether every angle could be brought inside.
+    """Angles moved by whole turns to their representatives within the limits nearest a centre.
 
     The representative nearest the centre is c + wrap(θ − c); if it lies below the limits, every one inside
     lies above it and the first turn up that enters is the nearest (likewise from above).
+
+    Parameters
+    ----------
+    Q : ndarray, shape (..., n)
+        Joint angles [rad].
+    lower : ndarray, shape (n,)
+        Lower limits [rad].
+    upper : ndarray, shape (n,)
+        Upper limits [rad].
+    centre : ndarray or float, default 0.0
+        The angles [rad] the representatives should be nearest; broadcasts with ``Q``.
+
+    Returns
+    -------
+    Q : ndarray, shape (..., n)
+        The representatives.
+    inside : ndarray of bool, shape (...)
+        Per row, whether every angle could be brought within its limits.
     """
     w = np.remainder(Q - centre + pi, tau)
     w += centre - pi
@@ -146,11 +176,23 @@ def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: N
 
 
 def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[np.float64]:
-    """``rows`` (k, n) without those within ``tol`` (Euclidean) of an earlier row.
+    """The rows without those within ``tol`` (Euclidean) of an earlier row.
 
     Rows made of representatives (:func:`representatives`, one per angle mod 2π for a given centre) are equal
     mod 2π exactly when they are equal, so plain distances suffice (for a dozen rows, on Python floats: cheaper
     than numpy's broadcasting).
+
+    Parameters
+    ----------
+    rows : ndarray, shape (k, n)
+        Configurations [rad].
+    tol : float, default DUPLICATE_TOL
+        Distance [rad] below which two rows are one.
+
+    Returns
+    -------
+    ndarray, shape (m, n)
+        The distinct rows in their order, ``m <= k`` (``rows`` itself when all are distinct).
     """
     # a quick necessary test first: rows within tol of each other have keys w·row within tol·Σw of each other
     keys = sorted((rows @ _KEY_WEIGHTS[: rows.shape[1]]).tolist())
@@ -173,7 +215,26 @@ _KEY_SPAN = float(_KEY_WEIGHTS.sum())
 
 
 def check_fixed(robot: AnalyticRobot, fixed: Mapping[str, float] | None) -> tuple[tuple[int, float], ...]:
-    """``fixed`` ({joint name: value}) as sorted (user index, value) pairs; names must be one-number joints."""
+    """The ``fixed`` argument, validated, as sorted (user index, value) pairs.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fixed : dict of str to float, or None
+        ``{joint name: value}`` [rad or m] of revolute, continuous or prismatic joints.
+
+    Returns
+    -------
+    tuple of (int, float)
+        ``(user index, value)`` pairs sorted by index; empty for None.
+
+    Raises
+    ------
+    KinematicsError
+        If ``fixed`` is not a mapping, names a joint the robot does not have (or one of several numbers), or
+        a value is not a finite number.
+    """
     if fixed is None:
         return ()
     if not isinstance(fixed, Mapping):
@@ -191,8 +252,26 @@ def check_fixed(robot: AnalyticRobot, fixed: Mapping[str, float] | None) -> tupl
 
 
 class AnalyticChain:
-    """The geometry of the chain to one frame, read once from the Pinocchio model, with the EAIK solvers for
-    the values of its held joints (built on demand). Kept in the robot's cache."""
+    """The geometry of the chain to one frame, read once from the Pinocchio model, with its EAIK solvers.
+
+    The solvers, one per set of values of the held joints, are built on demand; the chain is kept in the
+    robot's cache.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame solved for.
+    held : tuple of int
+        User indices of the joints held.
+
+    Raises
+    ------
+    KinematicsError
+        If a joint on the chain is not revolute or continuous, no joint moves the frame, or more than six
+        chain joints are free.
+    """
 
     def __init__(self, robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> None:
         model = robot.model
@@ -249,7 +328,23 @@ class AnalyticChain:
         """Whether every chain joint's limits hold [−π, π] (then an angle in it is its own representative)."""
 
     def solver(self, values: tuple[float, ...]) -> Any:
-        """The EAIK robot with the held chain joints at ``values`` (in the order of ``self.held``)."""
+        """The EAIK robot with the held chain joints at given values.
+
+        Parameters
+        ----------
+        values : tuple of float
+            Values [rad] of the held joints, in the order of ``self.held``.
+
+        Returns
+        -------
+        eaik.pybindings.EAIK.Robot
+            The solver, from the chain's cache when it was built before.
+
+        Raises
+        ------
+        KinematicsError
+            If EAIK knows no geometric decomposition of the chain's axes.
+        """
         solver = self._solvers.get(values)
         if solver is None:
             fixed_axes = [(self._position_of[u], v) for u, v in zip(self.held, values, strict=True)
@@ -271,15 +366,44 @@ class AnalyticChain:
         return solver
 
     def residual(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> float:
-        """Largest |ΔH| entry between the frame's pose at user ``q`` and ``T`` (Pinocchio forward kinematics)."""
+        """The largest entry of ``|ΔH|`` between the frame's pose at ``q`` and ``T``.
+
+        Parameters
+        ----------
+        q : ndarray, shape (dof,)
+            Joint coordinates [rad or m].
+        T : ndarray, shape (4, 4)
+            The target pose, in the world.
+        data : pinocchio.Data
+            The Pinocchio data the forward kinematics writes.
+
+        Returns
+        -------
+        float
+            ``max |H(q) − T|`` [m or 1].
+        """
         q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
         pin.forwardKinematics(self.model, data, q_pin)
         H = pin.updateFramePlacement(self.model, data, self.fid).homogeneous
         return float(np.abs(H - T).max())
 
     def polish(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> NDArray[np.float64] | None:
-        """Gauss–Newton steps on the free chain joints from ``q`` until ``q`` reproduces ``T`` to FK_TOL; None if
-        it does not within POLISH_STEPS."""
+        """Gauss–Newton steps on the free chain joints from ``q`` until it reproduces ``T`` to :data:`FK_TOL`.
+
+        Parameters
+        ----------
+        q : ndarray, shape (dof,)
+            The start [rad or m], a least-squares row of EAIK.
+        T : ndarray, shape (4, 4)
+            The target pose, in the world.
+        data : pinocchio.Data
+            The Pinocchio data the steps write.
+
+        Returns
+        -------
+        ndarray, shape (dof,), or None
+            The polished configuration; None when :data:`POLISH_STEPS` steps do not reach :data:`FK_TOL`.
+        """
         free = self._free
         target = pin.SE3(T)
         q = q.copy()
@@ -303,9 +427,27 @@ class AnalyticChain:
 
     def solve(self, T: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None = None,
               data: pin.Data | None = None, verify: bool = True) -> NDArray[np.float64]:
-        """Every verified branch (k, dof) for the frame pose ``T`` (4×4, world) with the held joints at ``values``;
-        angles the representatives within the limits nearest 0, or nearest ``centre`` (dof,). ``verify=False``
-        drops EAIK's least-squares rows and keeps its exact ones without forward kinematics."""
+        """Every verified branch for the frame pose ``T`` with the held joints at ``values``.
+
+        Parameters
+        ----------
+        T : ndarray, shape (4, 4)
+            The frame's pose in the world.
+        values : tuple of float
+            Values [rad] of the held joints.
+        centre : ndarray, shape (dof,), optional
+            The angles the representatives are nearest; None is 0.
+        data : pinocchio.Data, optional
+            The Pinocchio data of the checks; None is ``robot.data``.
+        verify : bool, default True
+            Check every row by forward kinematics; False drops EAIK's least-squares rows and keeps its exact
+            ones unchecked.
+
+        Returns
+        -------
+        ndarray, shape (k, dof)
+            One row per branch, within the limits, each reproducing ``T`` to :data:`FK_TOL`, distinct mod 2π.
+        """
         solution = self.solver(values).calculate_IK(T)
         Q = solution.Q
         if len(Q) == 0:
@@ -348,10 +490,27 @@ class AnalyticChain:
 
     def assemble(self, Q: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None
                  ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-        """Full configurations (k, dof) from chain angles ``Q`` (k, len(chain)): each chain angle the
-        representative within its limits nearest ``centre`` (dof,) or (k, dof) (0 without), the joints off the
-        chain at ``centre`` (their hold values without), the held ones at ``values``; and whether each row's
-        angles fit the limits."""
+        """Full configurations from the chain angles of EAIK's branches.
+
+        Each chain angle becomes the representative within its limits nearest ``centre`` (0 without); the
+        joints off the chain are at ``centre`` (their hold values without), the held ones at ``values``.
+
+        Parameters
+        ----------
+        Q : ndarray, shape (k, len(chain))
+            Chain angles [rad], one branch per row.
+        values : tuple of float
+            Values [rad] of the held joints.
+        centre : ndarray, shape (dof,) or (k, dof), or None
+            The configuration the representatives are nearest.
+
+        Returns
+        -------
+        rows : ndarray, shape (k, dof)
+            The configurations.
+        inside : ndarray of bool, shape (k,)
+            Whether each row's angles fit the limits.
+        """
         Q = np.asarray(Q)
         if centre is None and self._full_turns and np.abs(Q).max() <= pi:
             inside = np.ones(len(Q), dtype=bool)  # EAIK's angles are already the representatives nearest 0
@@ -369,11 +528,32 @@ class AnalyticChain:
 
     def solve_batch(self, T: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64],
                     threads: int = BATCH_THREADS) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.float64]]:
-        """For N poses ``T`` (N, 4, 4): the verified branch nearest ``centre`` (N, dof) of each (angles the
-        representatives nearest it), whether one exists (N,), and the frame's pose there (N, 4, 4; the centre's
-        pose where none). Vectorised over all branches of all targets: EAIK's batched call on ``threads``
-        threads, then the branch nearest the centre per target is verified by forward kinematics (the next
-        nearest where it fails, which does not happen unless EAIK errs)."""
+        """For N poses, the verified branch nearest each target's centre.
+
+        Vectorised over all branches of all targets: EAIK's batched call, then the branch nearest the centre
+        per target is verified by forward kinematics (the next nearest where it fails, which does not happen
+        unless EAIK errs).
+
+        Parameters
+        ----------
+        T : ndarray, shape (N, 4, 4)
+            The frame's poses in the world.
+        values : tuple of float
+            Values [rad] of the held joints.
+        centre : ndarray, shape (N, dof)
+            The configuration each branch should be nearest.
+        threads : int, default BATCH_THREADS
+            Worker threads of EAIK's batched call.
+
+        Returns
+        -------
+        q : ndarray, shape (N, dof)
+            The nearest verified branch (angles the representatives nearest the centre); the centre where none.
+        found : ndarray of bool, shape (N,)
+            Whether a branch reaches each target.
+        H : ndarray, shape (N, 4, 4)
+            The frame's pose at each ``q``.
+        """
         n = len(T)
         branches = [solution.Q for solution in self.solver(values).calculate_IK_batched(list(T), threads)]
         counts = np.fromiter(map(len, branches), dtype=np.intp, count=n)
@@ -427,28 +607,65 @@ class _Polisher:
 
 
 def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:
-    """The robot's analytic chain of frame ``fid`` with the joints ``held`` (user indices), from its cache."""
+    """The robot's analytic chain of one frame with some joints held, from the robot's cache.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index.
+    held : tuple of int
+        User indices of the held joints.
+
+    Returns
+    -------
+    AnalyticChain
+        The shared chain, built on first use.
+    """
     return robot.cache(("analytic", fid, held), AnalyticChain, robot, fid, held)
 
 
+# robot is the self of the method Robot.ik_solutions: the docstring documents the parameters after it
 def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = None,
                  fixed: Mapping[str, float] | None = None, *, verify: bool = True,
-                 collision_free: bool = False) -> NDArray[np.float64]:
-    """Every analytic solution ``(k, dof)`` that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
+                 collision_free: bool = False) -> NDArray[np.float64]:  # numpydoc ignore=PR01
+    """Every analytic solution that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
 
-    ``target``: the frame's 4×4 pose in the world. Works for every frame rigidly attached to the last link of
-    a chain of revolute joints that EAIK decomposes (see the module docstring): 1R–3R chains, 6R arms with a
-    spherical wrist or three parallel axes; longer chains with joints held by ``fixed`` = {joint name: value
-    [rad]} (e.g. the Panda with ``{"panda_joint7": 0.0}``). Joints off the chain are held at the value within
-    their limits nearest 0. One row per branch, each within the limits, each angle the representative
-    (mod 2π) within them nearest 0, verified by forward kinematics to ``FK_TOL`` and distinct mod 2π;
-    ``k = 0`` when the target is out of reach. Raises :class:`~kinematics.KinematicsError` for a robot or
-    frame with no known decomposition.
+    Bound as ``robot.ik_solutions(target, frame=None, fixed=None)``. The chapter's closed forms (§3.8.2, the
+    planar 2R of Eqs. 3.170–3.189) generalised by EAIK's geometric decomposition (see the module docstring):
+    every frame rigidly attached to the last link of a chain of revolute joints that EAIK decomposes — 1R–3R
+    chains, 6R arms with a spherical wrist or three parallel axes; longer chains with joints held by
+    ``fixed``. Joints off the chain are held at the value within their limits nearest 0.
 
-    ``verify=False`` skips the forward-kinematics check of every row (about two thirds of the call's time) and
-    drops EAIK's least-squares rows instead of polishing them: EAIK's exact rows reproduce the target to
-    ~1e-12, so this is for inner loops that check their own results. ``collision_free=True`` drops the rows in
-    self-collision (:func:`kinematics.ik.collision.drop_colliding`).
+    Parameters
+    ----------
+    target : array_like, shape (4, 4)
+        The frame's homogeneous transform (seed Eq. 3.133) in the world.
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` [rad] of chain joints held, e.g. ``{"panda_joint7": 0.0}`` for the Panda.
+    verify : bool, default True
+        Check every row by forward kinematics. False skips the check (about two thirds of the call's time) and
+        drops EAIK's least-squares rows instead of polishing them: EAIK's exact rows reproduce the target to
+        ~1e-12, so this is for inner loops that check their own results. Keyword only.
+    collision_free : bool, default False
+        Drop the rows in self-collision (:func:`~kinematics.ik.drop_colliding`). Keyword only.
+
+    Returns
+    -------
+    ndarray, shape (k, dof)
+        One row per branch, at most 8 for a 6R arm: each within the limits, each angle the representative
+        (mod 2π) within them nearest 0, reproducing the target to :data:`FK_TOL` and distinct mod 2π;
+        ``k = 0`` when the target is out of reach.
+
+    Raises
+    ------
+    KinematicsError
+        If ``target`` is not one 4×4 homogeneous transform, ``frame`` is unknown, ``fixed`` is invalid, or the
+        robot or frame has no known decomposition (a prismatic joint on the chain, more than six free joints,
+        or an axis pattern EAIK does not know).
     """
     fid = robot.frame_id(frame)
     pairs = check_fixed(robot, fixed)
@@ -464,22 +681,67 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
 
 
 def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:
-    """Chain joints (user indices) to hold so that at most MAX_JOINTS stay free: the last ones first (a
-    redundant arm's last joint only turns its tool)."""
+    """The chain joints to hold so that at most :data:`MAX_JOINTS` stay free.
+
+    The last ones are held first: a redundant arm's last joint only turns its tool.
+
+    Parameters
+    ----------
+    chain : sequence of int
+        User indices of the chain joints, root first.
+    held : sequence of int
+        User indices already held.
+
+    Returns
+    -------
+    list of int
+        The further joints to hold (empty when at most six are free).
+    """
     free = [u for u in chain if u not in held]
     extra = len(free) - MAX_JOINTS
     return free[len(free) - extra:] if extra > 0 else []
 
 
 def chain_joints(robot: AnalyticRobot, fid: int) -> list[int]:
-    """User indices of the joints on the way from the root to frame ``fid``."""
+    """The joints on the way from the root to a frame.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index.
+
+    Returns
+    -------
+    list of int
+        Their user indices, root first.
+    """
     model = robot.model
     joints = robot.coordinates.joints
     return [joints[j - 1].idx_user for j in list(model.supports[model.frames[fid].parentJoint])[1:]]
 
 
 def check_targets(targets: ArrayLike, name: str = "targets") -> NDArray[np.float64]:
-    """Targets ``(N, 4, 4)`` (homogeneous transforms) or ``(N, 3)`` (positions), finite."""
+    """Many targets, validated: homogeneous transforms or positions.
+
+    Parameters
+    ----------
+    targets : array_like, shape (N, 4, 4) or (N, 3)
+        Poses (seed Eq. 3.133) or positions [m].
+    name : str, default "targets"
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    ndarray, shape (N, 4, 4) or (N, 3)
+        The targets as float64.
+
+    Raises
+    ------
+    KinematicsError
+        If ``targets`` has neither shape, is not finite, or holds a transform that is not homogeneous.
+    """
     shape: tuple[Any, ...]
     try:
         shape = np.shape(targets)

@@ -99,10 +99,22 @@ class BatchRobot(AnalyticRobot, Protocol):
 
 
 def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
-    """World-axes rotation vectors (N, 3) of R_target Rᵀ (the log map, angles in [0, π]).
+    """World-axes rotation vectors of ``R_target Rᵀ``: the log map, angles in [0, π].
 
     θ = atan2(‖v‖, (tr E − 1)/2) with v = vee(E − Eᵀ)/2 = sin θ · axis; near a half turn (θ > 3 rad), where v
     loses the axis, the quaternion route (Shepperd's method) is taken instead.
+
+    Parameters
+    ----------
+    R_target : ndarray, shape (N, 3, 3)
+        Target orientations.
+    R : ndarray, shape (N, 3, 3)
+        Current orientations.
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        ``θ · axis`` [rad] of each rotation from ``R`` to ``R_target``, in world axes.
     """
     E = R_target @ R.transpose(0, 2, 1)
     v = np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=1)
@@ -121,9 +133,23 @@ def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDA
 
 
 def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """x (n, m) with A x = b for n symmetric positive definite A (n, m, m), by Cholesky factorisations done
-    entry by entry over all n at once (each step one numpy operation on n numbers: for a few hundred systems
-    of size 6 far cheaper than a LAPACK call per system)."""
+    """Solve n symmetric positive definite systems ``A x = b`` at once, by Cholesky factorisations.
+
+    The factorisations are done entry by entry over all n systems together (each step one numpy operation on
+    n numbers): for a few hundred systems of size 6 far cheaper than a LAPACK call per system.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, m, m)
+        Symmetric positive definite matrices.
+    b : ndarray, shape (n, m)
+        Right-hand sides.
+
+    Returns
+    -------
+    ndarray, shape (n, m)
+        The solutions x.
+    """
     n, m = b.shape
     a = np.ascontiguousarray(A.transpose(1, 2, 0))
     L: list[list[NDArray[np.float64]]] = [[a[0][0]] * m for _ in range(m)]
@@ -161,7 +187,27 @@ SPD_VECTORISED_FROM = 48
 
 
 def check_q0_batch(robot: BatchRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
-    """``q0`` as (n, dof): None stays None, one configuration is repeated, (n, dof) is taken as it is."""
+    """The ``q0`` of a batch as one start per target.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    q0 : array_like, shape (dof,) or (n, dof), or None
+        One configuration [rad or m] for every target, one per target, or None.
+    n : int
+        The number of targets.
+
+    Returns
+    -------
+    ndarray, shape (n, dof), or None
+        The starts (a copy); None when ``q0`` is None.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q0`` is not finite or of neither shape.
+    """
     if q0 is None:
         return None
     Q0 = check_array(q0, "q0", (robot.dof,))
@@ -207,23 +253,68 @@ class _Limits:
         return np.clip(Q, lo, hi, out=Q)
 
 
+# robot is the self of the method Robot.ik_batch: the docstring documents the parameters after it
 def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                    method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
                    respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
                    orientation_tol: float | None = None, fixed: Mapping[str, float] | None = None,
                    damping: float | None = None, patience: int | None = None,
-                   collision_free: bool = False) -> IKBatchResult:
-    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N ``targets``.
+                   collision_free: bool = False) -> IKBatchResult:  # numpydoc ignore=PR01
+    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N targets.
 
-    ``targets``: (N, 4, 4) poses or (N, 3) positions, in the world. ``q0``: None (seed table), one
-    configuration (dof,) for all, or (N, dof). Every keyword means what it means in ``robot.ik``; ``fixed`` =
-    {joint name: value} holds joints (their columns are left out of every step; ``"analytic"``: EAIK's held
-    axes, and a redundant arm without it holds its last chain joints at their ``q0`` values). ``restarts``
-    counts extra random starts for the targets that failed (default :data:`BATCH_RESTARTS`).
-    ``collision_free=True``: a solution in self-collision is solved again, one by one, by ``robot.ik`` with
-    ``collision_free=True`` (the same method), and ``IKBatchResult.in_collision`` reports every returned q.
-    Returns an :class:`IKBatchResult`; an unreachable target gives ``success=False``, never an exception. The
-    algorithm is in the module docstring.
+    Bound as ``robot.ik_batch(targets, frame=None, q0=None, method="dls", tol=1e-6, ...)``: the loop of
+    ``robot.ik`` (chapter §3.9.3, steps 1–5) vectorised over the targets, as the module docstring describes.
+    An unreachable target gives ``success=False`` in its row, never an exception.
+
+    Parameters
+    ----------
+    targets : array_like, shape (N, 4, 4) or (N, 3)
+        Homogeneous transforms (seed Eq. 3.133) of the frame in the world, or positions [m].
+    frame : str, optional
+        The frame solved for; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,) or (N, dof), optional
+        First starts [rad or m]: one for all targets or one per target; None takes the seed table's nearest
+        entry per target.
+    method : {"dls", "pinv", "transpose", "analytic"}, default "dls"
+        As in ``robot.ik``; ``"analytic"`` (poses only) takes, per target, the verified analytic branch nearest
+        its ``q0`` (EAIK's batched call).
+    tol : float, default 1e-6
+        Tolerance [m] on the position error and, unless ``orientation_tol`` is given, [rad] on the
+        orientation error.
+    max_iter : int, optional
+        Steps per start; None is the method's default of ``robot.ik``.
+    restarts : int, optional
+        Extra random starts for the targets whose start failed; None is :data:`BATCH_RESTARTS` (20).
+    respect_limits : bool, default True
+        Project every iterate onto the joint limits.
+    rng : int or numpy.random.Generator, optional
+        Draws the random starts.
+    orientation_tol : float, optional
+        Tolerance [rad] on the orientation error; None is ``tol``.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` of joints held (their columns are left out of every step; for ``"analytic"``
+        EAIK's held axes). A redundant arm solved analytically without it holds its last chain joints at their
+        ``q0`` values.
+    damping : float, optional
+        The weight w in the damping λ² = w·½‖e‖² of ``"dls"``; None is the default of ``robot.ik``.
+    patience : int, optional
+        Steps without a 10 % drop of ‖e‖ after which a target's start ends; None is the method's default.
+    collision_free : bool, default False
+        Solve again, one by one with ``robot.ik(..., collision_free=True)`` and the same method, every solution
+        in self-collision; ``IKBatchResult.in_collision`` then reports every returned q.
+
+    Returns
+    -------
+    IKBatchResult
+        ``q`` (N, dof), ``success`` (N,), ``iterations`` (N,), ``position_error`` (N,) [m],
+        ``orientation_error`` (N,) [rad], ``message`` and ``in_collision``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``targets`` is not (N, 4, 4) or (N, 3) finite numbers (``"analytic"`` needs poses), ``frame`` is
+        unknown, ``q0`` has a wrong shape, ``method`` is not one of the choices, a tolerance or count is out of
+        range, or ``fixed`` names an unknown joint.
     """
     collision_free = check_collision_free(collision_free)
     result = _solve_batch(robot, targets, frame, q0, method, tol, max_iter, restarts, respect_limits, rng,
@@ -485,8 +576,29 @@ class _Descent:
 
 def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
                    pairs: tuple[tuple[int, float], ...], threads: int = BATCH_THREADS) -> IKBatchResult:
-    """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0);
-    EAIK's batched call runs on ``threads`` threads."""
+    """``method="analytic"`` for N poses: per target, the verified analytic branch nearest its start.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    T : ndarray, shape (N, 4, 4)
+        Target poses of the frame, in the world.
+    fid : int
+        Pinocchio frame index.
+    Q0 : ndarray, shape (N, dof), or None
+        The configuration each branch should be nearest; None is the zero configuration.
+    pairs : tuple of (int, float)
+        Held joints as (user index, value) pairs.
+    threads : int, default BATCH_THREADS
+        Worker threads of EAIK's batched call.
+
+    Returns
+    -------
+    IKBatchResult
+        ``iterations`` 0; ``success`` False (with the start) where no branch reaches the target within the
+        limits.
+    """
     n = len(T)
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)

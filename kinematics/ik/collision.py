@@ -34,23 +34,93 @@ class CollisionRobot(Protocol):
 
 
 def check_collision_free(value: object) -> bool:
-    """``collision_free`` validated: True or False (numpy booleans too)."""
+    """The ``collision_free`` argument, validated.
+
+    Parameters
+    ----------
+    value : object
+        What the caller passed as ``collision_free``.
+
+    Returns
+    -------
+    bool
+        ``value`` as a Python bool (numpy booleans are accepted).
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not True or False.
+    """
     if value is True or value is False or isinstance(value, np.bool_):
         return bool(value)
     raise KinematicsError(f"collision_free must be True or False; got {value!r:.80}")
 
 
 def collides(robot: CollisionRobot, q: ArrayLike) -> bool:
-    """Whether configuration ``q`` (dof,) is in self-collision."""
+    """Whether one configuration is in self-collision.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``robot.in_collision`` is what is asked).
+    q : array_like, shape (dof,)
+        Joint coordinates [rad or m].
+
+    Returns
+    -------
+    bool
+        True when two links that are neither adjacent nor SRDF-disabled touch.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not ``dof`` finite numbers.
+    """
     return bool(robot.in_collision(q))
 
 
 def collision_free_mask(robot: CollisionRobot, Q: ArrayLike) -> NDArray[np.bool_]:
-    """For configurations ``Q`` (N, dof): (N,) True where a row is free of self-collision."""
+    """Which of many configurations are free of self-collision.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``robot.in_collision_batch`` is what is asked).
+    Q : array_like, shape (N, dof)
+        Joint coordinates [rad or m], one configuration per row.
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        True where a row is free of self-collision.
+
+    Raises
+    ------
+    KinematicsError
+        If ``Q`` is not an (N, dof) array of finite numbers.
+    """
     return ~robot.in_collision_batch(Q)
 
 
 def drop_colliding(robot: CollisionRobot, Q: ArrayLike) -> NDArray[np.float64]:
-    """The rows of ``Q`` (N, dof) free of self-collision, in their order: (k, dof), k <= N."""
+    """The rows of ``Q`` that are free of self-collision, in their order.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    Q : array_like, shape (N, dof)
+        Joint coordinates [rad or m], one configuration per row.
+
+    Returns
+    -------
+    ndarray, shape (k, dof)
+        The collision-free rows, ``k <= N``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``Q`` is not an (N, dof) array of finite numbers.
+    """
     mask = collision_free_mask(robot, Q)  # validates Q
     return np.asarray(Q, dtype=np.float64).reshape(-1, robot.dof)[mask]

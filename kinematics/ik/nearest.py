@@ -33,8 +33,29 @@ class NamedRobot(AnalyticRobot, Protocol):
 
 def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
                 pairs: tuple[tuple[int, float], ...]) -> tuple[tuple[int, ...], tuple[float, ...], str]:
-    """The held joints (user indices, sorted) and their values for an analytic solve near ``q0``, and a note
-    naming the joints held because the arm is redundant (empty if none)."""
+    """The joints held in an analytic solve near ``q0``, their values, and a note on the redundant ones.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame solved for.
+    q0 : ndarray, shape (dof,), or None
+        The configuration the solution should be near; None holds the redundant joints at the value within
+        their limits nearest 0.
+    pairs : tuple of (int, float)
+        ``fixed`` as (user index, value) pairs (:func:`~kinematics.ik.analytic.check_fixed`).
+
+    Returns
+    -------
+    held : tuple of int
+        User indices of the held joints, sorted.
+    values : tuple of float
+        Their values [rad or m], in the same order.
+    note : str
+        A note naming the joints held because the arm has more than six joints on the chain (empty if none).
+    """
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)
     lower, upper = robot.coordinates.lower, robot.coordinates.upper
@@ -52,7 +73,20 @@ def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
 
 
 def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> int:
-    """Index of the row of ``rows`` (k ≥ 1, dof) nearest ``q0`` (0 when None), Euclidean."""
+    """Index of the row nearest ``q0`` (Euclidean in joint space).
+
+    Parameters
+    ----------
+    rows : ndarray, shape (k, dof)
+        Candidate configurations, ``k >= 1``.
+    q0 : ndarray, shape (dof,), or None
+        The reference configuration; None is the zero configuration.
+
+    Returns
+    -------
+    int
+        The index of the nearest row.
+    """
     if len(rows) == 1:
         return 0
     d = rows if q0 is None else rows - q0
@@ -61,10 +95,41 @@ def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> in
 
 def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                 fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False) -> IKResult:
-    """The analytic branch nearest ``q0`` as an :class:`IKResult` (``iterations`` 0); ``success`` False with
-    ``q0`` (or the hold values) when no branch reaches ``target`` within the limits. With ``collision_free``,
-    the nearest branch free of self-collision (``success`` False, ``in_collision`` True, the nearest branch,
-    when every branch collides). See the module docstring."""
+    """The analytic branch nearest ``q0``, as an :class:`~kinematics.IKResult`.
+
+    This is ``robot.ik(target, method="analytic")``; the branches are those of
+    :func:`~kinematics.ik.ik_solutions` (chapter §3.8.2), chosen as the module docstring says.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    target : array_like, shape (4, 4)
+        The frame's pose in the world (a position alone has no analytic solution here).
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,), optional
+        The configuration the solution should be nearest; None is the zero configuration.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` [rad or m] of chain joints to hold (a redundant arm).
+    tol : float, default 1e-6
+        Tolerance [m, rad] on both errors for ``success``.
+    collision_free : bool, default False
+        Return the nearest branch free of self-collision.
+
+    Returns
+    -------
+    IKResult
+        ``iterations`` 0. When no branch reaches the target within the limits: ``success`` False with ``q0``
+        (or the hold values). With ``collision_free`` and every branch colliding: ``success`` False,
+        ``in_collision`` True and the nearest branch.
+
+    Raises
+    ------
+    KinematicsError
+        If ``target`` is not a 4×4 homogeneous transform, ``frame``, ``q0`` or ``fixed`` is invalid, or the
+        robot has no known analytic decomposition for the frame.
+    """
     fid = robot.frame_id(frame)
     T = np.asarray(target, dtype=float) if not isinstance(target, np.ndarray) else target
     if T.shape != (4, 4):
@@ -99,7 +164,26 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
 
 
 def pose_errors(robot: AnalyticRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
-    """Position error [m] and rotation angle [rad] of the frame at user ``q`` against ``T``."""
+    """Position and orientation errors of the frame at ``q`` against the pose ``T``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index.
+    q : ndarray, shape (dof,)
+        Joint coordinates [rad or m].
+    T : ndarray, shape (4, 4)
+        The target pose, in the world.
+
+    Returns
+    -------
+    position_error : float
+        ``‖p_T − p(q)‖`` [m].
+    orientation_error : float
+        Angle [rad] of the rotation between the two orientations.
+    """
     H = robot.fk_batch(q[None], robot.model.frames[fid].name)[0]
     dp = T[:3, 3] - H[:3, 3]
     return float(np.sqrt(dp @ dp)), float(np.linalg.norm(pin.log3(T[:3, :3] @ H[:3, :3].T)))

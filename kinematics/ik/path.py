@@ -44,8 +44,31 @@ PATH_METHODS = ("auto", "analytic", "dls", "pinv", "transpose")
 
 @dataclass(frozen=True)
 class IKPathResult(IKBatchResult):
-    """An :class:`IKBatchResult` along a path, with the report: ``singular`` (N,) poses near a singularity,
-    ``jumps`` (N,) poses reached by a step longer than the continuity bound (pose 0 never), ``method`` used."""
+    """An :class:`~kinematics.ik.IKBatchResult` along a path, with the report of its continuity.
+
+    Parameters
+    ----------
+    q : ndarray, shape (N, dof)
+        The joint path [rad or m]; at an unreachable pose the previous configuration.
+    success : ndarray of bool, shape (N,)
+        Whether each pose is reached within ``tol`` (and, with ``collision_free``, free of self-collision).
+    iterations : ndarray of int, shape (N,)
+        Newton steps per pose (0 where the analytic branch was kept).
+    position_error : ndarray, shape (N,)
+        ``‖p_target − p(q)‖`` [m] per pose.
+    orientation_error : ndarray, shape (N,)
+        Rotation angle [rad] from each frame orientation to its target's.
+    message : str
+        The stretches that are unreachable, near a singularity, or reached by a jump, by pose index.
+    singular : ndarray of bool, shape (N,)
+        Poses whose solution has a smallest singular value of J below :data:`SINGULAR_BELOW` (§3.9.3).
+    jumps : ndarray of bool, shape (N,)
+        Poses reached by a step longer than the continuity bound (a change of branch; pose 0 never).
+    method : str
+        The method used: ``"analytic"``, or the numerical method.
+    in_collision : ndarray of bool, shape (N,), or None, default None
+        Whether each ``q`` is in self-collision, with ``collision_free``; None when not checked. Keyword only.
+    """
 
     singular: NDArray[np.bool_]
     jumps: NDArray[np.bool_]
@@ -53,7 +76,18 @@ class IKPathResult(IKBatchResult):
 
 
 def stretches(mask: NDArray[np.bool_]) -> list[tuple[int, int]]:
-    """Runs of True in ``mask`` as (first, last) index pairs."""
+    """The runs of True in a boolean mask.
+
+    Parameters
+    ----------
+    mask : ndarray of bool, shape (N,)
+        The mask.
+
+    Returns
+    -------
+    list of (int, int)
+        ``(first, last)`` index of each run, in order.
+    """
     edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
     return list(zip(np.flatnonzero(edges == 1).tolist(), (np.flatnonzero(edges == -1) - 1).tolist(), strict=True))
 
@@ -64,15 +98,47 @@ def _describe(label: str, mask: NDArray[np.bool_]) -> str:
 
 
 def world_twists(T_prev: NDArray[np.float64], T: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Δx (N, 6) from poses T_prev to T (N, 4, 4): [p − p_prev, log(R R_prevᵀ)] in world axes, the rows of the
-    world Jacobian."""
+    """The world-axes twists Δx from poses ``T_prev`` to poses ``T``, in the rows of the world Jacobian.
+
+    Parameters
+    ----------
+    T_prev : ndarray, shape (N, 4, 4)
+        The poses stepped from.
+    T : ndarray, shape (N, 4, 4)
+        The poses stepped to.
+
+    Returns
+    -------
+    ndarray, shape (N, 6)
+        ``[p − p_prev, log(R R_prevᵀ)]`` [m, rad], linear first like the Jacobian's rows (Eq. 3.212).
+    """
     return np.concatenate([T[:, :3, 3] - T_prev[:, :3, 3], rotation_error(T[:, :3, :3], T_prev[:, :3, :3])], axis=1)
 
 
 def predicted_steps(robot: BatchRobot, frame: str, Q_prev: NDArray[np.float64], T_prev: NDArray[np.float64],
                     T: NDArray[np.float64], free: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """‖J⁺Δx‖ (N,): the length of the joint step that a continuous path takes from each of ``Q_prev`` for the
-    pose step T_prev → T, to first order, with the joints of ``free`` (dof,) moving."""
+    """The length ‖J⁺Δx‖ of the joint step a continuous path takes for each pose step, to first order.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    frame : str
+        The frame of the path.
+    Q_prev : ndarray, shape (N, dof)
+        The configurations [rad or m] stepped from.
+    T_prev : ndarray, shape (N, 4, 4)
+        Their poses.
+    T : ndarray, shape (N, 4, 4)
+        The poses stepped to.
+    free : ndarray of bool, shape (dof,)
+        The joints that move (held joints' columns are left out of J).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        ``‖J⁺Δx‖`` [rad or m], with Δx from :func:`world_twists`.
+    """
     J = robot.jacobian_batch(Q_prev, frame) * free
     dq = np.linalg.pinv(J, rcond=1e-10) @ world_twists(T_prev, T)[:, :, None]
     return np.linalg.norm(dq[:, :, 0], axis=1)
@@ -85,18 +151,47 @@ def _too_far(robot: BatchRobot, frame: str, q_prev: NDArray[np.float64], q: NDAr
     return bool(np.linalg.norm(q - q_prev) > JUMP_FACTOR * bound + JUMP_SLACK)
 
 
+# robot is the self of the method Robot.ik_path: the docstring documents the parameters after it
 def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                   method: str = "auto", tol: float = 1e-6, fixed: Mapping[str, float] | None = None, *,
-                  collision_free: bool = False) -> IKPathResult:
-    """A continuous joint path ``q`` (N, dof) through the N poses (N, 4, 4) of ``frame`` (default
-    ``robot.ee_frame``), each solve started from the previous solution (the first from ``q0``).
+                  collision_free: bool = False) -> IKPathResult:  # numpydoc ignore=PR01
+    """A continuous joint path through N poses of ``frame`` (default ``robot.ee_frame``).
 
-    ``method``: ``"auto"`` (analytic where the arm has a decomposition, else ``"dls"``), ``"analytic"``, or a
-    numerical method of ``robot.ik``; ``fixed`` holds joints for the analytic method. Returns an
-    :class:`IKPathResult` whose message reports the unreachable stretches, those near a singularity and any
-    jump (see the module docstring for the bounds). ``collision_free=True``: each pose takes the nearest
-    branch (or Newton solution) free of self-collision; poses where none is free count as unreachable, and
-    ``in_collision`` reports every returned q.
+    Bound as ``robot.ik_path(poses, frame=None, q0=None, method="auto", tol=1e-6, fixed=None)``. Each pose is
+    solved starting from the previous solution (the first from ``q0``), analytically (§3.8.2) where the arm
+    has a decomposition, else by the loop of §3.9.3; the module docstring gives the continuity bounds.
+
+    Parameters
+    ----------
+    poses : array_like, shape (N, 4, 4)
+        Homogeneous transforms (seed Eq. 3.133) of the frame in the world, in path order.
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,), optional
+        The configuration [rad or m] the path starts near.
+    method : {"auto", "analytic", "dls", "pinv", "transpose"}, default "auto"
+        ``"auto"``: analytic where the arm has a decomposition, else ``"dls"``; or a method of ``robot.ik``.
+    tol : float, default 1e-6
+        Tolerance [m, rad] on both errors of each pose.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` of joints held by the analytic method.
+    collision_free : bool, default False
+        Take at each pose the nearest branch (or Newton solution) free of self-collision; poses where none is
+        free count as unreachable, and ``in_collision`` reports every returned q.
+
+    Returns
+    -------
+    IKPathResult
+        ``q`` (N, dof) and the fields of an :class:`~kinematics.ik.IKBatchResult`, with ``singular``,
+        ``jumps`` and ``method``; the message names the unreachable stretches, those near a singularity and
+        any jump.
+
+    Raises
+    ------
+    KinematicsError
+        If ``poses`` is not (N, 4, 4) homogeneous transforms, ``frame`` is unknown, ``q0`` is not ``dof``
+        finite numbers, ``method`` is not one of the choices, ``tol`` is not positive, ``fixed`` is given to a
+        numerical method, or ``method="analytic"`` for a robot with no known decomposition.
     """
     collision_free = check_collision_free(collision_free)
     fid = robot.frame_id(frame)

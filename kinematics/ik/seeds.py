@@ -87,7 +87,23 @@ class SeedRobot(Protocol):
 
 
 class SeedTable:
-    """Configurations ``Q`` (K, dof) in user coordinates and the normalised poses of frame ``fid``."""
+    """Configurations in user coordinates and the normalised poses of one frame, searchable by target.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame.
+    Q : ndarray, shape (K, dof)
+        The configurations [rad or m].
+    length : float
+        L [m], the weight of orientation against position in the distance.
+    window : int
+        Entries scanned per search.
+    conditioning : float
+        The weight w [m²] of the entries' −w·ln(manipulability) term in the distance.
+    """
 
     def __init__(self, robot: SeedRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
                  conditioning: float) -> None:
@@ -153,9 +169,22 @@ class SeedTable:
     def seeds(
         self, target: NDArray[np.float64], position: bool = True, rotation: bool = True
     ) -> Iterator[NDArray[np.float64]]:
-        """User configurations of the entries nearest ``target`` (4×4, or a 3-vector position), nearest first.
+        """User configurations of the entries nearest a target, nearest first.
 
-        ``position`` / ``rotation``: whether the target's position / orientation count.
+        Parameters
+        ----------
+        target : ndarray, shape (4, 4) or (3,)
+            A pose in the world, or a position [m].
+        position : bool, default True
+            Whether the target's position counts in the distance.
+        rotation : bool, default True
+            Whether the target's orientation counts (ignored for a position).
+
+        Yields
+        ------
+        ndarray, shape (dof,)
+            The next nearest entry [rad or m], turned by the base and tool symmetries onto the target (a new
+            array each time).
         """
         if target.shape == (4, 4):
             (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = target.tolist()
@@ -210,12 +239,27 @@ class SeedTable:
 
     def nearest(self, targets: NDArray[np.float64], position: bool = True, rotation: bool = True,
                 window: int | None = None, count: int = 1) -> NDArray[np.float64]:
-        """The first ``count`` seeds :meth:`seeds` gives, for N targets at once: user configurations
-        ``(count, N, dof)``, nearest first.
+        """The first ``count`` seeds that :meth:`seeds` gives, for N targets at once.
 
-        ``targets`` (N, 4, 4) poses or (N, 3) positions. The same features, symmetries and distance, vectorised
-        over the targets; each target scans the ``window`` entries (default the table's) nearest it in the
-        first feature.
+        The same features, symmetries and distance, vectorised over the targets.
+
+        Parameters
+        ----------
+        targets : ndarray, shape (N, 4, 4) or (N, 3)
+            Poses in the world, or positions [m].
+        position : bool, default True
+            Whether the targets' positions count.
+        rotation : bool, default True
+            Whether their orientations count (ignored for positions).
+        window : int, optional
+            Entries each target scans, nearest it in the first feature; None is the table's.
+        count : int, default 1
+            Seeds per target.
+
+        Returns
+        -------
+        ndarray, shape (count, N, dof)
+            User configurations [rad or m], nearest first.
         """
         n, dof = len(targets), self._dof
         if targets.ndim == 3:

@@ -166,14 +166,33 @@ class RobotLike(SeedRobot, Protocol):
 
 
 class PoseGoal(NamedTuple):
-    """A full pose: the error is e = log6(H⁻¹G) in the frame's own axes, with the LOCAL Jacobian."""
+    """A full-pose goal: the error is ``e = log6(H⁻¹G)`` in the frame's own axes, with the LOCAL Jacobian.
+
+    Parameters
+    ----------
+    target : pinocchio.SE3
+        The target pose G, in the world.
+    """
 
     target: pin.SE3
 
 
 class MaskedGoal(NamedTuple):
-    """A position, or a pose with some axes free: world-axes error [p_G − p, log3(R_G Rᵀ)] on ``rows``
-    (indices into [x y z rx ry rz]), with the world Jacobian; ``rows[:split]`` are position rows."""
+    """A position goal, or a pose with some axes free: the error is taken in world axes.
+
+    The error ``[p_G − p, log3(R_G Rᵀ)]`` is kept on ``rows``, with the world Jacobian.
+
+    Parameters
+    ----------
+    position : ndarray, shape (3,)
+        The target position ``p_G`` [m], in the world.
+    rotation : ndarray, shape (3, 3), or None
+        The target orientation ``R_G``; None for a position-only target.
+    rows : list of int
+        Indices into ``[x, y, z, rx, ry, rz]`` of the constrained components.
+    split : int
+        ``rows[:split]`` are position rows, the rest rotation rows.
+    """
 
     position: NDArray[np.float64]
     rotation: NDArray[np.float64] | None
@@ -182,8 +201,35 @@ class MaskedGoal(NamedTuple):
 
 
 class Settings(NamedTuple):
-    """How each start descends (see :func:`solve_ik` for the meaning of each). Named tuples: a solve
-    makes one, and builds in a fraction of a dataclass's time."""
+    """How each start descends; :func:`solve_ik` explains each setting.
+
+    A named tuple: a solve makes one, and builds it in a fraction of a dataclass's time.
+
+    Parameters
+    ----------
+    method : {"dls", "pinv", "transpose"}
+        The approximate inverse of J (step 3 of §3.9.3).
+    tol_position : float
+        Tolerance [m] on the position error.
+    tol_orientation : float
+        Tolerance [rad] on the orientation error.
+    step : float
+        The step factor β in (0, 1].
+    damping : float
+        The weight w of the damping λ² = w·½‖e‖² (``"dls"``).
+    patience : int
+        Steps without a 10 % drop of ‖e‖ after which a start is abandoned.
+    limits : bool
+        Whether iterates are projected onto the joint limits.
+    callback : callable or None
+        ``callback(q, position_error, orientation_error)``, called on every iterate.
+    collision_free : bool
+        Converged starts in self-collision count as failed (see the module docstring).
+    check_below : float
+        ‖e‖² below which the exact errors are compared with the tolerances: ``tol_position² + tol_orientation²``.
+    gauss_newton_below : float
+        ‖e‖² below which a step is J⁺e (:data:`GAUSS_NEWTON_BELOW` of the method).
+    """
 
     method: str
     tol_position: float
@@ -202,9 +248,16 @@ class Settings(NamedTuple):
 
 
 class Chain:
-    """What all solves for one robot and frame share, read-only: limits in Pinocchio's q, sampling, seed table.
+    """What all solves for one robot and frame share, read-only: limits in Pinocchio's q and the seed table.
 
-    Built once per robot and frame and kept in the robot's cache (:meth:`~kinematics.robot.Robot.cache`).
+    Built once per robot and frame and kept in the robot's cache (:meth:`~kinematics.Robot.cache`).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame solved for.
     """
 
     def __init__(self, robot: RobotLike, fid: int) -> None:
@@ -238,18 +291,67 @@ class Chain:
         self._local = threading.local()  # .work: each thread's Workspace (the chain itself is read-only, shared)
 
     def to_pin(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """User coordinates to Pinocchio's configuration.
+
+        Parameters
+        ----------
+        q : ndarray, shape (dof,)
+            Joint coordinates [rad or m].
+
+        Returns
+        -------
+        ndarray, shape (nq,)
+            Pinocchio's q (a copy).
+        """
         return q.copy() if self.same_q else self.robot.coordinates.to_pinocchio(q)
 
     def to_user(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Pinocchio's configuration to user coordinates.
+
+        Parameters
+        ----------
+        q : ndarray, shape (nq,)
+            Pinocchio's q.
+
+        Returns
+        -------
+        ndarray, shape (dof,)
+            Joint coordinates [rad or m] (a copy).
+        """
         return q.copy() if self.same_q else self.robot.coordinates.from_pinocchio(q)
 
     def outside(self, q: NDArray[np.float64]) -> bool:
-        """Whether Pinocchio configuration ``q`` violates a limit."""
+        """Whether a Pinocchio configuration violates a joint limit.
+
+        Parameters
+        ----------
+        q : ndarray, shape (nq,)
+            Pinocchio's q.
+
+        Returns
+        -------
+        bool
+            True when an entry lies outside its limits.
+        """
         values = q.tolist()
         return any(map(gt, values, self.upper)) or any(map(lt, values, self.lower))
 
     def project(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Into the limits: whole turns for a revolute angle if they suffice, else clamping."""
+        """A Pinocchio configuration moved into the joint limits.
+
+        A revolute angle outside its limits moves by whole turns if that brings it inside (the same pose),
+        otherwise every entry outside is clamped.
+
+        Parameters
+        ----------
+        q : ndarray, shape (nq,)
+            Pinocchio's q.
+
+        Returns
+        -------
+        ndarray, shape (nq,)
+            The projected configuration (a new array).
+        """
         values = q.tolist()
         for k, (value, low, high, angular) in enumerate(zip(values, self.lower, self.upper, self.angular, strict=True)):
             if low <= value <= high:
@@ -272,8 +374,15 @@ class Chain:
 
 
 class Workspace:
-    """What one thread writes while it solves for a robot: that thread's Pinocchio ``data`` and reusable
-    linear solvers (no allocation per step). One per thread and robot (:meth:`Robot.thread_cache`)."""
+    """What one thread writes while it solves for a robot: its Pinocchio ``data`` and reusable linear solvers.
+
+    No allocation per step; one per thread and robot (:meth:`~kinematics.Robot.thread_cache`).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot; ``robot.data`` is this thread's Pinocchio data.
+    """
 
     def __init__(self, robot: RobotLike) -> None:
         self.data = robot.data
@@ -284,7 +393,20 @@ class Workspace:
 
 
 def chain(robot: RobotLike, fid: int) -> Chain:
-    """The robot's IK chain of frame ``fid``, from its cache."""
+    """The robot's IK chain of one frame, from the robot's cache.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index.
+
+    Returns
+    -------
+    Chain
+        The shared chain, built on first use.
+    """
     return robot.cache(("ik", fid), Chain, robot, fid)
 
 
@@ -327,29 +449,78 @@ def _check_mask(mask: ArrayLike | None, pose: bool) -> tuple[bool, ...]:
     return mask
 
 
+# robot is the self of the method Robot.ik: the docstring documents the parameters after it
 def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
              method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
              respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
              orientation_tol: float | None = None, mask: ArrayLike | None = None, step: float = 1.0,
              damping: float | None = None, patience: int | None = None, solutions: int = 1,
              callback: Callback | None = None, fixed: Mapping[str, float] | None = None,
-             collision_free: bool = False) -> IKResult:
+             collision_free: bool = False) -> IKResult:  # numpydoc ignore=PR01
     """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at ``target``.
 
-    ``target``: a 4×4 pose or a 3-vector position, in the world. ``tol`` [m] bounds the position
-    error and, unless ``orientation_tol`` [rad] is given, the orientation error. ``mask``: 6
-    booleans [x y z rx ry rz] selecting the constrained world axes. ``step`` β ∈ (0, 1] scales each
-    increment; ``damping`` is w in λ² = w·½‖e‖² (``"dls"``, default :data:`DAMPING`); ``patience``
-    steps without progress end a start; ``solutions`` = k > 1 collects k solutions and returns the
-    one nearest ``q0``; ``callback(q, position_error, orientation_error)`` sees every iterate (user
-    coordinates). ``max_iter`` counts steps per start, ``restarts`` extra starts; ``rng`` draws the
-    random starts. ``collision_free=True`` rejects solutions in self-collision and starts again
-    (``IKResult.in_collision`` reports the returned q's). An unreachable target gives ``success=False``
-    and a message, never an exception; bad arguments raise :class:`~kinematics.KinematicsError`. The
-    algorithm is in the module docstring.
+    Bound as ``robot.ik(target, frame=None, q0=None, method="dls", tol=1e-6, ...)``. The chapter's iterative
+    loop (§3.9.3, steps 1–5, with an approximate inverse of J in place of the ``J⁻¹`` of Eq. 3.223), made
+    robust by restarts, limits and a seed table; the module docstring gives the algorithm. An unreachable
+    target gives ``success=False`` and a message, never an exception.
 
-    ``method="analytic"``: the analytic branch nearest ``q0`` (:func:`kinematics.ik.nearest.analytic_ik`),
-    with ``fixed`` = {joint name: value} holding joints of a redundant arm; the numerical keywords do not apply.
+    Parameters
+    ----------
+    target : array_like, shape (4, 4) or (3,)
+        A homogeneous transform (seed Eq. 3.133) of the frame in the world, or a position [m] alone.
+    frame : str, optional
+        The frame solved for; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,), optional
+        The first start [rad or m]; without it, the nearest entry of the seed table.
+    method : {"dls", "pinv", "transpose", "analytic"}, default "dls"
+        The approximate inverse of J: damped least squares, the pseudoinverse J⁺ or Buss's scaled transpose
+        Jᵀ; ``"analytic"`` returns the analytic branch nearest ``q0``
+        (:func:`~kinematics.ik.nearest.analytic_ik`), and the numerical keywords do not apply.
+    tol : float, default 1e-6
+        Tolerance [m] on the position error and, unless ``orientation_tol`` is given, [rad] on the orientation
+        error (the angle of the remaining rotation).
+    max_iter : int, optional
+        Steps per start; None is :data:`MAX_ITER` of the method (100 for "dls" and "pinv", 5000 for
+        "transpose").
+    restarts : int, optional
+        Starts after the first; None is :data:`RESTARTS` (100).
+    respect_limits : bool, default True
+        Project every iterate onto the joint limits, so that no returned q violates one.
+    rng : int or numpy.random.Generator, optional
+        Draws the random starts (after the seed table's); an int seeds a new generator.
+    orientation_tol : float, optional
+        Tolerance [rad] on the orientation error; None is ``tol``.
+    mask : array_like of 6 bool, optional
+        ``[x, y, z, rx, ry, rz]``: the constrained world axes (a position target constrains x, y, z).
+    step : float, default 1.0
+        The step factor β in (0, 1] of step 2 that scales each increment.
+    damping : float, optional
+        The weight w in the damping λ² = w·½‖e‖² of ``"dls"``; None is :data:`DAMPING` (0.1).
+    patience : int, optional
+        Steps without a 10 % drop of ‖e‖ after which a start is abandoned; None is :data:`PATIENCE` of the
+        method.
+    solutions : int, default 1
+        How many solutions to collect: k > 1 collects k and returns the one nearest ``q0`` (needs ``q0``).
+    callback : callable, optional
+        ``callback(q, position_error, orientation_error)``, called with every iterate in user coordinates.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` holding joints of a redundant arm, for ``method="analytic"`` only.
+    collision_free : bool, default False
+        Reject solutions in self-collision and start again; ``IKResult.in_collision`` reports the returned q's.
+
+    Returns
+    -------
+    IKResult
+        ``q`` (dof,), ``success``, ``iterations`` over all starts, ``position_error`` [m],
+        ``orientation_error`` [rad], ``message`` and ``in_collision``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``target`` is not a 4×4 homogeneous transform or a 3-vector, ``frame`` is unknown, ``q0`` is not
+        ``dof`` finite numbers, ``method`` is not one of the choices, a tolerance, count or ``step`` is out of
+        range, ``mask`` is not 6 booleans, ``solutions > 1`` without ``q0``, or ``fixed`` is given to a
+        numerical method.
     """
     if method == "analytic":
         return analytic_ik(robot, target, frame, q0, fixed, tol,  # type: ignore[arg-type]  # a Robot is both

@@ -651,13 +651,13 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
         drops EAIK's least-squares rows instead of polishing them: EAIK's exact rows reproduce the target to
         ~1e-12, so this is for inner loops that check their own results. Keyword only.
     collision_free : bool, default False
-        Drop the rows in self-collision (:func:`~kinematics.ik.drop_colliding`). Keyword only.
+        Drop the rows in self-collision (``kinematics.ik.drop_colliding``). Keyword only.
 
     Returns
     -------
     ndarray, shape (k, dof)
         One row per branch, at most 8 for a 6R arm: each within the limits, each angle the representative
-        (mod 2π) within them nearest 0, reproducing the target to :data:`FK_TOL` and distinct mod 2π;
+        (mod 2π) within them nearest 0, reproducing the target to ``FK_TOL`` (1e-9) and distinct mod 2π;
         ``k = 0`` when the target is out of reach.
 
     Raises

@@ -284,7 +284,7 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
     max_iter : int, optional
         Steps per start; None is the method's default of ``robot.ik``.
     restarts : int, optional
-        Extra random starts for the targets whose start failed; None is :data:`BATCH_RESTARTS` (20).
+        Extra random starts for the targets whose start failed; None is ``BATCH_RESTARTS`` (20).
     respect_limits : bool, default True
         Project every iterate onto the joint limits.
     rng : int or numpy.random.Generator, optional

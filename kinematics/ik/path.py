@@ -44,7 +44,7 @@ PATH_METHODS = ("auto", "analytic", "dls", "pinv", "transpose")
 
 @dataclass(frozen=True)
 class IKPathResult(IKBatchResult):
-    """An :class:`~kinematics.ik.IKBatchResult` along a path, with the report of its continuity.
+    """An :class:`~kinematics.IKBatchResult` along a path, with the report of its continuity.
 
     Parameters
     ----------
@@ -61,7 +61,7 @@ class IKPathResult(IKBatchResult):
     message : str
         The stretches that are unreachable, near a singularity, or reached by a jump, by pose index.
     singular : ndarray of bool, shape (N,)
-        Poses whose solution has a smallest singular value of J below :data:`SINGULAR_BELOW` (§3.9.3).
+        Poses whose solution has a smallest singular value of J below ``SINGULAR_BELOW`` (1e-3, §3.9.3).
     jumps : ndarray of bool, shape (N,)
         Poses reached by a step longer than the continuity bound (a change of branch; pose 0 never).
     method : str
@@ -182,7 +182,7 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
     Returns
     -------
     IKPathResult
-        ``q`` (N, dof) and the fields of an :class:`~kinematics.ik.IKBatchResult`, with ``singular``,
+        ``q`` (N, dof) and the fields of an :class:`~kinematics.IKBatchResult`, with ``singular``,
         ``jumps`` and ``method``; the message names the unreachable stretches, those near a singularity and
         any jump.
 

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 
 class IKResult(NamedTuple):
-    """The outcome of one inverse-kinematics solve (:func:`~kinematics.ik.solve_ik`, ``robot.ik``).
+    """The outcome of one inverse-kinematics solve (:meth:`kinematics.Robot.ik`).
 
     The chapter's iterative loop (§3.9.3) or an analytic branch (§3.8.2), as a named tuple: immutable, built
     at a fraction of a frozen dataclass's cost (every solve returns one).

@@ -475,15 +475,14 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     method : {"dls", "pinv", "transpose", "analytic"}, default "dls"
         The approximate inverse of J: damped least squares, the pseudoinverse J⁺ or Buss's scaled transpose
         Jᵀ; ``"analytic"`` returns the analytic branch nearest ``q0``
-        (:func:`~kinematics.ik.nearest.analytic_ik`), and the numerical keywords do not apply.
+        (``kinematics.ik.nearest.analytic_ik``), and the numerical keywords do not apply.
     tol : float, default 1e-6
         Tolerance [m] on the position error and, unless ``orientation_tol`` is given, [rad] on the orientation
         error (the angle of the remaining rotation).
     max_iter : int, optional
-        Steps per start; None is :data:`MAX_ITER` of the method (100 for "dls" and "pinv", 5000 for
-        "transpose").
+        Steps per start; None is the method's ``MAX_ITER`` (100 for "dls" and "pinv", 5000 for "transpose").
     restarts : int, optional
-        Starts after the first; None is :data:`RESTARTS` (100).
+        Starts after the first; None is ``RESTARTS`` (100).
     respect_limits : bool, default True
         Project every iterate onto the joint limits, so that no returned q violates one.
     rng : int or numpy.random.Generator, optional
@@ -495,10 +494,10 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     step : float, default 1.0
         The step factor β in (0, 1] of step 2 that scales each increment.
     damping : float, optional
-        The weight w in the damping λ² = w·½‖e‖² of ``"dls"``; None is :data:`DAMPING` (0.1).
+        The weight w in the damping λ² = w·½‖e‖² of ``"dls"``; None is ``DAMPING`` (0.1).
     patience : int, optional
-        Steps without a 10 % drop of ‖e‖ after which a start is abandoned; None is :data:`PATIENCE` of the
-        method.
+        Steps without a 10 % drop of ‖e‖ after which a start is abandoned; None is the method's ``PATIENCE``
+        (6 for "dls" and "pinv", 200 for "transpose").
     solutions : int, default 1
         How many solutions to collect: k > 1 collects k and returns the one nearest ``q0`` (needs ``q0``).
     callback : callable, optional

@@ -14,8 +14,25 @@ _SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹", "0123456789")
 
 
 def parse_space(text: str) -> Counter[str]:
-    """The factors of a product of spaces written like "ℝ³ × SO(3) × 𝕊 × ℝ" or "R^3 x SO(3) x S x R":
-    a Counter of "R" (lines), "S" (circles) and "SO3" (orientations; also written 𝕊³, S^3 or ℝP³)."""
+    """The factors of a product of spaces written like "ℝ³ × SO(3) × 𝕊 × ℝ" or "R^3 x SO(3) x S x R".
+
+    Parameters
+    ----------
+    text : str
+        Factors ℝ, ℝⁿ, 𝕊, 𝕊², SO(3) (or R, R^n, S, S^2, SO(3)) joined by ×, x or *; SO(3) may also be written
+        𝕊³, S^3 or ℝP³, and a power as a superscript, ``^n`` or ``**n``.
+
+    Returns
+    -------
+    collections.Counter of str
+        How many times each factor occurs, powers counted: "R" (lines), "S" (circles), "S2" (spheres) and
+        "SO3" (orientations).
+
+    Raises
+    ------
+    Wrong
+        If a factor is empty or not one of those above.
+    """
     text = text.translate(_SUPERSCRIPTS).replace("ℝ", "R").replace("𝕊", "S").replace("**", "^")
     text = re.sub(r"\s+", "", text)
     factors: Counter[str] = Counter()
@@ -39,6 +56,24 @@ def parse_space(text: str) -> Counter[str]:
           "a pair (dimension, space) such as (5, 'ℝ² × 𝕊 × 𝕊 × 𝕊') — a quadrotor flying freely in space carries "
           "an arm whose first joint turns and whose second slides")
 def drone_arm(answer: Any) -> str:
+    """Check exercise 03.1, the configuration space of a drone carrying a two-joint arm.
+
+    Parameters
+    ----------
+    answer : tuple of (int, str)
+        ``(dimension, space)``, the space written as ``parse_space`` reads it, such as ``(5, 'ℝ² × 𝕊')``.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a pair, the space cannot be read or has the wrong factors, or the dimension is
+        not the right whole number; the message says what is off.
+    """
     if isinstance(answer, str):
         raise Wrong("the answer must be a pair (dimension, space), e.g. (5, 'ℝ² × 𝕊 × 𝕊 × 𝕊')")
     try:
@@ -77,6 +112,24 @@ Q0_032, Q1_032 = np.array([3.0, -2.9]), np.array([-3.0, 2.9])
 @exercise("03.2", "the short way round the torus",
           "an array (Δθ1, Δθ2) [rad]: the smallest joint motion from q0 = (3.0, −2.9) to q1 = (−3.0, 2.9) of a 2R arm")
 def torus_difference(answer: Any) -> str:
+    """Check exercise 03.2, the shortest joint motion between two configurations of a 2R arm.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        (Δθ1, Δθ2) [rad] from q0 = (3.0, −2.9) to q1 = (−3.0, 2.9).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers, is q1 − q0 unwrapped, turns more than half a turn, or does not
+        take q0 to q1 (modulo 2π) the short way.
+    """
     dq = as_array(answer, (2,), "Δq")
     solution = wrap(Q1_032 - Q0_032)  # each angle brought into (−π, π]
     if np.allclose(dq, Q1_032 - Q0_032, atol=1e-6):
@@ -94,7 +147,20 @@ DIRECTION_033 = np.array([0.5, 0.5, -np.sqrt(0.5)])
 
 
 def pointing(pan: float, tilt: float) -> np.ndarray:
-    """The tilt link's x axis: Rz(pan) Ry(tilt) e_x, written out."""
+    """The tilt link's x axis of the pan-tilt, Rz(pan) Ry(tilt) e_x, written out.
+
+    Parameters
+    ----------
+    pan : float
+        The pan angle [rad], about z.
+    tilt : float
+        The tilt angle [rad], about the panned y axis.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The unit vector the link points along, in the base frame.
+    """
     return np.array([np.cos(pan) * np.cos(tilt), np.sin(pan) * np.cos(tilt), -np.sin(tilt)])
 
 
@@ -102,6 +168,24 @@ def pointing(pan: float, tilt: float) -> np.ndarray:
           "an (n, 2) array of (pan, tilt) [rad] in (−π, π]: every configuration of the pan-tilt that points its link "
           "along d = (0.5, 0.5, −√2/2)")
 def pan_tilt(answer: Any) -> str:
+    """Check exercise 03.3, every configuration of the pan-tilt that points its link along one direction.
+
+    Parameters
+    ----------
+    answer : array_like, shape (n, 2)
+        Configurations (pan, tilt) [rad] pointing the link along d = (0.5, 0.5, −√2/2).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not an (n, 2) array of finite numbers, one configuration points elsewhere, two are the
+        same point of the torus, or one of the two configurations is missing.
+    """
     Q = as_array(answer, (None, 2), "the configurations")
     # by hand: −sin t = −√2/2 → t = π/4 or 3π/4; then (cos p, sin p) cos t = (0.5, 0.5)
     solutions = np.array([[np.pi / 4, np.pi / 4], [-3 * np.pi / 4, 3 * np.pi / 4]])
@@ -123,6 +207,23 @@ def pan_tilt(answer: Any) -> str:
           "a pair (q_2π, q_4π): the unit quaternions [w, x, y, z] reached at the end of the loops Rz(2πt) and Rz(4πt), "
           "t from 0 to 1, when q starts at [1, 0, 0, 0] and changes continuously")
 def belt_trick(answer: Any) -> str:
+    """Check exercise 03.4, the quaternions reached by following the loops Rz(2πt) and Rz(4πt) continuously.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2, 4)
+        ``(q_2π, q_4π)``: unit quaternions [w, x, y, z] at t = 1, starting from [1, 0, 0, 0] at t = 0.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two unit quaternions, or either is not where the continuous lift of the loop ends.
+    """
     Q = as_array(answer, (2, 4), "(q_2π, q_4π)")
     if not np.allclose(np.linalg.norm(Q, axis=1), 1.0, atol=1e-6):
         raise Wrong("both must be unit quaternions")

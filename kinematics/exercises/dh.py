@@ -35,7 +35,28 @@ SAMPLES = 12
 
 
 def hand_fk(rows: list[Row], q: NDArray[np.float64]) -> list[NDArray[np.float64]]:
-    """Frames {0} … {n} of a standard DH table, multiplied out by hand (Eq. 3.159): q adds to θ or d."""
+    """Frames {0} … {n} of a standard DH table, multiplied out by hand.
+
+    The products of the link transforms of Eq. 3.162 (Eq. 3.159); a joint value adds to θ of a revolute row
+    and to d of any other row.
+
+    Parameters
+    ----------
+    rows : list of tuple
+        The rows (a [m], α [rad], d [m], θ [rad], joint), ``joint`` "revolute" or "prismatic".
+    q : ndarray, shape (n,)
+        One joint value [rad or m] per row.
+
+    Returns
+    -------
+    list of ndarray, shape (4, 4)
+        The n + 1 homogeneous transforms of frames {0} (the identity) to {n} in frame {0}.
+
+    Raises
+    ------
+    ValueError
+        If ``q`` and ``rows`` differ in length.
+    """
     frames, H = [np.eye(4)], np.eye(4)
     for (a, alpha, d, theta, joint), qi in zip(rows, q, strict=True):
         H = H @ (hand_dh(a, alpha, d, theta + qi) if joint == "revolute" else hand_dh(a, alpha, d + qi, theta))
@@ -66,7 +87,33 @@ def _table(answer: Any) -> Any:
 
 
 def check_table(answer: Any, reference: list[Row], name: str) -> str:
-    """Compare the student's table with ``reference`` through Pinocchio, joint by joint."""
+    """Compare a student's DH table, built into a Robot through Pinocchio, with a reference table.
+
+    The joint kinds are compared one by one, then the hand pose of ``Robot.from_dh`` with that of
+    ``hand_fk(reference, q)`` at ``SAMPLES`` random configurations (seeded: the same every time). On a miss the
+    message says up to which frame the origins agree, and so which row to look at.
+
+    Parameters
+    ----------
+    answer : DHTable, or list of DHLink, dict or tuple
+        A standard-convention ``DHTable``, or its links: ``DHLink`` objects, their keyword dicts, or rows
+        (a [m], alpha [rad], d [m], theta [rad][, joint]).
+    reference : list of tuple
+        The published rows (a [m], α [rad], d [m], θ [rad], joint).
+    name : str
+        The robot's name, for the messages.
+
+    Returns
+    -------
+    str
+        The message of a right answer.
+
+    Raises
+    ------
+    Wrong
+        If the answer cannot be read as a DH table, is not in the standard convention, moves a different number
+        or kind of joints, or misses the reference hand pose by more than 1e-6 m or 1e-6 rad.
+    """
     from ..robot import Robot
 
     table = _table(answer)
@@ -103,6 +150,25 @@ def check_table(answer: Any, reference: list[Row], name: str) -> str:
 @exercise("04.1", "the DH table of the planar 2R arm",
           "a DHTable (or a list of rows (a, alpha, d, theta, joint)) of the planar 2R arm with l1 = l2 = 0.5 m")
 def planar_2r(answer: Any) -> str:
+    """Check exercise 04.1, the DH table of the planar 2R arm with l1 = l2 = 0.5 m.
+
+    Parameters
+    ----------
+    answer : DHTable, or list of DHLink, dict or tuple
+        A standard-convention ``DHTable``, or its links: ``DHLink`` objects, their keyword dicts, or rows
+        (a [m], alpha [rad], d [m], theta [rad][, joint]).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a table, is not in the standard convention, has the wrong number or kinds of
+        joints, or puts the hand elsewhere; ``check_table`` says where to look.
+    """
     return check_table(answer, PLANAR_2R, "planar 2R arm")
 
 
@@ -111,6 +177,25 @@ def planar_2r(answer: Any) -> str:
           "with a spherical wrist: the standard DH table of the joint axes and the tool frame that the exercise "
           "gives at q = 0")
 def stanford(answer: Any) -> str:
+    """Check exercise 04.2, the DH table of the Stanford arm (RRPRRR with a spherical wrist).
+
+    Parameters
+    ----------
+    answer : DHTable, or list of DHLink, dict or tuple
+        A standard-convention ``DHTable``, or its links: ``DHLink`` objects, their keyword dicts, or rows
+        (a [m], alpha [rad], d [m], theta [rad][, joint]).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a table, is not in the standard convention, has the wrong number or kinds of
+        joints, or puts the hand elsewhere; ``check_table`` says where to look.
+    """
     return check_table(answer, STANFORD, "Stanford arm")
 
 
@@ -118,4 +203,23 @@ def stanford(answer: Any) -> str:
           "a DHTable (or list of rows) of the SCARA with the Adept Cobra 600 geometry: d1 = 0.387, a1 = 0.325, "
           "a2 = 0.275 m, the quill (joint 3, prismatic) moving down as q3 grows, joint 4 turning the tool")
 def scara(answer: Any) -> str:
+    """Check exercise 04.3, the DH table of a SCARA with the Adept Cobra 600 geometry.
+
+    Parameters
+    ----------
+    answer : DHTable, or list of DHLink, dict or tuple
+        A standard-convention ``DHTable``, or its links: ``DHLink`` objects, their keyword dicts, or rows
+        (a [m], alpha [rad], d [m], theta [rad][, joint]).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a table, is not in the standard convention, has the wrong number or kinds of
+        joints, or puts the hand elsewhere; ``check_table`` says where to look.
+    """
     return check_table(answer, SCARA, "SCARA")

@@ -15,7 +15,20 @@ TARGET_051 = (0.6, 0.5, 0.3)
 
 
 def fk_3r(lengths: tuple[float, float, float], q: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(x, y, φ) of a planar 3R arm, written out."""
+    """The tip pose (x, y, φ) of a planar 3R arm, written out.
+
+    Parameters
+    ----------
+    lengths : tuple of float
+        The link lengths (l1, l2, l3) [m].
+    q : ndarray, shape (3,)
+        The joint angles (θ1, θ2, θ3) [rad].
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The position x, y [m] and the orientation φ = θ1 + θ2 + θ3 [rad] (not wrapped).
+    """
     c = np.cumsum(q)
     return np.array([sum(l * np.cos(a) for l, a in zip(lengths, c, strict=True)),
                      sum(l * np.sin(a) for l, a in zip(lengths, c, strict=True)), c[-1]])
@@ -25,6 +38,25 @@ def fk_3r(lengths: tuple[float, float, float], q: NDArray[np.float64]) -> NDArra
           "a (2, 3) array: the two (θ1, θ2, θ3) [rad] that put the tip of the 3R arm with l = (0.5, 0.5, 0.2) m at "
           "(x, y) = (0.6, 0.5) m with orientation φ = 0.3 rad")
 def planar_3r(answer: Any) -> str:
+    """Check exercise 05.1, both inverse-kinematics solutions of the planar 3R arm.
+
+    Parameters
+    ----------
+    answer : array_like, shape (n, 3)
+        The solutions (θ1, θ2, θ3) [rad] for the arm of Fig. 3.23, l = (0.5, 0.5, 0.2) m, and the target
+        (x, y, φ) = (0.6 m, 0.5 m, 0.3 rad).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not an (n, 3) array of finite numbers, a solution misses the target, the two solutions
+        are one configuration, or their number is not that of ``closed_form.planar_3r_ik``.
+    """
     from ..closed_form import planar_3r_ik
 
     Q = as_array(answer, (None, 3), "the solutions")
@@ -46,6 +78,23 @@ def planar_3r(answer: Any) -> str:
 @exercise("05.2", "the workspace of an unequal 2R arm",
           "a pair (r_inner, r_outer) [m]: the radii between which a planar 2R arm with l1 = 0.6 m, l2 = 0.3 m reaches")
 def annulus(answer: Any) -> str:
+    """Check exercise 05.2, the radii of the workspace of a planar 2R arm with l1 = 0.6 m and l2 = 0.3 m.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        ``(r_inner, r_outer)`` [m].
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers or either radius is wrong.
+    """
     inner, outer = as_array(answer, (2,), "(r_inner, r_outer)")
     if abs(outer - 0.9) > 1e-9:
         raise Wrong("the outer radius is where the arm is stretched out")
@@ -69,6 +118,24 @@ def _jacobian_053() -> NDArray[np.float64]:
           "an array Δq [rad]: the damped least-squares step Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e of the planar 2R arm "
           "(l1 = l2 = 0.5 m) at q = (0.3, 0.05) rad for the position error e = (0.05, 0.02) m, λ = 0.1")
 def dls_step(answer: Any) -> str:
+    """Check exercise 05.3, one damped least-squares step of the planar 2R arm.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        Δq [rad] = Jᵀ (J Jᵀ + λ² I)⁻¹ e at q = (0.3, 0.05) rad, e = (0.05, 0.02) m, λ = 0.1.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers, is the undamped step or the step damped by λ I, or differs from
+        the damped step by more than 1e-9 rad.
+    """
     dq = as_array(answer, (2,), "Δq")
     J = _jacobian_053()
     U, sigma, Vt = np.linalg.svd(J)

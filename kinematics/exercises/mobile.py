@@ -57,6 +57,24 @@ def _classify(P: NDArray[np.float64], Y: NDArray[np.float64]) -> tuple[str, NDAr
           "a pair (positions, y_axes) of (4, 2) arrays: four wheels at distinct places, not all on one axle line, "
           "whose axle lines meet in one point (so the body can turn about it)")
 def layout_that_turns(answer: Any) -> str:
+    """Check exercise 07.1, a four-wheel layout whose axle lines meet in one point.
+
+    Parameters
+    ----------
+    answer : tuple of array_like, shape (4, 2)
+        ``(positions, y_axes)``: the four wheel positions [m] in the body frame and their axle directions.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a pair, an axle direction is zero, two wheels share a place, or the axle lines
+        are one line, parallel, or do not pass through one point.
+    """
     P, Y = _layout(answer)
     kind, centre = _classify(P, Y)
     if kind == "axle":
@@ -75,6 +93,24 @@ def layout_that_turns(answer: Any) -> str:
           "a pair (positions, y_axes) of (4, 2) arrays: four wheels whose constraints allow no motion at all — "
           "neither turning nor driving straight")
 def layout_that_is_stuck(answer: Any) -> str:
+    """Check exercise 07.2, a four-wheel layout that allows no motion at all.
+
+    Parameters
+    ----------
+    answer : tuple of array_like, shape (4, 2)
+        ``(positions, y_axes)``: the four wheel positions [m] in the body frame and their axle directions.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not such a pair, an axle direction is zero, two wheels share a place, or the axle lines
+        are parallel (the body drives straight) or pass through one point (the body turns).
+    """
     P, Y = _layout(answer)
     kind, centre = _classify(P, Y)
     if kind == "translation":
@@ -95,6 +131,23 @@ B_073, V_073, RADIUS_073 = 0.4, 0.6, 1.5
           "a pair (v_l, v_r) [m/s]: wheel speeds that drive a differential drive with track b = 0.4 m once around a "
           "circle of radius 1.5 m, counter-clockwise, at 0.6 m/s")
 def circle_speeds(answer: Any) -> str:
+    """Check exercise 07.3, the wheel speeds that drive a differential drive around a circle.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        ``(v_l, v_r)`` [m/s] for track b = 0.4 m, radius 1.5 m counter-clockwise, at 0.6 m/s.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers, has the wheels swapped, or gives another speed or radius.
+    """
     v_l, v_r = as_array(answer, (2,), "(v_l, v_r)")
     # by hand: ω = v / R counter-clockwise, each wheel on its own circle R ∓ b/2 (Eqs. 3.36–3.37)
     omega = V_073 / RADIUS_073
@@ -117,6 +170,23 @@ B_074, V_074, OMEGA_074 = 1.2, -1.0, 0.5
           "the steering angle α [rad] of a bicycle with wheelbase 1.2 m that reverses at 1 m/s (v = −1) while "
           "turning at ω = +0.5 rad/s")
 def reversing_angle(answer: Any) -> str:
+    """Check exercise 07.4, the steering angle of a bicycle that reverses while turning.
+
+    Parameters
+    ----------
+    answer : float
+        The steering angle α [rad], in (−π/2, π/2), for wheelbase 1.2 m, v = −1 m/s and ω = +0.5 rad/s.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not one finite number, is in degrees, is outside (−π/2, π/2), or gives another ω.
+    """
     alpha = float(as_array(answer, (), "α"))
     # by hand: ω = v tan α / b (Eq. 3.46) → tan α = bω / v = −0.6, with α a real steering angle in (−π/2, π/2)
     solution = float(np.arctan(B_074 * OMEGA_074 / V_074))

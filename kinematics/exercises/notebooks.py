@@ -53,28 +53,79 @@ if importlib.util.find_spec("kinematics") is None:
 
 
 def source(cell: dict[str, Any]) -> str:
-    """A cell's source as one string (nbformat stores a string or a list of lines)."""
+    """A cell's source as one string, whether nbformat stored it as a string or a list of lines.
+
+    Parameters
+    ----------
+    cell : dict
+        A notebook cell (nbformat 4 JSON); a cell without ``source`` is empty.
+
+    Returns
+    -------
+    str
+        The source text.
+    """
     text = cell.get("source", "")
     return "".join(text) if isinstance(text, list) else str(text)
 
 
 def is_solution(cell: dict[str, Any]) -> bool:
-    """Whether ``cell`` is a solution code cell (tagged ``solution``)."""
+    """Whether a cell is tagged ``solution``.
+
+    Parameters
+    ----------
+    cell : dict
+        A notebook cell (nbformat 4 JSON).
+
+    Returns
+    -------
+    bool
+        True when ``metadata.tags`` holds ``SOLUTION_TAG``, whatever the cell type.
+    """
     return SOLUTION_TAG in cell.get("metadata", {}).get("tags", [])
 
 
 def exercise_numbers(notebook: dict[str, Any]) -> list[int]:
-    """The N of every ``### Exercise N`` heading, in order."""
+    """The N of every ``### Exercise N`` heading of a notebook's markdown cells, in order.
+
+    Parameters
+    ----------
+    notebook : dict
+        A notebook (nbformat 4 JSON) with ``cells``.
+
+    Returns
+    -------
+    list of int
+        The exercise numbers, repeats included.
+    """
     return [int(n) for cell in notebook["cells"] if cell["cell_type"] == "markdown"
             for n in EXERCISE_HEADING.findall(source(cell))]
 
 
 def student_edition(notebook: dict[str, Any]) -> dict[str, Any]:
-    """A copy of ``notebook`` (nbformat 4 JSON as a dict) without its solutions and with every output cleared.
+    """A copy of a notebook without its solutions and with every output cleared.
 
     Removes the code cells tagged ``solution`` and the ``<details class="solution">`` blocks of markdown cells
-    (a markdown cell left empty goes too); marks the notebook ``metadata.kinematics.edition = "student"``. Raises
-    KinematicsError when an exercise heading would be lost."""
+    (a markdown cell left empty goes too), clears the outputs and execution counts of the code cells and the
+    attachments of the markdown cells, and marks the notebook ``metadata.kinematics.edition = "student"``.
+    ``notebook`` itself is not changed.
+
+    Parameters
+    ----------
+    notebook : dict
+        A notebook (nbformat 4 JSON) with ``cells``.
+
+    Returns
+    -------
+    dict
+        The student edition.
+
+    Raises
+    ------
+    KinematicsError
+        If ``notebook`` is not a dict with ``cells``, or removing the solutions would remove an
+        ``### Exercise N`` heading.
+    """
     if not isinstance(notebook, dict) or "cells" not in notebook:
         raise KinematicsError(
             f"notebook must be a notebook's JSON (a dict with 'cells'); got {type(notebook).__name__}")
@@ -101,8 +152,27 @@ def student_edition(notebook: dict[str, Any]) -> dict[str, Any]:
 
 
 def write_student_editions(source_dir: str | Path, target_dir: str | Path) -> list[Path]:
-    """Write the student edition of every ``*.ipynb`` in ``source_dir`` to ``target_dir`` (created); returns the
-    files written."""
+    """Write the student edition of every ``*.ipynb`` of a folder to another folder.
+
+    Each file keeps its name; an existing file of that name in ``target_dir`` is overwritten.
+
+    Parameters
+    ----------
+    source_dir : str or pathlib.Path
+        The folder of the notebooks (not searched recursively).
+    target_dir : str or pathlib.Path
+        The folder written to, created with its parents if missing.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in the order of their names.
+
+    Raises
+    ------
+    KinematicsError
+        If ``source_dir`` is not a folder, or ``student_edition`` rejects a notebook.
+    """
     source_dir, target_dir = Path(source_dir), Path(target_dir)
     if not source_dir.is_dir():
         raise KinematicsError(f"source_dir must be a folder of notebooks; got {str(source_dir)!r}")

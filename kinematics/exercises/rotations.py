@@ -24,6 +24,24 @@ def _euler(order: str, angles: NDArray[np.float64], fixed: bool = False) -> NDAr
           "an array (α, β, γ) [rad]: current-frame ZYZ Euler angles, R = Rz(α) Ry(β) Rz(γ), of the chest's "
           "orientation in Example 3.4 (Eq. 3.124)")
 def chest_zyz(answer: Any) -> str:
+    """Check exercise 01.1, the current-frame ZYZ Euler angles of the treasure chest's orientation.
+
+    Parameters
+    ----------
+    answer : array_like, shape (3,)
+        (α, β, γ) [rad] with Rz(α) Ry(β) Rz(γ) the R of Eq. 3.124.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not three finite numbers or its rotation misses Eq. 3.124 (the message names degrees,
+        the fixed-frame order or the inverse rotation when one of them explains the miss).
+    """
     angles = as_array(answer, (3,), "(α, β, γ)")
     R = _euler("ZYZ", angles)
     if np.allclose(R, R_CHEST, atol=1e-6):
@@ -50,6 +68,25 @@ def _locks(order: str, R: NDArray[np.float64]) -> bool:
           "a set of order strings: those of the twelve current-frame orders ('XYZ', …, 'ZYZ') for which "
           "kin.matrix_to_euler(R, order) of the chest's orientation (Eq. 3.124) warns GimbalLockWarning")
 def chest_locks(answer: Any) -> str:
+    """Check exercise 01.2, the Euler orders for which the chest's orientation is at gimbal lock.
+
+    Parameters
+    ----------
+    answer : str or iterable of str
+        The current-frame orders ("XYZ", …, "ZYZ", any case) for which ``kin.matrix_to_euler`` of Eq. 3.124
+        warns ``GimbalLockWarning``; one string is one order.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not an iterable of orders, names an unknown order, or adds or misses an order that
+        locks.
+    """
     if isinstance(answer, str):
         answer = [answer]
     try:
@@ -72,6 +109,24 @@ def chest_locks(answer: Any) -> str:
 @exercise("01.3", "the unit quaternion of the treasure chest",
           "an array [w, x, y, z] (scalar first): a unit quaternion of the chest's orientation (Eq. 3.124)")
 def chest_quaternion(answer: Any) -> str:
+    """Check exercise 01.3, a unit quaternion of the treasure chest's orientation.
+
+    Parameters
+    ----------
+    answer : array_like, shape (4,)
+        [w, x, y, z] (scalar first) of the R of Eq. 3.124; q and −q are both right.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not four finite numbers, not a unit quaternion, written scalar last, or another
+        rotation.
+    """
     q = as_array(answer, (4,), "[w, x, y, z]")
     # by hand: trace R = −1, a half turn (w = 0) about the axis of R + I's columns, (1, 0, 1)/√2
     solution = np.array([0.0, np.sqrt(0.5), 0.0, np.sqrt(0.5)])

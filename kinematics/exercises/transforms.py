@@ -27,6 +27,24 @@ def _transform(answer: Any, what: str = "H") -> np.ndarray:
 @exercise("02.1", "the object in the camera's frame",
           "a 4 × 4 array H_3^2: the pose of the object {3} in the camera frame {2} of Example 3.5 (Fig. 3.17)")
 def camera_object(answer: Any) -> str:
+    """Check exercise 02.1, the pose of the object in the camera's frame of Example 3.5.
+
+    Parameters
+    ----------
+    answer : array_like, shape (4, 4)
+        H_3^2, the homogeneous transform of the object {3} in the camera frame {2} (Fig. 3.17).
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not a homogeneous transform (last row [0, 0, 0, 1], a rotation block) or is not the
+        H_3^2 of Eq. 3.152 (the message says when the product is reversed).
+    """
     H = _transform(answer, "H_3^2")
     if np.allclose(H, H32, atol=1e-6):
         return "(H_2^1)⁻¹ H_3^1, Eq. 3.152: the object 1 m in front of the camera, upside down about x"
@@ -38,6 +56,23 @@ def camera_object(answer: Any) -> str:
 @exercise("02.2", "a transform that is its own inverse",
           "a 4 × 4 homogeneous transform H, not the identity and not a pure rotation, with H⁻¹ = H")
 def own_inverse(answer: Any) -> str:
+    """Check exercise 02.2, a homogeneous transform that is its own inverse.
+
+    Parameters
+    ----------
+    answer : array_like, shape (4, 4)
+        H with H⁻¹ = H, not the identity and with a non-zero translation.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not a homogeneous transform, is the identity or a pure rotation, or H H ≠ I.
+    """
     H = _transform(answer)
     if np.allclose(H, np.eye(4), atol=1e-9):
         raise Wrong("the identity is its own inverse, but find another")
@@ -59,6 +94,24 @@ THETA_023, P_023 = 0.9, np.array([1.0, 0.4])
           "an array (x, y) [m]: the one point that the planar displacement R(0.9 rad), p = (1.0, 0.4) m leaves "
           "where it is (Fig. 3.3)")
 def rotation_centre(answer: Any) -> str:
+    """Check exercise 02.3, the fixed point of a planar displacement.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        The point (x, y) [m] that the rotation R(0.9 rad) followed by the translation p = (1.0, 0.4) m leaves in
+        place.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers or the displacement moves it by more than 1e-6 m.
+    """
     c = as_array(answer, (2,), "(x, y)")
     R = np.array([[np.cos(THETA_023), -np.sin(THETA_023)], [np.sin(THETA_023), np.cos(THETA_023)]])
     moved = R @ c + P_023
@@ -70,6 +123,23 @@ def rotation_centre(answer: Any) -> str:
 @exercise("02.4", "the area a 2R arm reaches",
           "the area [m²] of the set of points that a planar 2R arm with l1 = l2 = 0.5 m reaches")
 def workspace_area(answer: Any) -> str:
+    """Check exercise 02.4, the area that a planar 2R arm with l1 = l2 = 0.5 m reaches.
+
+    Parameters
+    ----------
+    answer : float
+        The area [m²].
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not one finite number or is not π m² (the message says when it is 0 or 2π).
+    """
     area = float(as_array(answer, (), "the area"))
     if abs(area) < 1e-9:
         raise Wrong("a circle has no area — but the arm reaches inside it too, by bending its elbow")

@@ -15,14 +15,40 @@ L1 = L2 = 0.5
 
 
 def jacobian_v(theta: NDArray[np.float64]) -> NDArray[np.float64]:
-    """J_V of Eq. 3.226, written out."""
+    """The position Jacobian J_V of the billiards arm, written out.
+
+    Eq. 3.226 for the planar 2R arm with l1 = l2 = 0.5 m.
+
+    Parameters
+    ----------
+    theta : ndarray, shape (2,)
+        The joint angles (θ1, θ2) [rad].
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        J_V with (ẋ, ẏ) = J_V θ̇ [m/s per rad/s].
+    """
     t1, t12 = theta[0], theta.sum()
     return np.array([[-L1 * np.sin(t1) - L2 * np.sin(t12), -L2 * np.sin(t12)],
                      [L1 * np.cos(t1) + L2 * np.cos(t12), L2 * np.cos(t12)]])
 
 
 def inverse_jacobian_v(theta: NDArray[np.float64]) -> NDArray[np.float64]:
-    """J_V⁻¹ of Eq. 3.230, written out."""
+    """The inverse J_V⁻¹ of the billiards arm's position Jacobian, written out.
+
+    Eq. 3.230: the adjugate of J_V over its determinant l1 l2 sin θ2, with l1 = l2 = 0.5 m.
+
+    Parameters
+    ----------
+    theta : ndarray, shape (2,)
+        The joint angles (θ1, θ2) [rad]; at sin θ2 = 0 (a singularity) the entries are not finite.
+
+    Returns
+    -------
+    ndarray, shape (2, 2)
+        J_V⁻¹ with θ̇ = J_V⁻¹ (ẋ, ẏ).
+    """
     t1, t2, t12 = theta[0], theta[1], theta.sum()
     adjugate = np.array([[L2 * np.cos(t12), L2 * np.sin(t12)],
                          [-L1 * np.cos(t1) - L2 * np.cos(t12), -L1 * np.sin(t1) - L2 * np.sin(t12)]])
@@ -33,6 +59,24 @@ def inverse_jacobian_v(theta: NDArray[np.float64]) -> NDArray[np.float64]:
           "an array (x, y) [m]: where the ball of Example 3.8 (θ̇ = (−1, 1) rad/s) first hits a rail, in table "
           "coordinates with the origin at the ball and x along the 2 m side")
 def rail(answer: Any) -> str:
+    """Check exercise 06.1, where the cue ball of Example 3.8 first hits a rail.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        The point (x, y) [m] in table coordinates: origin at the ball, x along the 2 m side.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers or is more than 1e-4 m from the point (the message says when
+        only the sign of y is wrong).
+    """
     point = as_array(answer, (2,), "(x, y)")
     v = jacobian_v(THETA) @ np.array([-1.0, 1.0])  # ≈ (0.497261, 0.052264), Eq. 3.228
     t = min(1.0 / abs(v[0]) if v[0] else np.inf, 0.5 / abs(v[1]) if v[1] else np.inf)
@@ -48,6 +92,24 @@ def rail(answer: Any) -> str:
           "an array (θ̇1, θ̇2) [rad/s]: joint rates of Example 3.9's arm (same angles) that send the ball at "
           "10 m/s into the side pocket in the middle of the far long rail, 0.5 m straight up the table")
 def side_pocket(answer: Any) -> str:
+    """Check exercise 06.2, the joint rates that send the ball into the side pocket.
+
+    Parameters
+    ----------
+    answer : array_like, shape (2,)
+        (θ̇1, θ̇2) [rad/s] of Example 3.9's arm that send the ball at 10 m/s straight up the table.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not two finite numbers, is Example 3.9's corner-pocket rates, gives another speed, or
+        another heading.
+    """
     rates = as_array(answer, (2,), "(θ̇1, θ̇2)")
     solution = inverse_jacobian_v(THETA) @ np.array([0.0, 10.0])  # Eq. 3.230 applied to ẋ = (0, 10)
     v = jacobian_v(THETA) @ rates
@@ -69,6 +131,23 @@ Q_063 = np.array([0.3, 0.8, -0.5])
           "an array (θ̇1, θ̇2, θ̇3) [rad/s], not zero: joint rates of the planar 3R arm with l = (0.5, 0.5, 0.2) m at "
           "q = (0.3, 0.8, −0.5) rad that leave the tip's position (not its orientation) still")
 def null_motion(answer: Any) -> str:
+    """Check exercise 06.3, non-zero joint rates of a planar 3R arm that leave its tip's position still.
+
+    Parameters
+    ----------
+    answer : array_like, shape (3,)
+        (θ̇1, θ̇2, θ̇3) [rad/s] at q = (0.3, 0.8, −0.5) rad for l = (0.5, 0.5, 0.2) m.
+
+    Returns
+    -------
+    str
+        The message of a right answer: what it shows.
+
+    Raises
+    ------
+    Wrong
+        If the answer is not three finite numbers, is zero, or moves the tip at more than 1e-6 m/s per rad/s.
+    """
     rates = as_array(answer, (3,), "(θ̇1, θ̇2, θ̇3)")
     if np.linalg.norm(rates) < 1e-9:
         raise Wrong("zero rates trivially keep the hand still; find a motion of the arm")

@@ -57,14 +57,64 @@ CHECK_CHUNK = 20
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse with usage errors as one line on stderr and exit status 2."""
+    """An argparse parser that reports a usage error as one line on stderr and exits with status 2.
+
+    Parameters
+    ----------
+    prog, usage, description, epilog : str, optional
+        As in ``argparse.ArgumentParser``.
+    parents : list of argparse.ArgumentParser, default []
+        As in ``argparse.ArgumentParser``.
+    formatter_class : type, default argparse.HelpFormatter
+        As in ``argparse.ArgumentParser``.
+    prefix_chars : str, default "-"
+        As in ``argparse.ArgumentParser``.
+    fromfile_prefix_chars : str, optional
+        As in ``argparse.ArgumentParser``.
+    argument_default : object, optional
+        As in ``argparse.ArgumentParser``.
+    conflict_handler : str, default "error"
+        As in ``argparse.ArgumentParser``.
+    add_help, allow_abbrev, exit_on_error : bool, default True
+        As in ``argparse.ArgumentParser``.
+    """
 
     def error(self, message: str) -> NoReturn:
+        """Exit with status 2 after one line on stderr: the message and a pointer to ``--help``.
+
+        The message's white space is collapsed; unlike argparse's own method, it prints no usage.
+
+        Parameters
+        ----------
+        message : str
+            What is wrong with the command line.
+
+        Raises
+        ------
+        SystemExit
+            Always, with status 2.
+        """
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see `{self.prog} --help`)\n")
 
 
 def finite_number(text: str) -> float:
-    """An argparse type: a finite float (``-1e-05`` included)."""
+    """An argparse type: a finite float (``-1e-05`` included).
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` is not a number, or is infinite or NaN.
+    """
     try:
         value = float(text)
     except ValueError:
@@ -75,6 +125,23 @@ def finite_number(text: str) -> float:
 
 
 def positive_int(text: str) -> int:
+    """An argparse type: an integer >= 1.
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+
+    Returns
+    -------
+    int
+        The integer.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` is not an integer >= 1.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -89,6 +156,23 @@ MAX_SAMPLES = 1_000_000
 
 
 def sample_count(text: str) -> int:
+    """An argparse type: a number of samples, from 1 to ``MAX_SAMPLES``.
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+
+    Returns
+    -------
+    int
+        The number of samples.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` is not an integer from 1 to ``MAX_SAMPLES``.
+    """
     value = positive_int(text)
     if value > MAX_SAMPLES:
         raise argparse.ArgumentTypeError(f"expected at most {MAX_SAMPLES} samples, got {value}")
@@ -96,6 +180,23 @@ def sample_count(text: str) -> int:
 
 
 def seed_number(text: str) -> int:
+    """An argparse type: a random seed, an integer >= 0.
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+
+    Returns
+    -------
+    int
+        The seed.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` is not an integer >= 0.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -106,6 +207,23 @@ def seed_number(text: str) -> int:
 
 
 def port_number(text: str) -> int:
+    """An argparse type: a TCP port number, 1 to 65535.
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+
+    Returns
+    -------
+    int
+        The port.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` is not an integer from 1 to 65535.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -120,6 +238,16 @@ def shield_negative_numbers(argv: list[str]) -> list[str]:
 
     argparse reads a token that does not start with ``-`` as a value, and ``float`` ignores the
     space; non-finite values then get finite_number's message.
+
+    Parameters
+    ----------
+    argv : list of str
+        The command-line arguments.
+
+    Returns
+    -------
+    list of str
+        The same arguments, each single-dash token that ``float`` reads prefixed with a space.
     """
     out = []
     for token in argv:
@@ -166,7 +294,23 @@ def _load(source: str, args: argparse.Namespace | None = None) -> Robot:
 
 
 def xacro_pair(text: str) -> tuple[str, str]:
-    """An argparse type: ``NAME:=VALUE`` (a xacro argument)."""
+    """An argparse type: ``NAME:=VALUE`` (a xacro argument).
+
+    Parameters
+    ----------
+    text : str
+        The argument as typed.
+
+    Returns
+    -------
+    tuple of (str, str)
+        The name, stripped of white space, and the value as typed.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        If ``text`` has no ``:=`` or the name is not an identifier.
+    """
     name, sep, value = text.partition(":=")
     if not sep or not name.strip().isidentifier():
         raise argparse.ArgumentTypeError(f"expected NAME:=VALUE, got {text.strip()!r}")
@@ -184,12 +328,45 @@ def _q(robot: Robot, q: ArrayLike, name: str = "--q", degrees: bool = False) -> 
 
 # -- commands ---------------------------------------------------------------------------------
 def demo(args: argparse.Namespace) -> int:
-    """The main job on a bundled robot, or the chapter's rotation examples."""
+    """Run the main job on a bundled robot (``robot_demo``), or print the chapter's rotation examples.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``rotations`` (print the examples instead) and ``port`` (the viewer's HTTP
+        port or None).
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 if the demo's IK did not succeed.
+
+    Raises
+    ------
+    KinematicsError
+        If the Panda cannot be loaded or the viewer cannot serve on ``port``.
+    """
     return rotation_examples() if args.rotations else robot_demo(port=args.port)
 
 
 def info(args: argparse.Namespace) -> int:
-    """Name, degrees of freedom, joints with their limits, frames and (for DH robots) the DH table."""
+    """Print a robot's name, degrees of freedom, joints with their limits, frames and (for DH robots) DH table.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg`` and ``degrees``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded.
+    """
     robot = _load(args.robot, args)
     print(f"robot     {robot.name}")
     print(f"dof       {robot.dof}")
@@ -218,7 +395,24 @@ def _dh_cell(link: Any, field: str, degrees: bool) -> str:
 
 
 def fk(args: argparse.Namespace) -> int:
-    """Pose of a frame (default: the end effector) at q."""
+    """Print the pose of a frame (default: the end effector) at q, as text or as JSON.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg``, ``q``, ``frame``, ``relative_to``, ``json`` and ``degrees``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded, ``q`` has not one value per degree of freedom, or ``frame`` or
+        ``relative_to`` is unknown.
+    """
     robot = _load(args.robot, args)
     q = _q(robot, args.q, degrees=args.degrees)
     frame = args.frame or robot.ee_frame
@@ -242,7 +436,23 @@ def fk(args: argparse.Namespace) -> int:
 
 
 def jacobian(args: argparse.Namespace) -> int:
-    """Geometric Jacobian 6 × dof, rows vx vy vz ωx ωy ωz."""
+    """Print the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q, as text or as JSON.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg``, ``q``, ``frame``, ``reference``, ``json`` and ``degrees``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded, ``q`` has not one value per degree of freedom, or ``frame`` is unknown.
+    """
     robot = _load(args.robot, args)
     q = _q(robot, args.q, degrees=args.degrees)
     frame = args.frame or robot.ee_frame
@@ -260,7 +470,25 @@ def jacobian(args: argparse.Namespace) -> int:
 
 
 def ik(args: argparse.Namespace) -> int:
-    """Joint coordinates that put a frame at a position (and orientation); exit 1 if not solved."""
+    """Print the joint coordinates that put a frame at a position (and orientation), as text or as JSON.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg``, ``position``, ``rpy`` or ``quat``, ``frame``,
+        ``q0``, ``seed``, ``json`` and ``degrees``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 if solved, else 1.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded, ``q0`` has not one value per degree of freedom, ``quat`` is not a unit
+        quaternion, or ``frame`` is unknown.
+    """
     robot = _load(args.robot, args)
     frame = args.frame or robot.ee_frame
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0", args.degrees)
@@ -295,7 +523,18 @@ def ik(args: argparse.Namespace) -> int:
 
 
 def robots(args: argparse.Namespace) -> int:
-    """Every name ROBOT may be, with where it comes from (shipped with the package or example-robot-data)."""
+    """Print every name ROBOT may be, with where it comes from (shipped with the package or example-robot-data).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``json``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     sources = robot_sources()
     if args.json:
         _json({"robots": [{"name": name, "source": source} for name, source in sources.items()]})
@@ -305,7 +544,23 @@ def robots(args: argparse.Namespace) -> int:
 
 
 def urdf(args: argparse.Namespace) -> int:
-    """Print the URDF of a robots/ description file, or write it to ``-o FILE``."""
+    """Print the URDF of a robots/ description file, or write it to ``-o FILE``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``description`` (a shipped robot's name or a file) and ``output`` (a file or None).
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the description is invalid or the output file cannot be written.
+    """
     description = args.description
     text = load_description(shipped_path(description) if description in shipped_names() else description).to_urdf()
     if args.output is None:
@@ -320,7 +575,24 @@ def urdf(args: argparse.Namespace) -> int:
 
 
 def view(args: argparse.Namespace) -> int:
-    """Serve the robot at q in the browser until Enter (on a terminal), Ctrl-C or SIGTERM."""
+    """Serve the robot at q in the browser until Enter (on a terminal), Ctrl-C or SIGTERM.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg``, ``q``, ``port`` and ``degrees``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded, ``q`` has not one value per degree of freedom, or the viewer cannot
+        serve on ``port``.
+    """
     from ..viewer import Viewer  # meshcat: only for the commands that serve a page
 
     robot = _load(args.robot, args)
@@ -340,7 +612,24 @@ def view(args: argparse.Namespace) -> int:
 
 
 def teach(args: argparse.Namespace) -> int:
-    """Serve the teach page of the robot until Ctrl-C or SIGTERM, printing its URL first."""
+    """Serve the teach page of the robot until Ctrl-C or SIGTERM.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``q`` and ``port``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded, ``q`` has not one value per degree of freedom, or the page cannot be
+        served on ``port``.
+    """
     from ..viewer.teach_page import TeachServer  # tornado and meshcat: only for the commands that serve a page
 
     robot = _load(args.robot)
@@ -356,7 +645,25 @@ def teach(args: argparse.Namespace) -> int:
 
 
 def check(args: argparse.Namespace) -> int:
-    """Compare Pinocchio's FK and Jacobian with independent references; exit 1 on a mismatch."""
+    """Compare Pinocchio's FK and Jacobian with independent references at random configurations.
+
+    A progress bar goes to stderr when it is a terminal.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line: ``robot``, ``xacro_arg``, ``samples``, ``seed`` and ``frame``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 if every comparison is within its tolerance, else 1.
+
+    Raises
+    ------
+    KinematicsError
+        If the robot cannot be loaded or ``frame`` is unknown.
+    """
     from ..crosscheck import CheckRow, check_robot, format_rows  # yourdfpy and trimesh: only for `check`
 
     robot = _load(args.robot, args)
@@ -378,6 +685,15 @@ def check(args: argparse.Namespace) -> int:
 
 # -- parser -----------------------------------------------------------------------------------
 def build_parser() -> Parser:
+    """The parser of the ``kinematics`` command, with one subcommand per command.
+
+    Each subcommand's parse sets ``run``, the function that executes it, and ``command``, its name.
+
+    Returns
+    -------
+    Parser
+        The parser; ``docs/cli.md`` documents the commands from it.
+    """
     parser = Parser(prog="kinematics", description="Robot kinematics from the command line.", epilog=EXAMPLES,
                     formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -492,7 +808,26 @@ def build_parser() -> Parser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``kinematics`` console script; returns the exit status."""
+    """Entry point of the ``kinematics`` console script: parse the arguments and run the command.
+
+    An error of the input (``KinematicsError``, ``OSError``) is printed as one line on stderr.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name; None is ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 success; 1 an IK or check that did not succeed, or a closed output pipe; 2 bad
+        input; 130 Ctrl-C.
+
+    Raises
+    ------
+    SystemExit
+        From argparse: status 0 after ``--help``, 2 on a usage error.
+    """
     argv = sys.argv[1:] if argv is None else list(argv)
     tolerant_streams()  # an ASCII terminal shows "w" for "ω" instead of a UnicodeEncodeError
     args = build_parser().parse_args(shield_negative_numbers(argv))

@@ -29,7 +29,27 @@ FRAMES_SHOWN = 20
 
 
 def robot_demo(port: int | None = None, interactive: bool | None = None) -> int:
-    """Run the demo; serve until Enter when ``interactive`` (default: stdin is a terminal), else stop at once."""
+    """Run the demo on the Panda: print FK, the Jacobian and an IK solution, then show them in the browser.
+
+    The viewer serves until Enter when ``interactive``, else it stops at once.
+
+    Parameters
+    ----------
+    port : int, optional
+        The viewer's HTTP port; None is the first free one from 7000.
+    interactive : bool, optional
+        Wait for Enter before stopping the viewer; None is whether stdin is a terminal.
+
+    Returns
+    -------
+    int
+        The exit status: 0 if the IK was solved, else 1.
+
+    Raises
+    ------
+    KinematicsError
+        If the Panda cannot be loaded (example-robot-data) or the viewer cannot serve on ``port``.
+    """
     from ..viewer import Viewer  # meshcat
 
     robot = load(ROBOT)
@@ -76,12 +96,24 @@ def _vector(v: Iterable[float]) -> str:
 
 
 def has_display() -> bool:
-    """True when a graphical session is likely (DISPLAY or WAYLAND_DISPLAY set)."""
+    """Whether a graphical session is likely: ``DISPLAY`` or ``WAYLAND_DISPLAY`` is set.
+
+    Returns
+    -------
+    bool
+        True if either environment variable is set and not empty.
+    """
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def rotation_examples() -> int:
-    """Print the chapter's Examples 3.4 (treasure chest) and 3.5 (document viewer) worked by the library."""
+    """Print the chapter's Examples 3.4 (treasure chest) and 3.5 (document viewer) worked by the library.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     angles = np.full(3, np.pi / 2)
     print("Example 3.4 — treasure chest, XYZ Euler angles (π/2, π/2, π/2)")
     for frame, eq in (("fixed", "3.115"), ("current", "3.124")):

@@ -20,28 +20,88 @@ DEGREES_HELP = ("angles in degrees: --q/--q0 of revolute and continuous joints (
 
 
 def add_degrees_argument(sub: argparse.ArgumentParser) -> None:
-    """The ``--degrees`` flag of a command that reads or prints angles."""
+    """Add the ``--degrees`` flag to a command that reads or prints angles.
+
+    Parameters
+    ----------
+    sub : argparse.ArgumentParser
+        The command's parser.
+    """
     sub.add_argument("--degrees", action="store_true", help=DEGREES_HELP)
 
 
 def angle_unit(degrees: bool) -> str:
-    """``"deg"`` or ``"rad"``: the value of the JSON key ``"angle_unit"``."""
+    """The value of the JSON key ``"angle_unit"``: ``"deg"`` or ``"rad"``.
+
+    Parameters
+    ----------
+    degrees : bool
+        Whether ``--degrees`` was given.
+
+    Returns
+    -------
+    str
+        ``"deg"`` if ``degrees``, else ``"rad"``.
+    """
     return "deg" if degrees else "rad"
 
 
 def angular(robot: Any) -> NDArray[np.bool_]:
-    """Which of the robot's coordinates (dof,) are angles: revolute and continuous joints, a planar
-    joint's θ, a floating joint's rotation vector (the 𝕊 and SO(3) factors of its configuration space)."""
+    """Which of the robot's coordinates are angles.
+
+    The angles are the coordinates of revolute and continuous joints, a planar joint's θ and a floating
+    joint's rotation vector: the 𝕊 and SO(3) factors of the configuration space.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (its ``coordinates`` are read).
+
+    Returns
+    -------
+    ndarray of bool, shape (dof,)
+        True where the coordinate is an angle.
+    """
     return np.array([space != "R" for joint in robot.coordinates.joints for space in joint.spaces], dtype=bool)
 
 
 def to_radians(robot: Any, q: ArrayLike, degrees: bool) -> NDArray[np.float64]:
-    """Joint values as typed → the package's units (the angular entries converted when ``degrees``)."""
+    """Joint values as typed → the package's units (the angular entries converted when ``degrees``).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (which coordinates are angles, by ``angular``).
+    q : array_like, shape (dof,)
+        Joint values as typed [rad or m, or deg for the angles with ``degrees``].
+    degrees : bool
+        Whether the angles are in degrees.
+
+    Returns
+    -------
+    ndarray, shape (dof,)
+        The values [rad or m].
+    """
     q = np.asarray(q, dtype=float)
     return np.where(angular(robot), np.radians(q), q) if degrees else q
 
 
 def for_display(robot: Any, q: ArrayLike, degrees: bool) -> NDArray[np.float64]:
-    """Joint values in the package's units → as printed (the angular entries in degrees when ``degrees``)."""
+    """Joint values in the package's units → as printed (the angular entries in degrees when ``degrees``).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (which coordinates are angles, by ``angular``).
+    q : array_like, shape (dof,)
+        Joint values [rad or m].
+    degrees : bool
+        Whether to print the angles in degrees.
+
+    Returns
+    -------
+    ndarray, shape (dof,)
+        The values as printed [rad or m, or deg for the angles with ``degrees``].
+    """
     q = np.asarray(q, dtype=float)
     return np.where(angular(robot), np.degrees(q), q) if degrees else q

@@ -12,8 +12,8 @@ arm against all of SO(3)), and a voxel's *dexterity* is the fraction of referenc
 Zacharias, Borst and Hirzinger (IROS 2007, "Capturing robot workspace structure"), with the
 sphere of approach directions replaced by the robot's reachable orientations.
 
-:func:`reachability_map` (:mod:`.reachability`) measures the same index by inverse kinematics instead of by
-sampling, voxel by voxel over orientations spread evenly over SO(3), on dask.
+``reachability_map`` (``kinematics.workspace.reachability``) measures the same index by inverse kinematics
+instead of by sampling, voxel by voxel over orientations spread evenly over SO(3), on dask.
 """
 
 from __future__ import annotations
@@ -41,15 +41,47 @@ REFERENCE_ORIENTATIONS = 200
 def sample_workspace(
     robot: Robot, n: int, frame: str | None = None, rng: int | np.random.Generator | None = None
 ) -> NDArray[np.float64]:
-    """Positions (n, 3) [m] of ``frame`` (default ``robot.ee_frame``) at n random configurations within the
-    limits."""
+    """Positions of a frame at random configurations drawn uniformly within the joint limits.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``random_q_batch`` and ``fk_batch`` are used).
+    n : int
+        Number of configurations (>= 1).
+    frame : str, optional
+        The frame whose origin is sampled; None is ``robot.ee_frame``.
+    rng : int or numpy.random.Generator, optional
+        Draws the configurations.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        The frame's origin [m] in the world at each configuration.
+
+    Raises
+    ------
+    KinematicsError
+        If ``n`` is not an integer >= 1, ``rng`` is invalid or ``frame`` is unknown.
+    """
     return robot.fk_batch(robot.random_q_batch(n, rng), frame)[:, :3, 3]
 
 
 @dataclass(frozen=True)
 class DexterityMap:
-    """Voxels reached by a frame: ``centres`` (k, 3) [m], ``dexterity`` (k,) in [0, 1], ``samples`` (k,) per
-    voxel."""
+    """The voxels a frame reached in a sampling, with the dexterity of each, as :func:`dexterity_map` returns them.
+
+    Parameters
+    ----------
+    centres : ndarray, shape (k, 3)
+        Voxel centres [m] in the world, on the grid of edge ``voxel`` through the origin, in lexicographic order.
+    dexterity : ndarray, shape (k,)
+        Fraction in [0, 1] of the reference orientations reached within the angle in each voxel.
+    samples : ndarray of int, shape (k,)
+        Number of sampled configurations whose frame position fell in each voxel.
+    voxel : float
+        The voxels' edge [m].
+    """
 
     centres: NDArray[np.float64]
     dexterity: NDArray[np.float64]
@@ -60,12 +92,41 @@ class DexterityMap:
 def dexterity_map(robot: Robot, n: int, voxel: float, frame: str | None = None, angle: float = DEXTERITY_ANGLE,
                   references: int = REFERENCE_ORIENTATIONS,
                   rng: int | np.random.Generator | None = None) -> DexterityMap:
-    """Dexterity of every voxel (edge ``voxel`` [m], centred on a grid through the world origin) reached in
-    n samples.
+    """Dexterity of every voxel that a frame reaches in ``n`` random configurations.
 
-    See the module docstring for the measure; ``angle`` [rad] is the orientation resolution.
-    Voxels with few samples cannot reach a dexterity of 1: use ``n`` large enough that the
-    voxels of interest hold many more samples than ``references``.
+    See the module docstring for the measure. The voxels are cubes of edge ``voxel`` centred on a grid
+    through the world origin. Voxels with few samples cannot reach a dexterity of 1: use ``n`` large
+    enough that the voxels of interest hold many more samples than ``references``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``random_q_batch`` and ``fk_batch`` are used).
+    n : int
+        Number of configurations drawn uniformly within the joint limits (>= 1).
+    voxel : float
+        The voxels' edge [m], > 0.
+    frame : str, optional
+        The frame measured; None is ``robot.ee_frame``.
+    angle : float, default 0.2
+        Orientation resolution [rad] (``DEXTERITY_ANGLE``), > 0: a reference orientation counts as reached in a
+        voxel if a sample there lies within this rotation angle of it.
+    references : int, default 200
+        Size of the reference set (``REFERENCE_ORIENTATIONS``), drawn without replacement from the sampled
+        orientations (all of them if fewer).
+    rng : int or numpy.random.Generator, optional
+        Draws the configurations and the reference set.
+
+    Returns
+    -------
+    DexterityMap
+        The reached voxels: their centres, dexterity and sample counts.
+
+    Raises
+    ------
+    KinematicsError
+        If ``voxel`` or ``angle`` is not a positive number, ``n`` is not an integer >= 1, ``rng`` is invalid
+        or ``frame`` is unknown.
     """
     voxel = check_scalar(voxel, "voxel", positive=True)
     angle = check_scalar(angle, "angle", positive=True)
@@ -87,10 +148,40 @@ def dexterity_map(robot: Robot, n: int, voxel: float, frame: str | None = None, 
 def dexterous_workspace(robot: Robot, n: int, voxel: float, threshold: float = 1.0, frame: str | None = None,
                         angle: float = DEXTERITY_ANGLE, references: int = REFERENCE_ORIENTATIONS,
                         rng: int | np.random.Generator | None = None) -> NDArray[np.float64]:
-    """Centres (k, 3) [m] of the voxels whose dexterity is at least ``threshold`` (1: every orientation).
+    """Centres of the voxels whose dexterity is at least ``threshold``: the dexterous workspace at 1.
 
     See :func:`dexterity_map`. For a planar 2R arm with ``l1 = l2`` this is the voxel at the base;
     with ``l1 ≠ l2`` it is empty (§3.8.1).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``random_q_batch`` and ``fk_batch`` are used).
+    n : int
+        Number of configurations drawn uniformly within the joint limits (>= 1).
+    voxel : float
+        The voxels' edge [m], > 0.
+    threshold : float, default 1.0
+        Least dexterity kept, > 0; 1 keeps the voxels that reach every reference orientation.
+    frame : str, optional
+        The frame measured; None is ``robot.ee_frame``.
+    angle : float, default 0.2
+        Orientation resolution [rad] (``DEXTERITY_ANGLE``), > 0, as in :func:`dexterity_map`.
+    references : int, default 200
+        Size of the reference set of orientations (``REFERENCE_ORIENTATIONS``), as in :func:`dexterity_map`.
+    rng : int or numpy.random.Generator, optional
+        Draws the configurations and the reference set.
+
+    Returns
+    -------
+    ndarray, shape (k, 3)
+        The centres [m] in the world of the voxels kept (k may be 0).
+
+    Raises
+    ------
+    KinematicsError
+        If ``threshold``, ``voxel`` or ``angle`` is not a positive number, ``n`` is not an integer >= 1,
+        ``rng`` is invalid or ``frame`` is unknown.
     """
     threshold = check_scalar(threshold, "threshold", positive=True)
     found = dexterity_map(robot, n, voxel, frame, angle, references, rng)
@@ -98,10 +189,28 @@ def dexterous_workspace(robot: Robot, n: int, voxel: float, threshold: float = 1
 
 
 def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) -> Axes:
-    """Scatter plot of positions (n, 3) [m]: in the x–y plane if they all share one z, else in 3D.
+    """Scatter plot of positions: in the x–y plane if they all share one z, else in 3D.
 
-    ``ax`` is an existing matplotlib axes (2D or 3D) to draw into; ``scatter`` keywords go to
-    ``ax.scatter`` (e.g. ``c=dexterity``, ``s=2``). Returns the axes. Imports matplotlib on use.
+    Imports matplotlib on use. Into a 2D ``ax`` the points are drawn by their x and y only.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 3)
+        Positions [m].
+    ax : matplotlib.axes.Axes, optional
+        Axes (2D or 3D) to draw into; None makes a new figure, with 3D axes unless the points share one z.
+    **scatter
+        Keywords for ``ax.scatter`` (e.g. ``c=dexterity``); ``s`` defaults to 2.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into, labelled in metres (equal aspect in 2D).
+
+    Raises
+    ------
+    KinematicsError
+        If ``points`` is not an array of finite numbers of shape (n, 3).
     """
     import matplotlib.pyplot as plt
 

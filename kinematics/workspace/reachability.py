@@ -73,8 +73,20 @@ _ROBOTS: dict[tuple[int, str | None], Robot] = {}
 
 
 def super_fibonacci(n: int) -> NDArray[np.float64]:
-    """``n`` unit quaternions ``[w, x, y, z]`` spread evenly over SO(3) (Alexa's super-Fibonacci spiral),
-    ``w ≥ 0``."""
+    """Unit quaternions spread evenly over SO(3) by Alexa's super-Fibonacci spiral.
+
+    Deterministic: the same ``n`` gives the same set.
+
+    Parameters
+    ----------
+    n : int
+        Number of quaternions (0 gives none).
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Unit quaternions ``[w, x, y, z]``, each with ``w >= 0``.
+    """
     phi, psi = np.sqrt(2.0), 1.533751168755204288118041
     i = np.arange(n) + 0.5
     s = i / n
@@ -87,9 +99,22 @@ def super_fibonacci(n: int) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class BasePlacements:
-    """Ranked base placements: ``poses`` (P, 3) planar (x [m], y [m], yaw [rad]), best first; ``transforms``
-    (P, 4, 4) the base's pose in the world; ``score`` (P,) the least voxel reachability among the targets
-    from there (in (0, 1]); ``reached`` (P,) how many targets land on a reached cell (all of them)."""
+    """Base placements from which every target is reachable, best first (``ReachabilityMap.base_placements``).
+
+    ``len()`` is the number of placements P.
+
+    Parameters
+    ----------
+    poses : ndarray, shape (P, 3)
+        Planar base poses (x [m], y [m], yaw [rad]) in the world.
+    transforms : ndarray, shape (P, 4, 4)
+        The same poses as homogeneous transforms of the base in the world.
+    score : ndarray, shape (P,)
+        The least reachability, in (0, 1], among the voxels the targets fall in from each placement; sorted
+        in decreasing order.
+    reached : ndarray of int, shape (P,)
+        How many targets fall on a reached (voxel, orientation) cell: all of them for every placement kept.
+    """
 
     poses: NDArray[np.float64]
     transforms: NDArray[np.float64]
@@ -102,9 +127,30 @@ class BasePlacements:
 
 @dataclass(frozen=True)
 class ReachabilityMap:
-    """Voxel centres ``centers`` (M, 3) [m] in the robot's world frame, ``reachability`` (M,) in [0, 1] (the
-    fraction of ``orientations`` reached), ``reached`` (M, K) per orientation, ``orientations`` (K, 4) the
-    quaternions ``[w, x, y, z]`` tried, ``resolution`` [m], ``frame``, and ``method`` ("analytic" or "dls")."""
+    """A reachability map, as ``reachability_map`` computes it: voxels and the orientations reached in each.
+
+    ``len()`` is the number of voxels M. The voxels are looked up by position (``lookup``) on a dense
+    index grid built at construction.
+
+    Parameters
+    ----------
+    centers : ndarray, shape (M, 3)
+        Voxel centres [m] in the robot's world frame, multiples of ``resolution``.
+    reachability : ndarray, shape (M,)
+        Fraction in [0, 1] of the orientations reached in each voxel.
+    reached : ndarray of bool, shape (M, K)
+        Whether each orientation was reached at each voxel's centre.
+    orientations : ndarray, shape (K, 4)
+        The unit quaternions ``[w, x, y, z]`` tried at every voxel.
+    resolution : float
+        The voxels' edge [m].
+    frame : str
+        The frame the map is of.
+    method : str
+        The solver used: ``"analytic"``, ``"dls"``, ``"pinv"`` or ``"transpose"``.
+    _grid : dict, optional
+        Internal: the index grid, filled at construction; not to be passed.
+    """
 
     centers: NDArray[np.float64]
     reachability: NDArray[np.float64]
@@ -127,7 +173,23 @@ class ReachabilityMap:
         return len(self.centers)
 
     def lookup(self, positions: ArrayLike) -> NDArray[np.intp]:
-        """Voxel index (N,) of each position (N, 3) [m]; −1 outside the map."""
+        """Index of the voxel that holds each position, −1 for a position outside the map.
+
+        Parameters
+        ----------
+        positions : array_like, shape (N, 3)
+            Positions [m] in the robot's world frame.
+
+        Returns
+        -------
+        ndarray of int, shape (N,)
+            Row of ``centers`` of the voxel each position falls in, or −1.
+
+        Raises
+        ------
+        KinematicsError
+            If ``positions`` is not an array of finite numbers of shape (N, 3).
+        """
         P = check_array(positions, "positions", (None, 3), batch=False)
         grid, low = self._grid["grid"], self._grid["low"]
         k = np.floor(P / self.resolution + 0.5).astype(np.int64) - low
@@ -137,15 +199,58 @@ class ReachabilityMap:
         return out
 
     def nearest_orientation(self, R: ArrayLike) -> NDArray[np.intp]:
-        """Index (N,) of the tried orientation nearest each rotation (N, 3, 3)."""
+        """Index of the tried orientation nearest each rotation, by the angle between the two.
+
+        Parameters
+        ----------
+        R : array_like, shape (N, 3, 3) or (3, 3)
+            Rotation matrices.
+
+        Returns
+        -------
+        ndarray of int, shape (N,)
+            Row of ``orientations`` nearest each rotation.
+
+        Raises
+        ------
+        KinematicsError
+            If an item of ``R`` is not a rotation matrix.
+        """
         q = matrix_to_quat(np.asarray(R, dtype=float).reshape(-1, 3, 3))
         return np.argmax(np.abs(q @ self.orientations.T), axis=1)
 
     def base_placements(self, target_poses: ArrayLike, yaws: int = 16, spacing: float | None = None,
                         height: float = 0.0) -> BasePlacements:
-        """Base poses of a mobile manipulator from which every target is reachable, best first (see the module
-        docstring): candidates on a grid of ``spacing`` [m] (default the map's resolution) around the targets,
-        ``yaws`` headings each, the base at ``height`` [m]. ``target_poses`` (N, 4, 4) in the world."""
+        """Base poses of a mobile manipulator from which every target is reachable, best first.
+
+        See the module docstring. The map is taken as the arm's, relative to the base. Candidates lie on a
+        grid of ``spacing`` in x and y, within the arm's reach (the farthest voxel centre plus one
+        ``resolution``) of every target, each with ``yaws`` headings about z. A candidate is kept if every
+        target, expressed in its frame, falls on a reached (voxel, nearest orientation) cell; the kept ones
+        are ranked by the least reachability among the targets' voxels.
+
+        Parameters
+        ----------
+        target_poses : array_like, shape (N, 4, 4) or (4, 4)
+            Target poses of the map's frame, in the world.
+        yaws : int, default 16
+            Headings tried per grid point, evenly spaced over a full turn (>= 1).
+        spacing : float, optional
+            Grid step [m], > 0; None is the map's ``resolution``.
+        height : float, default 0.0
+            Height [m] of the base above the world's x–y plane.
+
+        Returns
+        -------
+        BasePlacements
+            The placements kept, best first (none if no candidate reaches every target).
+
+        Raises
+        ------
+        KinematicsError
+            If ``target_poses`` is not homogeneous transforms, ``yaws`` is not an integer >= 1, ``spacing``
+            is not a positive number or ``height`` is not a finite number.
+        """
         T = check_transform(target_poses, "target_poses")
         T = T.reshape(-1, 4, 4)
         yaws = check_count(yaws, "yaws")
@@ -181,7 +286,27 @@ class ReachabilityMap:
         return BasePlacements(poses[order], B[order], score[order], count[order])
 
     def slice(self, axis: str = "z", value: float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """The voxels of the layer through ``value`` [m] along ``axis``: their centres (k, 3) and reachability."""
+        """The voxels of the layer through ``value`` along ``axis``.
+
+        Parameters
+        ----------
+        axis : {"x", "y", "z"}, default "z"
+            The axis across the layer.
+        value : float, default 0.0
+            Coordinate [m] along ``axis``; the layer is the one of voxel centres nearest it.
+
+        Returns
+        -------
+        centres : ndarray, shape (k, 3)
+            The layer's voxel centres [m].
+        reachability : ndarray, shape (k,)
+            Their reachability, in [0, 1].
+
+        Raises
+        ------
+        KinematicsError
+            If ``axis`` is not one of "x", "y", "z".
+        """
         k = {"x": 0, "y": 1, "z": 2}.get(axis)
         if k is None:
             raise KinematicsError(f"axis must be one of x, y, z; got {axis!r}")
@@ -189,7 +314,33 @@ class ReachabilityMap:
         return self.centers[layer], self.reachability[layer]
 
     def plot_slice(self, axis: str = "z", value: float = 0.0, ax: Axes | None = None, **scatter: Any) -> Axes:
-        """A matplotlib map of the layer through ``value`` [m] along ``axis``, coloured by reachability."""
+        """A matplotlib map of the layer through ``value`` along ``axis``, coloured by reachability.
+
+        Imports matplotlib on use. The layer is ``slice``'s, drawn over the other two axes with a colour
+        bar from 0 to 1.
+
+        Parameters
+        ----------
+        axis : {"x", "y", "z"}, default "z"
+            The axis across the layer.
+        value : float, default 0.0
+            Coordinate [m] along ``axis``.
+        ax : matplotlib.axes.Axes, optional
+            2D axes to draw into; None makes a new figure.
+        **scatter
+            Keywords for ``ax.scatter`` other than ``c``, ``vmin`` and ``vmax``; ``marker`` defaults to "s"
+            and ``cmap`` to "viridis".
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn into.
+
+        Raises
+        ------
+        KinematicsError
+            If ``axis`` is not one of "x", "y", "z".
+        """
         import matplotlib.pyplot as plt
 
         centres, level = self.slice(axis, value)
@@ -206,13 +357,35 @@ class ReachabilityMap:
         return ax
 
     def colors(self) -> NDArray[np.float64]:
-        """RGB (M, 3) in [0, 1] per voxel: red (0) through yellow to green (1)."""
+        """A colour per voxel by its reachability: red at 0 through yellow to green at 1.
+
+        Returns
+        -------
+        ndarray, shape (M, 3)
+            RGB in [0, 1].
+        """
         r = self.reachability
         return np.column_stack([np.clip(2.0 * (1.0 - r), 0, 1), np.clip(2.0 * r, 0, 1), np.zeros_like(r)])
 
     def show(self, viewer: Any, name: str = "reachability", minimum: float = 1e-9, size: float | None = None) -> None:
-        """Draw the voxels with reachability ≥ ``minimum`` in a :class:`kinematics.viewer.Viewer`, coloured by
-        :meth:`colors`."""
+        """Draw the voxels with reachability ≥ ``minimum`` as a point cloud in a viewer, coloured by :meth:`colors`.
+
+        Parameters
+        ----------
+        viewer : kinematics.viewer.Viewer
+            The viewer drawn in (its ``show_points``).
+        name : str, default "reachability"
+            Name of the point cloud in the scene; drawing again under the same name replaces it.
+        minimum : float, default 1e-9
+            Least reachability drawn: the default leaves out the voxels where nothing was reached.
+        size : float, optional
+            Point size [m], > 0; None is half the ``resolution``.
+
+        Raises
+        ------
+        KinematicsError
+            If ``size`` is not a positive number.
+        """
         keep = self.reachability >= minimum
         viewer.show_points(self.centers[keep], name=name, color=self.colors()[keep],
                            size=self.resolution * 0.5 if size is None else size)
@@ -220,8 +393,31 @@ class ReachabilityMap:
 
 def workspace_voxels(robot: Robot, resolution: float, frame: str | None, rng: np.random.Generator,
                      samples: int = WORKSPACE_SAMPLES) -> NDArray[np.float64]:
-    """Centres (M, 3) of the voxels the frame attains in ``samples`` random configurations, with their
-    neighbours, sorted."""
+    """Centres of the voxels a frame attains in random configurations, with their 26 neighbours each.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot (``random_q_batch`` and ``fk_batch`` are used).
+    resolution : float
+        The voxels' edge [m], > 0 (not checked here); the voxels are centred on a grid through the origin.
+    frame : str or None
+        The frame; None is ``robot.ee_frame``.
+    rng : numpy.random.Generator
+        Draws the configurations, uniformly within the joint limits.
+    samples : int, default 20000
+        Number of configurations (``WORKSPACE_SAMPLES``), >= 1.
+
+    Returns
+    -------
+    ndarray, shape (M, 3)
+        The voxel centres [m] in the world, without repeats, in lexicographic order.
+
+    Raises
+    ------
+    KinematicsError
+        If ``samples`` is not an integer >= 1, ``rng`` is invalid or ``frame`` is unknown.
+    """
     P = robot.fk_batch(robot.random_q_batch(samples, rng), frame)[:, :3, 3]
     keys = np.unique(np.floor(P / resolution + 0.5).astype(np.int64), axis=0)
     offsets = np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij")).reshape(3, -1).T
@@ -241,9 +437,44 @@ def _worker_robot(blob: bytes, frame: str | None) -> Robot:
 def reach_chunk(blob: bytes, frame: str, centers: NDArray[np.float64], orientations: NDArray[np.float64],
                 method: str, seed: Sequence[int] | np.random.SeedSequence, max_iter: int,
                 restarts: int, collision_free: bool = False) -> NDArray[np.bool_]:
-    """One task: whether each (voxel, orientation) pose of ``centers`` (m, 3) × ``orientations`` (K, 4) is
-    reached (by a configuration free of self-collision with ``collision_free``), (m, K). Runs in a worker; the
-    robot (``blob``, pickled: its source text and edits) is rebuilt once per process."""
+    """One task of ``reachability_map``: whether each (voxel centre, orientation) pose is reached by IK.
+
+    Runs in a worker. The robot is unpickled from ``blob`` once per process (or is the caller's own, when
+    the caller registered it for forked workers).
+
+    Parameters
+    ----------
+    blob : bytes
+        The pickled robot (its source text and edits).
+    frame : str
+        The frame solved for.
+    centers : ndarray, shape (m, 3)
+        Voxel centres [m] in the world.
+    orientations : ndarray, shape (K, 4)
+        Unit quaternions ``[w, x, y, z]`` tried at every centre.
+    method : str
+        ``"analytic"`` (EAIK, one thread) or a numerical method of ``robot.ik_batch``.
+    seed : sequence of int or numpy.random.SeedSequence
+        Seeds the random starts of a numerical method.
+    max_iter : int
+        Steps per start of a numerical method.
+    restarts : int
+        Extra random starts of a numerical method.
+    collision_free : bool, default False
+        Count a pose as reached only by a configuration free of self-collision; analytically, any branch
+        of ``robot.ik_solutions`` that is free counts.
+
+    Returns
+    -------
+    ndarray of bool, shape (m, K)
+        Whether each pose was reached.
+
+    Raises
+    ------
+    KinematicsError
+        If ``frame`` is unknown, ``method`` is not a method of ``robot.ik_batch``, or ``"analytic"`` has no
+        decomposition for the arm.
+    """
     robot = _worker_robot(blob, frame)
     m, k = len(centers), len(orientations)
     R = unit_quat_to_matrix(orientations)
@@ -283,16 +514,59 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
                      restarts: int = NUMERICAL_RESTARTS, progress: bool | None = None,
                      scheduler: str = "processes", workers: int | None = None,
                      collision_free: bool = False) -> ReachabilityMap:
-    """The reachability map of ``frame`` (default ``robot.ee_frame``): voxels of edge ``resolution`` [m], each
-    tried in ``orientations`` orientations spread over SO(3) by inverse kinematics (see the module docstring).
+    """The reachability map of a frame: per voxel, the fraction of orientations over SO(3) reached by IK.
 
-    ``method``: ``"auto"`` (analytic where the arm has a decomposition, else numerical ``"dls"``),
-    ``"analytic"`` or a numerical method; numerical queries get ``max_iter`` steps and ``restarts`` extra starts
-    each. ``client``: None (this machine: dask's ``scheduler``, "processes" or "threads", with ``workers``
-    workers, default all cores), a ``dask.distributed.Client``, or a scheduler address "tcp://host:port".
-    ``rng`` draws the voxels and the numerical restarts: the same ``rng`` gives the same map on any engine.
-    ``progress``: a progress bar (default: from ``PROGRESS_FROM`` queries on). ``collision_free=True``: an
-    orientation counts as reached only by a configuration free of self-collision (``robot.in_collision``).
+    See the module docstring. The voxels are those the frame attains in ``WORKSPACE_SAMPLES`` random
+    configurations, with their neighbours; each is tried at its centre in the same ``orientations``
+    orientations (``super_fibonacci``). A numerical map is a lower bound: a numerical failure does
+    not prove a pose unreachable.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    resolution : float, default 0.05
+        The voxels' edge [m], > 0.
+    orientations : int, default 50
+        Orientations tried per voxel (>= 1).
+    frame : str, optional
+        The frame mapped; None is ``robot.ee_frame``.
+    client : dask.distributed.Client or str, optional
+        None runs the tasks on this machine with dask's ``scheduler``; a Client, or a scheduler address
+        ``"tcp://host:port"`` (connected to and closed here), runs them on that cluster.
+    rng : int or numpy.random.Generator, optional
+        Draws the voxels and the seeds of the numerical restarts: the same ``rng`` (and ``chunk``) gives the
+        same map on any engine.
+    method : {"auto", "analytic", "dls", "pinv", "transpose"}, default "auto"
+        ``"auto"`` is ``"analytic"`` where the arm has an analytic decomposition, else ``"dls"``.
+    chunk : int, default 64
+        Voxels per task (``CHUNK_VOXELS``), >= 1, each with all orientations.
+    max_iter : int, default 40
+        Steps per start of a numerical query (``NUMERICAL_MAX_ITER``), >= 1.
+    restarts : int, default 2
+        Extra random starts of a numerical query (``NUMERICAL_RESTARTS``), >= 0.
+    progress : bool, optional
+        Show a progress bar; None shows one from ``PROGRESS_FROM`` (100 000) queries on.
+    scheduler : {"processes", "threads", "sync"}, default "processes"
+        Dask's local scheduler when ``client`` is None; processes are forked where the system can, so they
+        use the caller's robot as it is.
+    workers : int, optional
+        Local workers (>= 1) when ``client`` is None; None is the number of cores.
+    collision_free : bool, default False
+        Count an orientation as reached only by a configuration free of self-collision
+        (``robot.in_collision``).
+
+    Returns
+    -------
+    ReachabilityMap
+        The voxels, their reachability and the orientations reached in each.
+
+    Raises
+    ------
+    KinematicsError
+        If a number or count is out of range, ``method``, ``scheduler`` or ``client`` is not one of the choices,
+        ``frame`` is unknown, ``rng`` is invalid, ``collision_free`` is not a bool, or ``method="analytic"``
+        and the arm has no analytic decomposition for ``frame``.
     """
     import dask
 

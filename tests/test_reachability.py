@@ -5,6 +5,8 @@ References: the analytic solver's verdict per (voxel, orientation) recomputed on
 two-process ``dask.distributed.LocalCluster`` started and stopped here.
 """
 
+import dataclasses
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -115,6 +117,9 @@ def test_base_placements_find_the_base_the_targets_were_made_from(ur5_map):
         assert (m.lookup(inside[:, :3, 3]) >= 0).all()
     far = m.base_placements(kin.make_transform(p=[0.0, 0.0, 5.0])[None])  # 5 m up: no base reaches it
     assert len(far) == 0
+    empty = dataclasses.replace(m, centers=np.empty((0, 3)), reachability=np.empty(0),
+                                reached=np.empty((0, len(m.orientations)), dtype=bool))
+    assert len(empty) == 0 and len(empty.base_placements(targets)) == 0  # no voxel: no placement
 
 
 def test_slices_plots_and_viewer_colours(ur5_map):

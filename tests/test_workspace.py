@@ -64,3 +64,9 @@ def test_plot_workspace_draws_the_points_in_2d_or_3d():
     plt.close("all")
     with pytest.raises(kin.KinematicsError, match="points must have shape"):
         plot_workspace(np.zeros((5, 2)))
+
+
+@pytest.mark.parametrize("references", [0, -3, 2.5, "many"])
+def test_dexterity_map_needs_a_positive_count_of_references(references):
+    with pytest.raises(kin.KinematicsError, match="references"):
+        dexterity_map(planar_2r(0.5, 0.5), 100, 0.05, references=references)

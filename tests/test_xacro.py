@@ -163,6 +163,32 @@ def test_cli_takes_xacro_args_wherever_it_takes_a_robot(capsys):
     assert exit_status.value.code == 2 and "NAME:=VALUE" in capsys.readouterr().err
 
 
+def test_teach_takes_xacro_args(monkeypatch):
+    import signal
+
+    import kinematics.viewer.teach_page as teach_page
+
+    served = []
+
+    class Page:  # stands in for the server: records the robot and returns at once
+        def __init__(self, robot, q, port, open_browser):
+            served.append(robot)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            return False
+
+        def wait(self):
+            pass
+
+    monkeypatch.setattr(teach_page, "TeachServer", Page)
+    monkeypatch.setattr(signal, "signal", lambda *args: None)
+    assert main(["teach", str(ROBOT), "--xacro-arg", "prefix:=t_"]) == 0
+    assert served[0].joint_names == ["t_joint1", "t_joint2", "t_joint3"]
+
+
 def test_the_viewer_draws_the_package_meshes_of_a_xacro_robot():
     from kinematics.viewer import Viewer
     from kinematics.viewer.scene import unpack

@@ -49,35 +49,15 @@ EXAMPLES = """examples:
   kinematics info robot.urdf.xacro --xacro-arg prefix:=left_           a xacro file with an argument
 
 ROBOT is an example-robot-data name (panda, ur5, ...), a shipped robot's name (puma560, scara, ...),
-a .urdf, .xacro or MJCF file, or a robots/*.toml description (`kinematics list` prints the names).
+a .urdf, .xacro or MJCF file, or a TOML description file like robots/puma560.toml (`kinematics list` prints the names).
 exit status: 0 success, 1 an IK or check that did not succeed, 2 bad input
 """
 CHECK_CHUNK = 20
 """Configurations per progress-bar step of ``check``."""
 
 
-class Parser(argparse.ArgumentParser):
-    """An argparse parser that reports a usage error as one line on stderr and exits with status 2.
-
-    Parameters
-    ----------
-    prog, usage, description, epilog : str, optional
-        As in ``argparse.ArgumentParser``.
-    parents : list of argparse.ArgumentParser, default []
-        As in ``argparse.ArgumentParser``.
-    formatter_class : type, default argparse.HelpFormatter
-        As in ``argparse.ArgumentParser``.
-    prefix_chars : str, default "-"
-        As in ``argparse.ArgumentParser``.
-    fromfile_prefix_chars : str, optional
-        As in ``argparse.ArgumentParser``.
-    argument_default : object, optional
-        As in ``argparse.ArgumentParser``.
-    conflict_handler : str, default "error"
-        As in ``argparse.ArgumentParser``.
-    add_help, allow_abbrev, exit_on_error : bool, default True
-        As in ``argparse.ArgumentParser``.
-    """
+class _TerseParser(argparse.ArgumentParser):
+    """An argparse parser that reports a usage error as one line on stderr and exits with status 2."""
 
     def error(self, message: str) -> NoReturn:
         """Exit with status 2 after one line on stderr: the message and a pointer to ``--help``.
@@ -632,7 +612,7 @@ def teach(args: argparse.Namespace) -> int:
     """
     from ..viewer.teach_page import TeachServer  # tornado and meshcat: only for the commands that serve a page
 
-    robot = _load(args.robot)
+    robot = _load(args.robot, args)
     q = None if args.q is None else _q(robot, args.q)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # unwinds through the server's `with`
     with TeachServer(robot, q, port=args.port, open_browser=has_display()) as page:
@@ -684,17 +664,18 @@ def check(args: argparse.Namespace) -> int:
 
 
 # -- parser -----------------------------------------------------------------------------------
-def build_parser() -> Parser:
+def build_parser() -> argparse.ArgumentParser:
     """The parser of the ``kinematics`` command, with one subcommand per command.
 
     Each subcommand's parse sets ``run``, the function that executes it, and ``command``, its name.
 
     Returns
     -------
-    Parser
-        The parser; ``docs/cli.md`` documents the commands from it.
+    argparse.ArgumentParser
+        The parser (a usage error is one line on stderr and exit status 2); ``docs/cli.md`` documents the
+        commands from it.
     """
-    parser = Parser(prog="kinematics", description="Robot kinematics from the command line.", epilog=EXAMPLES,
+    parser = _TerseParser(prog="kinematics", description="Robot kinematics from the command line.", epilog=EXAMPLES,
                     formatter_class=argparse.RawDescriptionHelpFormatter)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -708,8 +689,8 @@ def build_parser() -> Parser:
 
     def robot_argument(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("robot", metavar="ROBOT",
-                         help="a robot name (`kinematics list`), a URDF, xacro or MJCF file, or a robots/*.toml "
-                              "description")
+                         help="a robot name (`kinematics list`), a URDF, xacro or MJCF file, or a TOML "
+                              "description file (robots/)")
         sub.add_argument("--xacro-arg", action="append", type=xacro_pair, metavar="NAME:=VALUE",
                          help="an argument of a .xacro ROBOT (repeatable)")
 
@@ -772,7 +753,7 @@ def build_parser() -> Parser:
     sub.add_argument("--json", action="store_true", help="print one JSON object")
     add_degrees_argument(sub)
 
-    sub = command("urdf", urdf, "the URDF of a DH description file (robots/*.toml)",
+    sub = command("urdf", urdf, "the URDF of a TOML description file (robots/)",
                   "  kinematics urdf robots/puma560.toml\n  kinematics urdf robots/puma560.toml -o puma560.urdf\n")
     sub.add_argument("description", metavar="DESCRIPTION", help="path to a description file")
     sub.add_argument("-o", "--output", metavar="FILE", help="write the URDF to FILE instead of printing it")

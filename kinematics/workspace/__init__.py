@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..spatial.quaternions import matrix_to_quat
-from ..validation import check_array, check_rng, check_scalar
+from ..validation import check_array, check_count, check_rng, check_scalar
 
 if TYPE_CHECKING:  # Pinocchio and matplotlib load on use only
     from matplotlib.axes import Axes
@@ -125,11 +125,12 @@ def dexterity_map(robot: Robot, n: int, voxel: float, frame: str | None = None, 
     Raises
     ------
     KinematicsError
-        If ``voxel`` or ``angle`` is not a positive number, ``n`` is not an integer >= 1, ``rng`` is invalid
-        or ``frame`` is unknown.
+        If ``voxel`` or ``angle`` is not a positive number, ``n`` or ``references`` is not an integer >= 1,
+        ``rng`` is invalid or ``frame`` is unknown.
     """
     voxel = check_scalar(voxel, "voxel", positive=True)
     angle = check_scalar(angle, "angle", positive=True)
+    references = check_count(references, "references")
     rng = check_rng(rng)
     H = robot.fk_batch(robot.random_q_batch(n, rng), frame)
     keys = np.floor(H[:, :3, 3] / voxel + 0.5).astype(np.int64)

@@ -256,6 +256,8 @@ class ReachabilityMap:
         yaws = check_count(yaws, "yaws")
         spacing = self.resolution if spacing is None else check_scalar(spacing, "spacing", positive=True)
         height = check_scalar(height, "height")
+        if not len(self.centers):  # a map without voxels reaches nothing
+            return BasePlacements(np.empty((0, 3)), np.empty((0, 4, 4)), np.empty(0), np.empty(0, dtype=np.int64))
         reach = float(np.linalg.norm(self.centers, axis=1).max()) + self.resolution
         lo, hi = T[:, :2, 3].min(axis=0) - reach, T[:, :2, 3].max(axis=0) + reach
         xs = np.arange(np.floor(lo[0] / spacing), np.ceil(hi[0] / spacing) + 1) * spacing

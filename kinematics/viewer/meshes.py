@@ -46,12 +46,33 @@ class MeshWarning(UserWarning):
 
 
 class MeshBudget:
-    """The bytes of mesh files one scene has read so far, against :data:`MAX_SCENE_MESH_BYTES`."""
+    """The bytes of mesh files one scene has read so far, counted against a limit.
+
+    Parameters
+    ----------
+    limit : int, optional
+        The most bytes the scene's mesh files may hold together; None takes ``MAX_SCENE_MESH_BYTES``
+        (256 MiB).
+    """
 
     def __init__(self, limit: int | None = None) -> None:
         self.limit, self.used = MAX_SCENE_MESH_BYTES if limit is None else limit, 0
 
     def take(self, size: int, shown: str) -> None:
+        """Count ``size`` more bytes against the limit.
+
+        Parameters
+        ----------
+        size : int
+            The size of the mesh file just read [bytes].
+        shown : str
+            The file's name in the error message.
+
+        Raises
+        ------
+        URDFError
+            If the scene's meshes would then hold more than ``limit`` bytes; nothing is counted then.
+        """
         if self.used + size > self.limit:
             raise URDFError(f"mesh {shown}: the scene's meshes would hold more than {self.limit} bytes "
                             f"({self.used} read before its {size})")
@@ -59,7 +80,29 @@ class MeshBudget:
 
 
 def mesh_geometry(path: Path, shown: str, budget: MeshBudget) -> g.MeshGeometry:
-    """meshcat's geometry of the mesh file at ``path`` (named ``shown`` in messages); URDFError if unreadable."""
+    """Read the mesh file at ``path`` as a meshcat geometry, checked against what its suffix says.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The mesh file: ``.stl``, ``.dae`` or ``.obj`` (the suffix in any case).
+    shown : str
+        The file's name in error messages.
+    budget : MeshBudget
+        The scene's byte count, charged with the file's size.
+
+    Returns
+    -------
+    meshcat.geometry.MeshGeometry
+        The file's contents in meshcat's form: an STL's bytes as they are, a DAE's or an OBJ's decoded text.
+
+    Raises
+    ------
+    URDFError
+        If the suffix is another; the file is missing, not a regular file, larger than ``MAX_MESH_BYTES``
+        (64 MiB) or unreadable; it is empty or only white space; it would take the scene past ``budget``;
+        or its contents are not what the suffix says (see the module docstring).
+    """
     suffix = path.suffix.lower()
     if suffix not in FORMATS:
         raise URDFError(f"mesh {shown}: the viewer reads {', '.join(FORMATS)} files")

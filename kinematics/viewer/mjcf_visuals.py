@@ -31,7 +31,28 @@ _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 
 def mjcf_visuals(robot: Robot) -> dict[str, list[Shape]]:
-    """Body name → [(meshcat geometry, material, 4×4 pose in the body frame)] of an MJCF robot's geoms."""
+    """The geoms of a robot loaded from MJCF as meshcat shapes, grouped by the body that carries them.
+
+    Parameters
+    ----------
+    robot : Robot
+        A robot loaded from MJCF (``robot.source.kind == "mjcf"``). Its mesh files are looked for inside the
+        model file's folder; a robot made from MJCF text shows none.
+
+    Returns
+    -------
+    dict of str to list of tuple
+        Body name → ``[(geometry, material, H)]``: a meshcat geometry, a Phong material of the geom's colour
+        and opacity, and the 4×4 transform ``H`` of the shape in the body's frame (scaled for ellipsoids and
+        scaled meshes). Planes, height fields and meshes that are missing or in another format than STL,
+        DAE or OBJ are left out.
+
+    Raises
+    ------
+    URDFError
+        If the MJCF text does not pass ``kinematics.urdf.mjcf.parse_mjcf``'s checks, or Pinocchio cannot
+        read its geoms.
+    """
     folder = None if robot.source.path is None else Path(robot.source.path).resolve().parent
     text, _ = visual_mjcf(parse_mjcf(robot.source.text), folder)
     with tempfile.TemporaryDirectory(prefix="kinematics-mjcf-") as tmp:

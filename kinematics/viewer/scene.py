@@ -51,8 +51,13 @@ class _Command(Protocol):
 
 
 class Window:
-    """Stands in for meshcat's ``ViewerWindow``: records every command, forwards it over ``zmq_url`` if
-    given."""
+    """Stands in for meshcat's ``ViewerWindow``: records every command, and forwards it to a server if given one.
+
+    Parameters
+    ----------
+    zmq_url : str, optional
+        The command socket of a running meshcat server (``Server.zmq_url``); None records only.
+    """
 
     def __init__(self, zmq_url: str | None = None) -> None:
         self.tree = SceneTree()
@@ -64,6 +69,20 @@ class Window:
             self.socket.connect(zmq_url)
 
     def send(self, command: _Command) -> None:
+        """Record one meshcat command and, with a server, send it and wait for the server's acknowledgement.
+
+        Parameters
+        ----------
+        command : object
+            A meshcat command (``meshcat.commands.SetObject``, ``SetTransform``, ``Delete`` …), as
+            ``meshcat.Visualizer`` sends it: its ``lower()`` gives the command's dict.
+
+        Raises
+        ------
+        KinematicsError
+            If the server does not acknowledge within ``REPLY_TIMEOUT`` seconds (30 s); the socket is closed
+            then, and later commands are only recorded.
+        """
         data = command.lower()
         packed = umsgpack.packb(data)
         self.record(data["type"], data["path"], packed)
@@ -76,6 +95,20 @@ class Window:
                 raise KinematicsError(f"the meshcat server did not answer within {REPLY_TIMEOUT:g} s") from None
 
     def record(self, kind: str, path: str, packed: bytes) -> None:
+        """File one packed command in the scene tree, as meshcat's server does.
+
+        Parameters
+        ----------
+        kind : str
+            The command's type: ``"set_object"`` (the node's object, its properties cleared),
+            ``"set_transform"``, ``"set_animation"`` (each replacing the last), ``"set_property"``
+            (appended to the node's properties) or ``"delete"`` (drops the subtree at ``path``, the whole tree
+            at the root). Other types are not stored.
+        path : str
+            The scene path, ``/``-separated (``"/meshcat/robot"``).
+        packed : bytes
+            The command as msgpack bytes.
+        """
         keys = [key for key in path.split("/") if key]
         if kind == "delete":
             if keys:
@@ -94,7 +127,19 @@ class Window:
             node.animation = packed
 
     def node(self, path: str) -> SceneTree | None:
-        """The recorded node at ``path`` (e.g. ``"/meshcat/robot"``), or None; for inspection."""
+        """The recorded node at a scene path, for inspection.
+
+        Parameters
+        ----------
+        path : str
+            The scene path, ``/``-separated (``"/meshcat/robot"``).
+
+        Returns
+        -------
+        meshcat.servers.tree.SceneTree or None
+            The node (its ``object``, ``transform``, ``properties`` and ``animation``, and its children by
+            name), or None if nothing was recorded at ``path``.
+        """
         node = self.tree
         for key in (key for key in path.split("/") if key):
             if key not in node:
@@ -103,7 +148,14 @@ class Window:
         return node
 
     def commands(self) -> list[bytes]:
-        """Every recorded command, packed, in the order that rebuilds the scene."""
+        """Every recorded command, packed, in the order that rebuilds the scene.
+
+        Returns
+        -------
+        list of bytes
+            The msgpack commands node by node, each node before its children: its object, its properties in
+            order, its transform, its animation.
+        """
         out: list[bytes] = []
         for node in walk(self.tree):
             out += [node.object] if node.object is not None else []
@@ -112,16 +164,41 @@ class Window:
         return out
 
     def static_html(self, title: str = "kinematics viewer") -> str:
+        """The recorded scene as one self-contained HTML page, with meshcat's JavaScript inlined.
+
+        Parameters
+        ----------
+        title : str, default "kinematics viewer"
+            The page's title (HTML-escaped).
+
+        Returns
+        -------
+        str
+            The page: opened in a browser, it replays ``commands()`` into meshcat's viewer.
+        """
         commands = ",\n".join(f'"{base64.b64encode(data).decode()}"' for data in self.commands())
         javascript = MESHCAT_JS.read_text(encoding="utf-8")
         return PAGE.format(title=html.escape(title), javascript=javascript, commands=commands)
 
     def close(self) -> None:
+        """Close the socket to the server, if any; safe to call twice, and later commands are only recorded."""
         if self.socket is not None:
             self.socket.close()
             self.socket = None
 
 
 def unpack(packed: bytes) -> dict[str, Any]:
-    """A recorded command as the dict meshcat sent (for tests and inspection)."""
+    """Decode a recorded command into the dict meshcat sent, for tests and inspection.
+
+    Parameters
+    ----------
+    packed : bytes
+        One command as ``Window.commands`` returns them (msgpack).
+
+    Returns
+    -------
+    dict
+        The command: its ``type``, its ``path`` and the fields of its type (``object``, ``matrix``,
+        ``property`` and ``value`` …).
+    """
     return umsgpack.unpackb(packed)

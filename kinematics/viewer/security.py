@@ -32,7 +32,19 @@ _DEFAULT_PORTS = {"http": "80", "https": "443"}
 
 
 def parse_host(host: str | None) -> tuple[str, str | None] | None:
-    """``(name, port)`` of a ``Host`` value (name lower-cased, port None when absent), or None if malformed."""
+    """Split a ``Host`` header value into its host name and port.
+
+    Parameters
+    ----------
+    host : str or None
+        The header value (``"localhost:7000"``, ``"[::1]"``); None when the request has none.
+
+    Returns
+    -------
+    tuple of (str, str or None), or None
+        ``(name, port)``: the name lower-cased (an IPv6 address in its brackets) and the port's digits, None
+        when there is no port; None if ``host`` is None or malformed (a port outside 1..65535 included).
+    """
     if host is None:
         return None
     match = _HOST.fullmatch(host.strip())
@@ -42,13 +54,40 @@ def parse_host(host: str | None) -> tuple[str, str | None] | None:
 
 
 def is_loopback_host(host: str | None) -> bool:
-    """Whether a ``Host`` header value names a loopback host: ``127.0.0.1``, ``localhost`` or ``[::1]``, any port."""
+    """Whether a ``Host`` header value names a loopback host, with any port or none.
+
+    Parameters
+    ----------
+    host : str or None
+        The header value; None when the request has none.
+
+    Returns
+    -------
+    bool
+        True if its name is ``127.0.0.1``, ``localhost`` (in any case) or ``[::1]``; False for any other
+        name, a malformed value or None.
+    """
     parsed = parse_host(host)
     return parsed is not None and parsed[0] in LOOPBACK_HOSTS
 
 
 def is_same_origin(origin: str | None, host: str | None) -> bool:
-    """Whether an ``Origin`` header value is ``http://`` + the host and port of ``host`` (a ``Host`` value)."""
+    """Whether an ``Origin`` header value is the origin of the server a request's ``Host`` names.
+
+    Parameters
+    ----------
+    origin : str or None
+        The ``Origin`` header value (``"http://127.0.0.1:7000"``); None when the request has none.
+    host : str or None
+        The request's ``Host`` header value.
+
+    Returns
+    -------
+    bool
+        True if ``origin`` is ``http://`` (in any case) and the host name and port of ``host``, a missing
+        port counting as 80 and a trailing ``/`` ignored; False otherwise, and when either value is None or
+        malformed.
+    """
     if origin is None or host is None:
         return False
     match = _ORIGIN.fullmatch(origin.strip().rstrip("/"))
@@ -62,8 +101,22 @@ def is_same_origin(origin: str | None, host: str | None) -> bool:
 
 
 def refusal(host: str | None, origin: str | None) -> str | None:
-    """Why a request with these ``Host`` and ``Origin`` header values (None when absent) must be refused, or None
-    if it may be answered: the host must be a loopback name, and an origin, when given, the server's own."""
+    """The reason to refuse a request with these ``Host`` and ``Origin`` header values, or None to answer it.
+
+    Parameters
+    ----------
+    host : str or None
+        The ``Host`` header value; None when the request has none (refused).
+    origin : str or None
+        The ``Origin`` header value; None when the request has none (allowed).
+
+    Returns
+    -------
+    str or None
+        Why the request is refused, for the 403 answer: ``host`` is not a loopback name
+        (``is_loopback_host``), or ``origin`` is given and is not the server's own (``is_same_origin``);
+        None if the request may be answered.
+    """
     if not is_loopback_host(host):
         return (f"Host {host!r:.80} is not a loopback name ({', '.join(LOOPBACK_HOSTS)}, any port): "
                 "this server answers only pages loaded from this machine")

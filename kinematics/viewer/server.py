@@ -44,7 +44,23 @@ PARENT_POLL = 0.5
 
 
 def check_port(port: object) -> int | None:
-    """``port`` as an int in 1..65535 (a numpy integer too, never a bool), or None."""
+    """Check an HTTP port argument: an integer in 1..65535, or None.
+
+    Parameters
+    ----------
+    port : object
+        The port as given: an int or a numpy integer (never a bool), or None.
+
+    Returns
+    -------
+    int or None
+        The port as a Python int; None if ``port`` is None.
+
+    Raises
+    ------
+    KinematicsError
+        If ``port`` is not None and not an integer in 1..65535.
+    """
     if port is None:
         return None
     if isinstance(port, bool) or not isinstance(port, numbers.Integral) or not 0 < int(port) < 65536:
@@ -53,7 +69,24 @@ def check_port(port: object) -> int | None:
 
 
 class Server:
-    """A running meshcat server: ``url`` (the page) and ``zmq_url`` (the command socket)."""
+    """A running meshcat server on 127.0.0.1, in a process of its own: ``url`` (the page), ``zmq_url`` (commands).
+
+    The constructor starts the server (``python -m kinematics.viewer.server``) in a new process group and
+    returns once the server has reported its URLs. :meth:`close` ends it, as does an ``atexit`` hook; the
+    server also exits by itself once the process that started it is gone.
+
+    Parameters
+    ----------
+    port : int, optional
+        The HTTP port, exactly; None takes the first free one from ``DEFAULT_PORT`` (7000) upward.
+
+    Raises
+    ------
+    KinematicsError
+        If ``port`` is not an integer in 1..65535, the port given is not available, or the server does not
+        report its URLs within ``START_TIMEOUT`` seconds (30 s) or exits before it does; the server is ended
+        then.
+    """
 
     def __init__(self, port: int | None = None) -> None:
         port = check_port(port)
@@ -76,6 +109,7 @@ class Server:
 
     @property
     def pid(self) -> int:
+        """The server process's id, also the id of its process group."""
         return self.process.pid
 
     def _read_urls(self) -> dict[str, str]:
@@ -99,8 +133,12 @@ class Server:
         return fields
 
     def close(self) -> None:
-        """End the server and everything in its process group; safe to call twice. In any process but the one
-        that started the server (a child made by ``os.fork()``) it does nothing."""
+        """End the server and everything in its process group; safe to call twice.
+
+        SIGTERM first, then, after at most ``STOP_TIMEOUT`` seconds (5 s), SIGKILL to whatever is left in the
+        group. In any process but the one that started the server (a child made by ``os.fork()``) it does
+        nothing to the server.
+        """
         atexit.unregister(self.close)
         if os.getpid() != self.owner:
             return
@@ -116,8 +154,20 @@ class Server:
 
 
 def guard_tornado(app: tornado.web.Application) -> tornado.web.Application:
-    """``app`` with a first route that answers 403 to every request :func:`kinematics.viewer.security.refusal`
-    refuses (a Host that is no loopback name, a foreign Origin), whatever its path; returns ``app``."""
+    """Make a tornado application answer 403 to every request that ``security.refusal`` refuses, whatever its path.
+
+    Parameters
+    ----------
+    app : tornado.web.Application
+        The application; changed in place.
+
+    Returns
+    -------
+    tornado.web.Application
+        The same ``app``, whose first rule now answers "403 Forbidden" and the reason, as plain text, to every
+        request whose ``Host`` is not a loopback name or whose ``Origin`` is another site's
+        (``kinematics.viewer.security``).
+    """
     import tornado.routing
     import tornado.web
 
@@ -147,7 +197,29 @@ def _signal_group(pgid: int, sig: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the server: print ``zmq_url=…`` and ``web_url=…`` (or ``error=…``), then serve."""
+    """Run the meshcat server of ``Server`` in this process, until the parent process is gone.
+
+    Prints ``zmq_url=…`` and ``web_url=…`` (or ``error=…``) on standard output, one per line, then serves
+    HTTP on 127.0.0.1 only, to loopback Host names and same-origin requests (``guard_tornado``), until the
+    process ``--parent`` names has exited (checked every ``PARENT_POLL`` seconds) or SIGTERM ends it.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments: ``--parent PID`` (required) and ``--port PORT`` (default: the first free
+        port from ``DEFAULT_PORT``); None reads ``sys.argv``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 once the parent is gone, 1 at once if the parent process is not ``--parent`` or
+        the port cannot be bound.
+
+    Raises
+    ------
+    SystemExit
+        If the arguments are malformed (argparse's usage message, status 2).
+    """
     import tornado.ioloop  # meshcat's server, only in the server's own process
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
 

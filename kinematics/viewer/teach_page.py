@@ -65,14 +65,43 @@ log = logging.getLogger(__name__)
 
 def teach(robot: Robot | str, q: ArrayLike | None = None, port: int | None = None, *, open_browser: bool = False,
           singular_below: float = SINGULAR_BELOW, quiet: bool = False) -> TeachServer:
-    """Serve the teach page of ``robot`` (a Robot, or anything :func:`kinematics.load` takes) and return at once.
+    """Serve the teach page of a robot at ``http://127.0.0.1:PORT/?token=…`` and return at once.
 
-    ``q``: the first configuration (``robot.dof`` numbers; default the neutral one, moved into the
-    limits); ``port``: the HTTP port (default: the first free one from 7000; a port given but
-    taken is a KinematicsError); ``open_browser``: open the page in the default browser;
-    ``singular_below``: the smallest singular value of the Jacobian under which the page warns;
-    ``quiet``: do not print the URL. The server runs until ``close()`` (or ``with``) or the end of
-    the program; ``wait()`` blocks until then (Ctrl-C ends it). See :mod:`kinematics.viewer.teach_page`.
+    The server runs on a thread of its own until its ``close()`` (or the end of a ``with`` block) or the end
+    of the program; its ``wait()`` blocks until then. The page, its security and its messages are described
+    in ``kinematics.viewer.teach_page``.
+
+    Parameters
+    ----------
+    robot : Robot or str
+        The robot, or a robot name or file path (a str) that ``kinematics.load`` loads (``"panda"``).
+    q : array_like, shape (dof,), optional
+        The first configuration [rad or m], clamped into the limits; None takes the neutral one, with every
+        coordinate outside its limits moved to their middle (to the finite one where only one is).
+    port : int, optional
+        The HTTP port, exactly; None takes the first free one from 7000 to 7099.
+    open_browser : bool, default False
+        Open the page in the default web browser.
+    singular_below : float, default 0.01
+        The smallest singular value of the Jacobian below which the page warns of a singularity (units of the
+        rows measured).
+    quiet : bool, default False
+        Print nothing; otherwise the page's URL, and what was clamped of the first configuration, are printed.
+
+    Returns
+    -------
+    TeachServer
+        The running server; its ``url`` carries the session's token.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` is neither a Robot nor a str, ``q`` is not ``robot.dof`` finite numbers, ``singular_below``
+        is negative, ``port`` is not an integer in 1..65535 or is taken, no port from 7000 to 7099 is free, or
+        the server does not start; also from ``kinematics.load``, for an invalid description file.
+    URDFError
+        If ``robot`` names no robot or its description does not give a valid model (``kinematics.load``), or
+        a mesh file of the robot cannot be read (see ``kinematics.viewer.meshes``).
     """
     if isinstance(robot, str):
         robot = load(robot)
@@ -104,6 +133,32 @@ class TeachServer:
 
     Made by :func:`teach`. ``set_q(q)`` moves the robot on every open page; ``close()`` ends the
     server (also at the end of the program); ``wait()`` blocks until it is closed.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot the page drives.
+    q : array_like, shape (dof,), optional
+        The first configuration [rad or m], clamped into the limits; None takes the neutral one, with every
+        coordinate outside its limits moved to their middle (to the finite one where only one is).
+    port : int, optional
+        The HTTP port, exactly; None takes the first free one from 7000 to 7099.
+    open_browser : bool, default False
+        Open the page in the default web browser.
+    singular_below : float, default 0.01
+        The smallest singular value of the Jacobian below which the page warns of a singularity (units of the
+        rows measured).
+    quiet : bool, default False
+        Print nothing; otherwise the page's URL, and what was clamped of the first configuration, are printed.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` is not a Robot, ``q`` is not ``robot.dof`` finite numbers, ``singular_below`` is negative,
+        ``port`` is not an integer in 1..65535 or is taken, no port from 7000 to 7099 is free, or the server
+        does not start.
+    URDFError
+        If a mesh file of the robot cannot be read (see ``kinematics.viewer.meshes``).
     """
 
     def __init__(self, robot: Robot, q: ArrayLike | None = None, port: int | None = None, *,
@@ -144,6 +199,7 @@ class TeachServer:
 
     @property
     def robot(self) -> Robot:
+        """The robot the page drives."""
         return self.session.robot
 
     @property
@@ -193,7 +249,20 @@ class TeachServer:
 
     # -- the owner's side --------------------------------------------------------------------
     def set_q(self, q: ArrayLike) -> None:
-        """Move the robot to ``q`` (``robot.dof`` numbers) on every open page; a bad ``q`` raises here."""
+        """Move the robot to ``q`` on every open page.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            The configuration [rad or m]; coordinates outside the limits are clamped into them, and the pages
+            say so.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not ``robot.dof`` finite numbers (checked in the calling thread), or the server is
+            closed.
+        """
         q = self.robot.check_q(q)
         done = threading.Event()
         failure: list[BaseException] = []
@@ -217,7 +286,18 @@ class TeachServer:
             raise failure[0]
 
     def wait(self, timeout: float | None = None) -> bool:
-        """Block until the server is closed (or ``timeout`` [s] passes); True if it is closed."""
+        """Block until the server is closed, or until ``timeout`` seconds have passed.
+
+        Parameters
+        ----------
+        timeout : float, optional
+            The longest wait [s]; None waits without limit.
+
+        Returns
+        -------
+        bool
+            True if the server is closed, False if the time ran out first.
+        """
         return self._closed.wait(timeout)
 
     def close(self) -> None:

@@ -71,8 +71,20 @@ _SPLIT = re.compile(r"[\s,;\[\]()]+")
 
 @dataclass(frozen=True)
 class Slider:
-    """One coordinate of ``q`` as the page shows it: ``name`` (from ``robot.joint_names``), ``unit`` ("rad"
-    or "m"), the joint limits ``lower``, ``upper`` (±inf where unbounded) and ``factor`` (ℝ "R", 𝕊 "S", "SO3")."""
+    """One coordinate of ``q`` as the page shows it: its name, unit, limits and configuration-space factor.
+
+    Parameters
+    ----------
+    name : str
+        The coordinate's name, from ``robot.joint_names``.
+    unit : str
+        ``"rad"`` or ``"m"``.
+    lower, upper : float
+        The joint limits [rad or m]; ±inf where unbounded.
+    factor : str
+        The coordinate's factor of the configuration space (chapter §3.6): ``"R"`` (ℝ, a line), ``"S"``
+        (𝕊, a circle) or ``"SO3"`` (a coordinate of an orientation).
+    """
 
     name: str
     unit: str
@@ -81,7 +93,18 @@ class Slider:
     factor: str
 
     def range(self, value: float | None = None) -> tuple[float, float]:
-        """The slider's (min, max): the limits, or ±π / ±1 m where unbounded (widened to hold ``value``)."""
+        """The slider's ends: the limits, and where a side is unbounded ±π (an angle) or ±1 (a length [m]).
+
+        Parameters
+        ----------
+        value : float, optional
+            A value the range must hold: an end it lies beyond is moved to it.
+
+        Returns
+        -------
+        tuple of float
+            ``(min, max)`` [rad or m].
+        """
         span = UNBOUNDED_SPAN[self.factor]
         lo = self.lower if math.isfinite(self.lower) else -span
         hi = self.upper if math.isfinite(self.upper) else span
@@ -90,7 +113,22 @@ class Slider:
         return lo, hi
 
     def admit(self, value: float) -> tuple[float, str | None]:
-        """``value`` clamped into the limits (or wrapped, or clipped), and a note when it was clamped or clipped."""
+        """Bring a value into the coordinate's limits, with a note when it was changed.
+
+        Parameters
+        ----------
+        value : float
+            A value of the coordinate [rad or m].
+
+        Returns
+        -------
+        value : float
+            ``value`` clamped into the limits; an angle without limits (factor ``"S"``) wrapped into (−π, π];
+            beyond ±``MAX_UNBOUNDED`` (1000) on an unbounded side, clipped to it; else ``value`` as it is.
+        note : str or None
+            What was clamped or clipped, naming the coordinate; None if nothing was (or if an angle was only
+            wrapped: it is the same angle).
+        """
         if value < self.lower:
             return self.lower, f"{self.name}: {value:.6g} {self.unit} is below its limit; clamped to {self.lower:.6g}"
         if value > self.upper:
@@ -104,8 +142,15 @@ class Slider:
 
 
 class Answer(NamedTuple):
-    """What :meth:`TeachSession.handle` answers: ``reply`` for the page that asked, and whether the shared
-    state ``changed`` (then every other page gets :meth:`TeachSession.state` too)."""
+    """What ``TeachSession.handle`` answers to one message of a page.
+
+    Parameters
+    ----------
+    reply : dict
+        The JSON-ready answer for the page that sent the message.
+    changed : bool
+        Whether the state every page shows changed: then the other open pages are sent it too.
+    """
 
     reply: dict[str, Any]
     changed: bool
@@ -153,10 +198,30 @@ def _rpy(R: NDArray[np.float64]) -> tuple[NDArray[np.float64], bool]:
 class TeachSession:
     """The state of a teach page for ``robot``: configuration ``q``, ``frame``, Jacobian ``rows``, the scene.
 
-    ``q``: the first configuration (default: the neutral one, each coordinate outside its limits
-    moved to the middle of them); a given ``q`` is clamped into the limits (see ``notice``).
-    ``singular_below``: the smallest singular value under which the page warns of a singularity.
-    ``frame_scale`` [m]: the length of the triads (default as :class:`~kinematics.viewer.Viewer`).
+    The scene is drawn by a :class:`~kinematics.viewer.Viewer` without a server; ``notice`` says what was
+    clamped of the first configuration (or is None).
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    q : array_like, shape (dof,), optional
+        The first configuration [rad or m], clamped into the limits; None takes the neutral one, with every
+        coordinate outside its limits moved to their middle (to the finite one where only one is).
+    singular_below : float, default 0.01
+        The smallest singular value of the Jacobian below which the page warns of a singularity (units of the
+        rows measured); not negative.
+    frame_scale : float, optional
+        The length of the triads' axes [m]; None takes the viewer's default (a tenth of the robot's reach,
+        2 to 10 cm).
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` is not a Robot, ``q`` is not ``robot.dof`` finite numbers, ``singular_below`` is negative
+        or ``frame_scale`` not positive.
+    URDFError
+        If a mesh file of the robot cannot be read (see ``kinematics.viewer.meshes``).
     """
 
     def __init__(self, robot: Robot, q: ArrayLike | None = None, *, singular_below: float = SINGULAR_BELOW,
@@ -211,7 +276,23 @@ class TeachSession:
         return out, notes
 
     def set_q(self, q: ArrayLike) -> list[str]:
-        """Move to configuration ``q`` (validated, then admitted); returns the notes of what was clamped."""
+        """Move to configuration ``q``, each coordinate brought into its limits by ``Slider.admit``.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            The configuration [rad or m].
+
+        Returns
+        -------
+        list of str
+            A note for each coordinate that was clamped or clipped; empty if none was.
+
+        Raises
+        ------
+        KinematicsError
+            If ``q`` is not ``robot.dof`` finite numbers; the configuration is left as it was then.
+        """
         self.q, notes = self._admit(self.robot.check_q(q))
         return notes
 
@@ -223,7 +304,21 @@ class TeachSession:
 
     # -- what the page shows -----------------------------------------------------------------
     def state(self) -> dict[str, Any]:
-        """Everything the page shows, as JSON-ready values (numbers finite, matrices as nested lists)."""
+        """Everything the page shows at the current configuration, as JSON-ready values.
+
+        Returns
+        -------
+        dict
+            The state, numbers finite and matrices as nested lists: ``type`` (``"state"``), ``q`` and the
+            sliders' ``ranges``; the chosen ``frame`` and Jacobian ``rows``; the frame's pose: ``position``
+            [m], ``quaternion`` [w, x, y, z], ``rpy`` [rad] (roll, pitch, yaw about the fixed x, y, z axes),
+            ``gimbal_lock`` and the 4×4 ``transform``; of the Jacobian's chosen rows over the
+            ``jacobian_columns`` joints that move the frame, the ``manipulability``, the smallest singular
+            value ``sigma_min`` and whether it is ``singular`` (below ``singular_below``); ``transforms``:
+            scene path → 4×4 pose, 16 numbers column by column, of every node; for a robot made from URDF
+            (not MJCF), the colliding link pairs (``collisions``) and the visuals to repaint (``paint``); once a target
+            was set, the IK ``target``.
+        """
         robot, q = self.robot, self.q
         poses = self.viewer._poses(q)
         H = robot.fk(q, self.frame)
@@ -261,7 +356,17 @@ class TeachSession:
         return state
 
     def page_config(self) -> dict[str, Any]:
-        """What the page needs before its first state: the joints and their sliders, the frames, the defaults."""
+        """What the page needs before its first state: the joints and their sliders, the frames, the defaults.
+
+        Returns
+        -------
+        dict
+            ``robot`` (its name); ``joints``: for each coordinate its ``name``, ``unit``, ``lower`` and
+            ``upper`` (None where unbounded), slider ``range`` and ``value``; ``frames`` (every frame's name)
+            and the chosen ``frame``; ``rows`` (the choices of Jacobian rows); ``singular_below``;
+            ``position_only`` (True for fewer than 6 degrees of freedom); ``nudge``: the ``length`` [m] and
+            ``angle`` [rad] of one nudge of the IK target.
+        """
         return {
             "robot": self.robot.name,
             "joints": [{"name": s.name, "unit": s.unit, "lower": s.lower if math.isfinite(s.lower) else None,
@@ -277,7 +382,22 @@ class TeachSession:
 
     # -- messages ----------------------------------------------------------------------------
     def handle(self, text: str | bytes) -> Answer:
-        """Answer one message of the page (JSON text, see the module docstring); never raises for bad input."""
+        """Answer one message of a page; bad input never raises, the answer says what was wrong.
+
+        Parameters
+        ----------
+        text : str or bytes
+            The message: a JSON object with a ``type`` and an optional integer ``seq`` that the answer echoes
+            (the types are listed in the module docstring).
+
+        Returns
+        -------
+        Answer
+            For ``ping``, the reply ``{"type": "pong", "seq": seq}``, unchanged. Otherwise the reply is the
+            new ``state()`` with ``seq``, a ``notice`` (what was clamped, the IK outcome, or what was wrong)
+            and its ``level`` (``"info"``, ``"warning"`` or ``"error"``), plus ``ik`` (success, errors,
+            iterations) for an IK target; it is marked changed unless the message was refused.
+        """
         seq = None
         try:
             try:

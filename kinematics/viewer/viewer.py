@@ -76,15 +76,40 @@ _Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 class Viewer:
     """A meshcat scene of one robot (or none), shown in the browser at ``url`` while it is open.
 
-    ``robot``: a :class:`~kinematics.robot.Robot` or None; ``q``: its first configuration
-    (default ``robot.neutral()``); ``serve``: start a server (False: record the scene only, for
-    :meth:`static_html`); ``port``: the HTTP port (default: the first free one from 7000; a port
-    given but taken is an error); ``open_browser``: open the page in the default browser;
-    ``frame_scale`` [m]: the length of the triad axes (default: a tenth of the robot's reach, 2 to 10 cm);
-    ``bad_mesh``: what a mesh file that cannot be read does (missing, too large, not what its suffix
-    says; see :mod:`kinematics.viewer.meshes`) — ``"raise"`` a URDFError (the default) or ``"warn"``
-    (a :class:`~kinematics.viewer.meshes.MeshWarning`) and draw a 5 cm box in its place.
-    A ``robot`` given as a string or path is loaded with :func:`kinematics.load` (``Viewer("panda")``).
+    The scene is recorded on the Python side, so it exports to static HTML with or without a server
+    (:meth:`static_html`, :meth:`inline_html`). With a server, its URL is printed. Close the viewer
+    (:meth:`close`, or a ``with`` block) to end the server; it also ends when the program exits.
+
+    Parameters
+    ----------
+    robot : Robot, str, os.PathLike or None, optional
+        The robot; a name or path is loaded with :func:`kinematics.load` (``Viewer("panda")``); None draws
+        only the world frame.
+    q : array_like, shape (dof,), optional
+        The first configuration [rad or m]; None takes ``robot.neutral()``.
+    serve : bool, default True
+        Start a meshcat server; False records the scene only.
+    port : int, optional
+        The HTTP port, exactly; None takes the first free one from 7000.
+    open_browser : bool, default False
+        Open the page in the default web browser (with a server).
+    frame_scale : float, optional
+        The length of the triads' axes [m]; None takes a tenth of how far the robot reaches from the origin
+        at ``q``, clipped to 2 to 10 cm (10 cm without a robot).
+    bad_mesh : {"raise", "warn"}, default "raise"
+        What a mesh file that cannot be read does (missing, too large, not what its suffix says; see
+        ``kinematics.viewer.meshes``): raise a URDFError, or warn (``MeshWarning``) and draw a 5 cm box
+        in its place.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` is of another type, ``q`` is not ``robot.dof`` finite numbers, ``frame_scale`` is not
+        positive, ``bad_mesh`` is another value, ``port`` is not an integer in 1..65535 or is taken, or the
+        server does not start; also from :func:`kinematics.load`, for an invalid description file.
+    URDFError
+        If ``robot`` names no robot or its description does not give a valid model, its visuals cannot be
+        read, or (with ``bad_mesh="raise"``) one of its mesh files cannot be read.
     """
 
     def __init__(self, robot: Robot | str | os.PathLike[str] | None = None, q: ArrayLike | None = None, *,
@@ -177,15 +202,48 @@ class Viewer:
         return self.robot
 
     def display(self, q: ArrayLike) -> None:
-        """Show the robot at configuration ``q`` (``robot.dof`` numbers, user coordinates)."""
+        """Show the robot at configuration ``q``.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            The configuration [rad or m], in ``robot.joint_names`` order.
+
+        Raises
+        ------
+        KinematicsError
+            If the viewer has no robot, ``q`` is not ``robot.dof`` finite numbers, or the server does not
+            answer.
+        """
         self._need_robot("display")
         for path, H in self._poses(q).items():
             self.vis[path].set_transform(H)
 
     def show_collisions(self, q: ArrayLike, color: ArrayLike = COLLISION_COLOR) -> list[tuple[str, str, float]]:
-        """Show the robot at ``q`` with the links in self-collision painted ``color`` (RGBA in [0, 1]) and the
-        others in their own colours; returns ``robot.collision_pairs(q)``, the colliding pairs. The paint stays
-        (through :meth:`display` too) until the next call, which repaints only what changed."""
+        """Show the robot at ``q`` with the links in self-collision painted ``color``, the others in their own.
+
+        The paint stays (through :meth:`display` too) until the next call, which repaints only the links that
+        started or stopped colliding.
+
+        Parameters
+        ----------
+        q : array_like, shape (dof,)
+            The configuration [rad or m].
+        color : array_like, shape (4,), default (0.9, 0.1, 0.1, 1.0)
+            RGBA in [0, 1] of the colliding links.
+
+        Returns
+        -------
+        list of tuple of (str, str, float)
+            ``robot.collision_pairs(q)``: the colliding link pairs ``(link_a, link_b, distance)``, ``distance``
+            [m] ≤ 0.
+
+        Raises
+        ------
+        KinematicsError
+            If the viewer has no robot, ``q`` is not ``robot.dof`` finite numbers, ``color`` is not four
+            numbers in [0, 1], or the server does not answer.
+        """
         robot = self._need_robot("show_collisions")
         rgba = check_array(color, "color", (4,), batch=False)
         if np.any((rgba < 0) | (rgba > 1)):
@@ -198,9 +256,23 @@ class Viewer:
 
     def collision_paint(self, pairs: Sequence[tuple[str, str, float]],
                         color: Sequence[float] = COLLISION_COLOR) -> list[tuple[str, list[float]]]:
-        """What changes in the scene when the links of colliding ``pairs`` are painted ``color`` and the rest
-        shown in their own colours: ``[(scene path of a visual, RGBA)]``, only the visuals whose colour changes
-        since the last call (the caller applies them: :meth:`show_collisions`, or the teach page)."""
+        """The colour changes that paint the links of colliding ``pairs`` and give the others back their own.
+
+        Only the links that started or stopped colliding since the last call are in it; the colliding links
+        are remembered for the next. The caller applies the changes (:meth:`show_collisions`, the teach page).
+
+        Parameters
+        ----------
+        pairs : sequence of tuple of (str, str, float)
+            The colliding link pairs, as ``robot.collision_pairs`` returns them.
+        color : sequence of float, default (0.9, 0.1, 0.1, 1.0)
+            RGBA in [0, 1] of the colliding links (not checked here).
+
+        Returns
+        -------
+        list of tuple of (str, list of float)
+            ``(scene path of a visual, RGBA)`` for every visual of those links.
+        """
         colliding = {link for a, b, _ in pairs for link in (a, b)} & set(self._colors)
         changes = [(f"robot/{link}/visual_{i}", list(color) if link in colliding else own)
                    for link in sorted(colliding ^ self._painted) for i, own in enumerate(self._colors[link])]
@@ -208,13 +280,35 @@ class Viewer:
         return changes
 
     def set_camera(self, position: ArrayLike) -> None:
-        """Put the camera at ``position`` (3,) [m] in world coordinates, looking at the world origin."""
+        """Put the camera at a position in world coordinates, looking at the world origin.
+
+        Parameters
+        ----------
+        position : array_like, shape (3,)
+            The camera's position [m].
+
+        Raises
+        ------
+        KinematicsError
+            If ``position`` is not three finite numbers, or the server does not answer.
+        """
         x, y, z = check_array(position, "position", (3,), batch=False)
         # meshcat's camera hangs below a node turned by Rx(π/2): its own axes are (x, z, -y) of the world
         self.vis["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])
 
     def show_frames(self, world: bool | None = None, joints: bool | None = None, ee: bool | None = None) -> None:
-        """Show (True) or hide (False) the triads of the world, the joint frames, the end effector; None keeps."""
+        """Show or hide the triads of the world frame, the joint frames and the end effector.
+
+        Parameters
+        ----------
+        world, joints, ee : bool, optional
+            True shows that group of triads, False hides it, None leaves it as it is.
+
+        Raises
+        ------
+        KinematicsError
+            If the server does not answer.
+        """
         for group, visible in (("world", world), ("joints", joints), ("ee", ee)):
             if visible is not None:
                 self.vis["frames"][group].set_property("visible", bool(visible))
@@ -222,10 +316,32 @@ class Viewer:
     def animate(
         self, trajectory: ArrayLike, dt: float = 0.05, repetitions: int = 1, play: bool = True
     ) -> NDArray[np.float64]:
-        """Play configurations ``trajectory`` (N, dof), one every ``dt`` [s], and draw the end-effector path.
+        """Play configurations as an animation in the browser, and draw the end-effector path.
 
-        Returns the end-effector positions (N, 3) [m] that make up the drawn path; the robot is
-        left at the last configuration.
+        The path is drawn at ``path/ee``, replacing the last one; the robot is left at the last
+        configuration.
+
+        Parameters
+        ----------
+        trajectory : array_like, shape (N, dof)
+            The configurations [rad or m], at least one.
+        dt : float, default 0.05
+            The time from one configuration to the next [s]; positive.
+        repetitions : int, default 1
+            How many times the animation plays, 1 to 2**31 − 1.
+        play : bool, default True
+            Start playing at once; False leaves it to the page's animation controls.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            The end-effector positions [m] of the drawn path.
+
+        Raises
+        ------
+        KinematicsError
+            If the viewer has no robot, ``trajectory`` is not N ≥ 1 rows of ``robot.dof`` finite numbers,
+            ``dt`` is not positive, ``repetitions`` is not an integer in range, or the server does not answer.
         """
         robot = self._need_robot("animate")
         Q = check_array(trajectory, "trajectory", (None, robot.dof), batch=False)
@@ -247,7 +363,23 @@ class Viewer:
         return path
 
     def show_line(self, name: str, points: ArrayLike, color: int = PATH_COLOR) -> None:
-        """A polyline through ``points`` (N, 3) [m] at scene path ``name``; ``color`` is 0xRRGGBB."""
+        """Draw a polyline through points, replacing whatever was drawn at scene path ``name``.
+
+        Parameters
+        ----------
+        name : str
+            The scene path under ``/meshcat`` (``"path/ee"``).
+        points : array_like, shape (N, 3)
+            The points [m] in world coordinates, in order.
+        color : int, default 0xE69F00
+            The line's colour, 0xRRGGBB.
+
+        Raises
+        ------
+        KinematicsError
+            If ``points`` is not N rows of three finite numbers, ``color`` is not an integer in
+            0..0xFFFFFF, or the server does not answer.
+        """
         points = check_array(points, "points", (None, 3), batch=False)
         if isinstance(color, (bool, np.bool_)) or not isinstance(color, (int, np.integer)) or not 0 <= color < 2**24:
             raise KinematicsError(f"color must be an integer 0xRRGGBB in 0..0xFFFFFF; got {color!r:.40}")
@@ -257,8 +389,25 @@ class Viewer:
     def show_points(
         self, points: ArrayLike, name: str = "workspace", color: ArrayLike = POINT_COLOR, size: float = 0.01
     ) -> None:
-        """A point cloud of positions ``points`` (N, 3) [m]; ``color`` RGB in [0, 1], one (3,) or one per point
-        (N, 3)."""
+        """Draw a point cloud at scene path ``points/<name>``, replacing the one drawn there.
+
+        Parameters
+        ----------
+        points : array_like, shape (N, 3)
+            The positions [m] in world coordinates (workspace samples, say).
+        name : str, default "workspace"
+            The cloud's name.
+        color : array_like, shape (3,) or (N, 3), default (0.0, 0.45, 0.7)
+            RGB in [0, 1]: one colour for every point, or one per point.
+        size : float, default 0.01
+            The points' size [m]; positive.
+
+        Raises
+        ------
+        KinematicsError
+            If ``points`` is not N rows of three finite numbers, ``color`` has another shape or values
+            outside [0, 1], ``size`` is not positive, or the server does not answer.
+        """
         points = check_array(points, "points", (None, 3), batch=False)
         colors = check_array(color, "color", (3,), batch=True)
         if colors.shape not in ((3,), points.shape) or np.any((colors < 0) | (colors > 1)):
@@ -271,8 +420,27 @@ class Viewer:
         self.vis["points"][name].set_object(cloud)
 
     def show_mobile(self, path: ArrayLike, center: ArrayLike | None = None, name: str = "base") -> None:
-        """A planar path ``path`` (N, 3) of poses (x [m], y [m], θ [rad]) on the ground, headings as triads,
-        and, if given, the instantaneous centre of rotation ``center`` (x, y) [m] with a line to the last pose."""
+        """Draw a planar path of a mobile base on the ground, its headings as triads, and its centre of rotation.
+
+        Everything is drawn under ``mobile/<name>``, replacing what was drawn there: the path as a line
+        through the positions, and up to ``HEADINGS`` (10) evenly spaced poses as triads.
+
+        Parameters
+        ----------
+        path : array_like, shape (N, 3)
+            The poses ``(x, y, θ)`` [m, m, rad] in the ground plane, at least one.
+        center : array_like, shape (2,), optional
+            The instantaneous centre of rotation ``(x, y)`` [m], drawn as a sphere with a line to the last
+            pose; None draws none.
+        name : str, default "base"
+            The drawing's name.
+
+        Raises
+        ------
+        KinematicsError
+            If ``path`` is not N ≥ 1 rows of three finite numbers, ``center`` is not two finite numbers, or
+            the server does not answer.
+        """
         X = check_array(path, "path", (None, 3), batch=False)
         if len(X) == 0:
             raise KinematicsError("path must hold at least one pose; got none")
@@ -296,11 +464,28 @@ class Viewer:
 
     # -- export and lifetime -----------------------------------------------------------------
     def static_html(self) -> str:
-        """The scene as one self-contained HTML page (meshcat's JavaScript and every mesh inlined)."""
+        """The scene as one self-contained HTML page (meshcat's JavaScript and every mesh inlined).
+
+        Returns
+        -------
+        str
+            The page, titled with the robot's name; it needs no server.
+        """
         return self.window.static_html(f"kinematics viewer: {self.robot.name}" if self.robot else "kinematics viewer")
 
     def save_html(self, path: str | os.PathLike[str]) -> None:
-        """Write :meth:`static_html` to the file ``path``."""
+        """Write the page of :meth:`static_html` to a file.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, written as UTF-8 (replaced if it exists).
+
+        Raises
+        ------
+        KinematicsError
+            If the file cannot be written.
+        """
         try:
             with open(path, "w", encoding="utf-8") as file:
                 file.write(self.static_html())
@@ -308,8 +493,25 @@ class Viewer:
             raise KinematicsError(f"path: cannot write {str(path)!r}: {error.strerror or error}") from None
 
     def inline_html(self, height: int = 400) -> str:
-        """The static page in an ``<iframe srcdoc>`` ``height`` pixels tall: shows in a notebook cell, and in a saved
-        notebook, without a server."""
+        """The page of :meth:`static_html` in an ``<iframe srcdoc>``, for a notebook cell: it needs no server.
+
+        A notebook shows a Viewer as this (``_repr_html_``), and still does once the notebook is saved.
+
+        Parameters
+        ----------
+        height : int, default 400
+            The frame's height [px], positive and at most ``MAX_HEIGHT`` (100 000); rounded to a whole pixel.
+
+        Returns
+        -------
+        str
+            The ``<iframe>`` element, the full width of the cell.
+
+        Raises
+        ------
+        KinematicsError
+            If ``height`` is not a positive number of at most ``MAX_HEIGHT``.
+        """
         pixels = check_scalar(height, "height", positive=True)
         if pixels > MAX_HEIGHT:
             raise KinematicsError(f"height must be at most {MAX_HEIGHT} pixels; got {pixels:g}")

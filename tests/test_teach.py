@@ -563,6 +563,14 @@ def test_a_port_given_is_used_or_refused_and_close_frees_it(planar):
     for bad in (0, 70000, "7000", True, 1.5):
         with pytest.raises(kin.KinematicsError, match="port"):
             TeachServer(planar, port=bad, quiet=True)
+    with TeachServer(planar, port=np.int64(free_port()), quiet=True) as page:  # any integer, as Viewer takes
+        assert isinstance(page.port, int)
+
+
+def test_teach_loads_a_path_as_load_does():
+    path = Path(__file__).resolve().parent.parent / "robots" / "planar_2r.toml"
+    with kin.viewer.teach(path, quiet=True) as page:
+        assert page.robot.joint_names == kin.load(path).joint_names
 
 
 # -- the command ----------------------------------------------------------------------------------

@@ -239,6 +239,9 @@ def test_show_collisions_paints_the_colliding_links_and_restores_them():
     assert all(c == red for c in colors(viewer, "link_1") + colors(viewer, "link_3"))
     assert all(c is None for c in colors(viewer, "link_2"))  # never painted
     np.testing.assert_allclose(transform(viewer, "robot/link_3"), robot.fk(folded, "link_3"), atol=1e-12)
+    blue = [0.1, 0.2, 0.9, 1.0]  # the same pairs in another colour: repainted
+    viewer.show_collisions(folded, color=blue)
+    assert all(c == blue for c in colors(viewer, "link_1") + colors(viewer, "link_3"))
     assert viewer.show_collisions([0.0, 0.0, 0.0]) == []
     own = [0.75, 0.75, 0.75, 1.0]  # the DH rods' material colour in the URDF
     assert all(np.allclose(c, own, atol=1 / 255) for c in colors(viewer, "link_1") + colors(viewer, "link_3"))
@@ -246,6 +249,8 @@ def test_show_collisions_paints_the_colliding_links_and_restores_them():
         viewer.show_collisions(folded, color=(1.0, 0.0, 0.0))
     with pytest.raises(kin.KinematicsError, match="robot"):
         Viewer(serve=False).show_collisions([0.0])
+    with pytest.raises(kin.KinematicsError, match="robot"):
+        Viewer(serve=False).collision_paint([])
 
 
 # -- server -------------------------------------------------------------------------------------

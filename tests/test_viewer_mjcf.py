@@ -100,6 +100,22 @@ def test_mjcf_geoms_are_drawn_where_mujoco_puts_them_and_a_missing_mesh_is_left_
     assert "three.js" in viewer.static_html() or "MeshCat" in viewer.static_html()
 
 
+def test_mjcf_meshes_are_read_within_the_scene_budget_and_colours_are_clipped(tmp_path, monkeypatch):
+    import kinematics.viewer.meshes as meshes
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "tri.stl").write_text(STL, encoding="utf-8")
+    path = tmp_path / "shapes.xml"
+    text = MODEL.format(mesh_asset=MESH[0], mesh_geom=MESH[1], missing_asset="", missing_geom="")
+    path.write_text(text.replace('rgba="0.2 0.4 0.6 1"', 'rgba="2 0.4 -1 1"'), encoding="utf-8")
+    robot = kin.load(path)
+    box = unpack(Viewer(robot, serve=False).window.node("/meshcat/robot/base/visual_0").object)
+    assert box["object"]["materials"][0]["color"] == (255 << 16) + (round(255 * 0.4) << 8)  # red 2 → 1, blue −1 → 0
+    monkeypatch.setattr(meshes, "MAX_SCENE_MESH_BYTES", len(STL) - 1)  # the scene may not hold tri.stl
+    with pytest.raises(kin.URDFError, match=r"tri\.stl"):
+        Viewer(robot, serve=False)
+
+
 def test_added_frames_get_triads_that_follow_fk():
     robot = kin.load("ur5")
     robot.add_frame("camera", "wrist_2_link", kin.make_transform(kin.rot_y(0.4), [0.0, 0.05, 0.1]))

@@ -32,6 +32,7 @@ import hmac
 import html
 import json
 import logging
+import os
 import secrets
 import socket
 import threading
@@ -46,7 +47,7 @@ from ..errors import KinematicsError
 from ..robot import Robot, load
 from .scene import MESHCAT_JS
 from .security import is_same_origin, refusal
-from .server import DEFAULT_PORT, HOST
+from .server import DEFAULT_PORT, HOST, check_port
 from .teach_session import SINGULAR_BELOW, TeachSession
 
 PORT_TRIES = 100
@@ -63,8 +64,8 @@ POLICY = ("default-src 'self'; script-src 'self' 'unsafe-eval'; style-src 'self'
 log = logging.getLogger(__name__)
 
 
-def teach(robot: Robot | str, q: ArrayLike | None = None, port: int | None = None, *, open_browser: bool = False,
-          singular_below: float = SINGULAR_BELOW, quiet: bool = False) -> TeachServer:
+def teach(robot: Robot | str | os.PathLike[str], q: ArrayLike | None = None, port: int | None = None, *,
+          open_browser: bool = False, singular_below: float = SINGULAR_BELOW, quiet: bool = False) -> TeachServer:
     """Serve the teach page of a robot at ``http://127.0.0.1:PORT/?token=…`` and return at once.
 
     The server runs on a thread of its own until its ``close()`` (or the end of a ``with`` block) or the end
@@ -73,8 +74,8 @@ def teach(robot: Robot | str, q: ArrayLike | None = None, port: int | None = Non
 
     Parameters
     ----------
-    robot : Robot or str
-        The robot, or a robot name or file path (a str) that ``kinematics.load`` loads (``"panda"``).
+    robot : Robot, str or os.PathLike
+        The robot, or a robot name or file path that ``kinematics.load`` loads (``"panda"``).
     q : array_like, shape (dof,), optional
         The first configuration [rad or m], clamped into the limits; None takes the neutral one, with every
         coordinate outside its limits moved to their middle (to the finite one where only one is).
@@ -103,7 +104,7 @@ def teach(robot: Robot | str, q: ArrayLike | None = None, port: int | None = Non
         If ``robot`` names no robot or its description does not give a valid model (``kinematics.load``), or
         a mesh file of the robot cannot be read (see ``kinematics.viewer.meshes``).
     """
-    if isinstance(robot, str):
+    if isinstance(robot, (str, os.PathLike)):
         robot = load(robot)
     return TeachServer(robot, q, port, open_browser=open_browser, singular_below=singular_below, quiet=quiet)
 
@@ -112,8 +113,7 @@ def _bind(port: int | None) -> list[socket.socket]:
     """Listening sockets on 127.0.0.1: ``port``, or the first free one from DEFAULT_PORT."""
     import tornado.netutil
 
-    if port is not None and (not isinstance(port, int) or isinstance(port, bool) or not 0 < port < 65536):
-        raise KinematicsError(f"port must be an integer in 1..65535; got {port!r}")
+    port = check_port(port)
     candidates = [port] if port is not None else range(DEFAULT_PORT, DEFAULT_PORT + PORT_TRIES)
     last: OSError | None = None
     for candidate in candidates:
@@ -261,7 +261,7 @@ class TeachServer:
         ------
         KinematicsError
             If ``q`` is not ``robot.dof`` finite numbers (checked in the calling thread), or the server is
-            closed.
+            closed or does not move the robot within 30 s.
         """
         q = self.robot.check_q(q)
         done = threading.Event()
@@ -280,8 +280,12 @@ class TeachServer:
 
         if self._loop is None or self._closed.is_set():
             raise KinematicsError("the teach server is closed")
-        self._loop.call_soon_threadsafe(move)
-        done.wait(START_TIMEOUT)
+        try:
+            self._loop.call_soon_threadsafe(move)
+        except RuntimeError:  # the loop closed after the check above
+            raise KinematicsError("the teach server is closed") from None
+        if not done.wait(START_TIMEOUT):
+            raise KinematicsError(f"the teach server did not move the robot within {START_TIMEOUT} s (closed?)")
         if failure:
             raise failure[0]
 

@@ -174,6 +174,7 @@ class Viewer:
                 node.set_transform(H)
                 self._colors.setdefault(link, []).append([*_rgb(material.color), float(material.opacity)])
         self._painted: set[str] = set()
+        self._paint: list[float] = []
         for j in range(1, model.njoints):
             self.vis["frames/joints"][model.names[j]].set_object(g.triad(self.frame_scale))
         self.vis["frames/ee"].set_object(g.triad(1.5 * self.frame_scale))
@@ -223,7 +224,7 @@ class Viewer:
         """Show the robot at ``q`` with the links in self-collision painted ``color``, the others in their own.
 
         The paint stays (through :meth:`display` too) until the next call, which repaints only the links that
-        started or stopped colliding.
+        started or stopped colliding (all the colliding ones when ``color`` changed).
 
         Parameters
         ----------
@@ -258,8 +259,9 @@ class Viewer:
                         color: Sequence[float] = COLLISION_COLOR) -> list[tuple[str, list[float]]]:
         """The colour changes that paint the links of colliding ``pairs`` and give the others back their own.
 
-        Only the links that started or stopped colliding since the last call are in it; the colliding links
-        are remembered for the next. The caller applies the changes (:meth:`show_collisions`, the teach page).
+        Only the links that started or stopped colliding since the last call are in it (every colliding link
+        when ``color`` differs from the last call's); the colliding links and ``color`` are remembered for
+        the next. The caller applies the changes (:meth:`show_collisions`, the teach page).
 
         Parameters
         ----------
@@ -272,11 +274,19 @@ class Viewer:
         -------
         list of tuple of (str, list of float)
             ``(scene path of a visual, RGBA)`` for every visual of those links.
+
+        Raises
+        ------
+        KinematicsError
+            If the viewer has no robot.
         """
+        self._need_robot("collision_paint")
         colliding = {link for a, b, _ in pairs for link in (a, b)} & set(self._colors)
-        changes = [(f"robot/{link}/visual_{i}", list(color) if link in colliding else own)
-                   for link in sorted(colliding ^ self._painted) for i, own in enumerate(self._colors[link])]
-        self._painted = colliding
+        paint = [float(c) for c in color]
+        changed = colliding ^ self._painted if paint == self._paint else colliding | self._painted
+        changes = [(f"robot/{link}/visual_{i}", paint if link in colliding else own)
+                   for link in sorted(changed) for i, own in enumerate(self._colors[link])]
+        self._painted, self._paint = colliding, paint
         return changes
 
     def set_camera(self, position: ArrayLike) -> None:

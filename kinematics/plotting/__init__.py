@@ -14,7 +14,7 @@ notebook), draws, and returns the axes, as pytransform3d's ``plot_transform`` do
 Artists carry a ``gid`` naming what they show, and :func:`drawn` reads the drawn coordinates back, so a test
 (or a student) can check a figure against the numbers it claims to show.
 
-* axes: :data:`DPI` (110), :func:`use_style`, :func:`new_axes`, :func:`set_axes_equal`, :func:`drawn`;
+* axes: ``DPI`` (110), :func:`use_style`, :func:`new_axes`, :func:`set_axes_equal`, :func:`drawn`;
 * frames: :func:`plot_transform` (3D triad), :func:`plot_frame_2d`;
 * chains: :func:`plot_chain`, :func:`plot_robot` (a Robot's skeleton, :func:`skeleton_points`),
   :func:`plot_dh_frames`, :func:`plot_dh_construction` (Fig. 3.21, :func:`dh_steps`);

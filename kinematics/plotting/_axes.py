@@ -34,14 +34,34 @@ AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
 
 
 def use_style() -> None:
-    """Set matplotlib's rcParams to :data:`STYLE` (dpi ≥ 110, readable fonts): the first cell of a notebook."""
+    """Set matplotlib's rcParams to ``STYLE`` (dpi ≥ 110, readable fonts): the first cell of a notebook."""
     import matplotlib
 
     matplotlib.rcParams.update(cast(Any, STYLE))  # the stubs want literal keys
 
 
 def new_axes(dim: int = 2, figsize: tuple[float, float] | None = None, title: str | None = None) -> Any:
-    """A new pyplot figure with one 2D (``dim=2``) or 3D (``dim=3``) axes, at :data:`DPI`; returns the axes."""
+    """A new pyplot figure with one 2D or 3D axes, at ``DPI`` (110).
+
+    Parameters
+    ----------
+    dim : {2, 3}, default 2
+        2 for a 2D axes, 3 for a 3D (mplot3d) axes.
+    figsize : tuple of float, optional
+        ``(width, height)`` [inch]; None is (5.5, 4.5) in 2D and (5.5, 5.0) in 3D.
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The new axes (an ``Axes3D`` when ``dim`` is 3).
+
+    Raises
+    ------
+    KinematicsError
+        If ``dim`` is not 2 or 3.
+    """
     import matplotlib.pyplot as plt
 
     if dim not in (2, 3):
@@ -54,19 +74,59 @@ def new_axes(dim: int = 2, figsize: tuple[float, float] | None = None, title: st
 
 
 def detached_figure(figsize: tuple[float, float]) -> Figure:
-    """A figure that pyplot does not manage (no inline display, no global state): what explorers draw on."""
+    """A figure that pyplot does not manage (no inline display, no global state): what explorers draw on.
+
+    Parameters
+    ----------
+    figsize : tuple of float
+        ``(width, height)`` [inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A figure at ``DPI`` (110), without a canvas until one is attached.
+    """
     from matplotlib.figure import Figure
 
     return Figure(figsize=figsize, dpi=DPI)
 
 
 def is_3d(ax: Any) -> bool:
-    """Whether ``ax`` is a 3D (mplot3d) axes."""
+    """Whether ``ax`` is a 3D (mplot3d) axes.
+
+    Parameters
+    ----------
+    ax : object
+        Any object; matplotlib axes are told apart by their ``name``.
+
+    Returns
+    -------
+    bool
+        True when ``ax.name`` is ``"3d"``.
+    """
     return getattr(ax, "name", "") == "3d"
 
 
 def axes_for(ax: Any, dim: int) -> Any:
-    """``ax``, or new axes of dimension ``dim`` when it is None; a 2D axes where 3D is needed is an error."""
+    """The axes a plotting function draws on: ``ax``, or new axes when it is None.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or None
+        The axes to draw on; None makes a new figure (:func:`new_axes`).
+    dim : {2, 3}
+        The dimension the drawing needs: 3 requires a 3D axes; 2 accepts either.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``, or the new axes.
+
+    Raises
+    ------
+    KinematicsError
+        If ``ax`` is not None and has no ``plot`` method, or ``dim`` is 3 and ``ax`` is a 2D axes.
+    """
     if ax is None:
         return new_axes(dim)
     if not hasattr(ax, "plot"):
@@ -77,9 +137,23 @@ def axes_for(ax: Any, dim: int) -> Any:
 
 
 def set_axes_equal(ax: Any, margin: float = 0.05) -> Any:
-    """Equal scales on every axis: a 2D axes gets aspect "equal"; a 3D axes gets a cube of limits around its data
-    (the largest range, plus ``margin`` of it on each side) and a cubic box, so that a circle looks round and
-    a right angle looks right. Returns ``ax``."""
+    """Give every axis the same scale, so that a circle looks round and a right angle looks right.
+
+    A 2D axes gets aspect "equal" (the data limits adjust). A 3D axes gets a cube of limits centred on its
+    current limits, as wide as their largest range plus ``margin`` of it on each side, and a cubic box.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A 2D or 3D axes.
+    margin : float, default 0.05
+        Fraction of the largest range added on each side (3D only).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
+    """
     if not is_3d(ax):
         ax.set_aspect("equal", adjustable="datalim")
         return ax
@@ -94,7 +168,22 @@ def set_axes_equal(ax: Any, margin: float = 0.05) -> Any:
 
 
 def fit_3d(ax: Any, points: NDArray[np.float64], margin: float = 0.05) -> Any:
-    """Set 3D limits that hold ``points`` (N, 3), equal on every axis (see :func:`set_axes_equal`)."""
+    """Set 3D limits that hold ``points``, equal on every axis (see :func:`set_axes_equal`).
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        A 3D axes.
+    points : array_like, shape (N, 3)
+        Points [m] the limits must hold (reshaped to (N, 3)).
+    margin : float, default 0.05
+        Fraction of the largest range added on each side.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        ``ax``.
+    """
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     lo, hi = points.min(axis=0), points.max(axis=0)
     ax.set_xlim3d(lo[0], hi[0])
@@ -104,11 +193,30 @@ def fit_3d(ax: Any, points: NDArray[np.float64], margin: float = 0.05) -> Any:
 
 
 def drawn(ax: Any, gid: str) -> NDArray[np.float64]:
-    """The coordinates that the artist with ``gid`` on ``ax`` draws, read back from matplotlib (not recomputed):
-    a line's points (N, 2) or (N, 3); a patch's outline (N, 2) in data coordinates; a scatter's points (N, 2)
-    or (N, 3); a text's anchor (2,) or (3,).
+    """The coordinates that the artist with ``gid`` on ``ax`` draws, read back from matplotlib (not recomputed).
 
-    Raises KinematicsError listing the gids on ``ax`` when none matches.
+    When several artists share the gid, the first of ``artists(ax)`` is read.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A 2D or 3D axes.
+    gid : str
+        The artist's gid, e.g. ``"triad:x"`` (see each plotting function's list of artists).
+
+    Returns
+    -------
+    ndarray
+        A line's points, shape (N, 2) or (N, 3); a patch's outline in data coordinates, shape (N, 2); a
+        scatter's points, shape (N, 2) or (N, 3); a text's anchor, shape (2,) or (3,). Any other collection
+        gives its offsets, which for a 3D surface or polygon (an ellipsoid, an arrowhead cone) are not its
+        vertices.
+
+    Raises
+    ------
+    KinematicsError
+        If no artist on ``ax`` has ``gid`` (the message lists the gids there), or the artist has no
+        coordinates to read.
     """
     for artist in artists(ax):
         if artist.get_gid() == gid:
@@ -135,10 +243,32 @@ def _coordinates(artist: Any) -> NDArray[np.float64]:
 
 
 def artists(ax: Any) -> list[Any]:
-    """Every artist of ``ax`` (lines, patches, collections, texts), in drawing order."""
+    """Every artist of ``ax``: its lines, then patches, collections and texts.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A 2D or 3D axes.
+
+    Returns
+    -------
+    list
+        The artists, in the order above (each kind in the order it was added).
+    """
     return [*ax.lines, *ax.patches, *ax.collections, *ax.texts]
 
 
 def gids(ax: Any) -> list[str]:
-    """The gids of the artists on ``ax``."""
+    """The gids of the artists on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A 2D or 3D axes.
+
+    Returns
+    -------
+    list of str
+        The gids, in the order of ``artists(ax)``; artists without a gid are left out.
+    """
     return [str(a.get_gid()) for a in artists(ax) if a.get_gid()]

@@ -25,16 +25,43 @@ def _arc_2d(ax: Any, centre: np.ndarray, radius: float, start: float, turn: floa
 def plot_2r_ik_geometry(
     ax: Any = None, l1: float = 0.5, l2: float = 0.5, x: float = 0.6, y: float = 0.4, gid: str = "ik",
 ) -> Any:
-    """Figs. 3.25–3.26: the geometric inverse kinematics of a planar 2R arm reaching (x, y) [m] — both solutions
-    (the alternate one dashed), the triangle base – elbow – hand with sides l1, l2 and r = √(x² + y²), and the
-    angles of Eqs. 3.185–3.189: β = atan2(y, x) (3.187), ψ between link 1 and the line to the hand (3.188), and the
-    elbow's inner angle 180° + θ2 (3.185), so that θ1 = β ± ψ (3.189).
+    """Draw the geometric inverse kinematics of a planar 2R arm reaching (x, y), chapter figures 3.25–3.26.
 
-    Artists: ``f"{gid}:solution0"`` (θ2 ≤ 0) and ``f"{gid}:solution1"`` (the base, elbow and hand of each
-    solution), ``f"{gid}:reach"`` (base → hand), ``f"{gid}:beta"`` and ``f"{gid}:psi"`` (arcs at the base, of the
-    solution drawn solid), labels ``f"{gid}:label:β"`` … (of the angles that are not zero: on the boundary of the
-    workspace ψ = 0). ``closed_form.planar_2r_ik_geometric`` gives the angles; out of reach it raises
-    UnreachableError. Returns the axes."""
+    Both solutions (the alternate one dashed), the triangle base – elbow – hand with sides l1, l2 and
+    r = √(x² + y²), and the angles of Eqs. 3.185–3.189 for the solution drawn solid: β = atan2(y, x) (3.187),
+    ψ between link 1 and the line to the hand (3.188), and the elbow's inner angle 180° + θ2 (3.185), so that
+    θ1 = β ± ψ (3.189). ``closed_form.planar_2r_ik_geometric`` gives the angles.
+
+    Artists: ``f"{gid}:solution0"`` (θ2 ≤ 0, solid) and ``f"{gid}:solution1"`` (the base, elbow and hand of
+    each solution; one only on the workspace boundary), ``f"{gid}:reach"`` (base → hand), the arcs
+    ``f"{gid}:beta"`` and ``f"{gid}:psi"`` at the base and ``f"{gid}:elbow"`` at the elbow, and the labels
+    ``f"{gid}:label:β"``, ``f"{gid}:label:ψ"`` (only of the angles that are not zero: on the boundary of the
+    workspace ψ = 0) and ``f"{gid}:label:elbow"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    l1, l2 : float, default 0.5
+        Link lengths [m], > 0.
+    x, y : float
+        The hand's target [m]; default (0.6, 0.4).
+    gid : str, default "ik"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales and a legend of the solutions' angles [rad].
+
+    Raises
+    ------
+    UnreachableError
+        If (x, y) lies outside the workspace annulus ``|l1 − l2| ≤ r ≤ l1 + l2``.
+    KinematicsError
+        If a length is not a number > 0, ``x`` or ``y`` is not a finite number, or ``ax`` is not matplotlib
+        axes.
+    """
     l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
     x, y = check_scalar(x, "x"), check_scalar(y, "y")
     solutions = sorted(planar_2r_ik_geometric(l1, l2, x, y), key=lambda s: s[1])  # θ2 ≤ 0 first
@@ -106,9 +133,43 @@ def plot_vector(
     ax: Any = None, origin: ArrayLike = (0.0, 0.0), vector: ArrayLike = (1.0, 0.0), scale: float = 1.0,
     color: str = "tab:red", label: str | None = None, lw: float = 2.0, gid: str = "vector",
 ) -> Any:
-    """Draw ``vector`` (2 or 3 components: a velocity, an angular velocity, a force …) as an arrow from ``origin``,
-    ``scale`` × its length long; 3D on 3D axes. ``label`` is written at the tip. Artist ``gid``: the segment
-    origin → origin + scale·vector. Returns the axes."""
+    """Draw a vector (a velocity, an angular velocity, a force …) as an arrow from ``origin``.
+
+    The arrow runs from ``origin`` to ``origin + scale·vector``. On 3D axes it is a segment with a cone for a
+    head (a planar vector lies in the plane z = 0); on 2D axes a segment with an arrowhead (a 3D vector shows
+    its x, y: a top view).
+
+    Artists: ``gid`` (the segment origin → origin + scale·vector) and, on 3D axes, ``f"{gid}:head"`` (the cone).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; None makes a new figure, 3D for a 3-component ``origin``.
+    origin : array_like, shape (2,) or (3,), default (0, 0)
+        Tail of the arrow; its length sets the dimension.
+    vector : array_like, shape (2,) or (3,), default (1, 0)
+        The vector, of as many components as ``origin``.
+    scale : float, default 1.0
+        Arrow length per unit of the vector's length (e.g. [m] per [m/s]), > 0.
+    color : str, default "tab:red"
+        Matplotlib colour of the arrow and its label.
+    label : str, optional
+        Text written at the tip.
+    lw : float, default 2.0
+        Line width [pt].
+    gid : str, default "vector"
+        The segment's gid, prefix of the head's.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``origin`` or ``vector`` is not finite or of a wrong shape, or ``scale`` is not a number > 0.
+    """
     o = np.asarray(origin, dtype=float)
     dim = 3 if o.shape == (3,) else 2
     o = check_array(o, "origin", (dim,), batch=False)

@@ -39,10 +39,42 @@ def plot_chain(
     linestyle: str = "-",
     gid: str = "chain",
 ) -> Any:
-    """Draw a chain of links through ``points`` — (n, 2) or (n, 3) joint positions [m], or (n, 4, 4) frames
-    (their origins) — as one polyline with a dot at every joint. 2D points on 2D axes, 3D points on 3D axes
-    (a new figure of the right kind when ``ax`` is None; 3D points on 2D axes draw their x, y: a top view).
-    Artist ``gid``: the polyline. Returns the axes."""
+    """Draw a chain of links through joint positions as one polyline with a dot at every joint.
+
+    2D points go on 2D axes and 3D points on 3D axes; 3D points on 2D axes draw their x, y (a top view), 2D
+    points on 3D axes lie in the plane z = 0. Artist ``gid``: the polyline.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; None makes a new figure of the points' dimension.
+    points : array_like, shape (n, 2), (n, 3) or (n, 4, 4)
+        Joint positions [m], or frames (their origins are used).
+    color : str, default "tab:orange"
+        Matplotlib colour of the links.
+    lw : float, default 3.0
+        Line width [pt]; the joint dots are twice as large.
+    joints : bool, default True
+        Draw a dot at every point.
+    alpha : float, default 1.0
+        Opacity, from 0 to 1.
+    label : str, optional
+        Legend entry.
+    linestyle : str, default "-"
+        Matplotlib line style, e.g. ``"--"``.
+    gid : str, default "chain"
+        The polyline's gid.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``points`` is not finite or not of one of the shapes above.
+    """
     P = _points(points)
     ax = axes_for(ax, P.shape[1]) if ax is None else ax
     marker = "o" if joints else None
@@ -57,8 +89,29 @@ def plot_chain(
 
 
 def skeleton_points(robot: Robot, q: ArrayLike, frame: str | None = None) -> NDArray[np.float64]:
-    """(k, 3) [m]: the world origin, the origin of every joint on the path from the root to ``frame`` (default
-    ``robot.ee_frame``), and the origin of ``frame`` — the polyline a skeleton drawing of the robot follows."""
+    """The polyline a skeleton drawing of a robot follows, from the world origin to a frame.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    q : array_like, shape (dof,)
+        Joint coordinates [rad or m].
+    frame : str, optional
+        The last point's frame; None is ``robot.ee_frame``.
+
+    Returns
+    -------
+    ndarray, shape (k, 3)
+        [m] The world origin, the origin of every joint on the path from the root to ``frame`` (root first),
+        and the origin of ``frame``, in world coordinates; a point that coincides with the one before (a
+        wrist's joints) is kept once.
+
+    Raises
+    ------
+    KinematicsError
+        If ``frame`` is not a frame of the robot or ``q`` is not a valid configuration.
+    """
     model = robot.model
     frame = robot.ee_frame if frame is None else frame
     fid = robot.frame_id(frame)
@@ -95,10 +148,48 @@ def plot_robot(
     label: str | None = None,
     gid: str = "robot",
 ) -> Any:
-    """Draw ``robot`` at ``q`` (default ``robot.neutral()``) as a skeleton (:func:`skeleton_points`), with the
-    world and ``frame`` triads of length ``s`` [m] (default a tenth of the skeleton's length). On 3D axes
-    (default) in space; on 2D axes its top view (x, y). Artists: ``gid`` (the skeleton), ``f"{gid}:base:x"`` …,
-    ``f"{gid}:ee:x"`` …. Returns the axes."""
+    """Draw a robot at a configuration as a skeleton (:func:`skeleton_points`), with the world and ``frame`` triads.
+
+    On 3D axes (the default) the robot is drawn in space, and the limits are fitted to it when the axes
+    autoscale; on 2D axes its top view (x, y) is drawn, without triads. Artists: ``gid`` (the skeleton),
+    ``f"{gid}:base:x"`` … (the world triad) and ``f"{gid}:ee:x"`` … (the triad of ``frame``).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; None makes a new 3D figure.
+    robot : Robot
+        The robot to draw (required; None is an error).
+    q : array_like, shape (dof,), optional
+        Joint coordinates [rad or m]; None is ``robot.neutral()``.
+    frame : str, optional
+        The skeleton's last frame, which gets a triad; None is ``robot.ee_frame``.
+    triads : bool, default True
+        Draw the world and ``frame`` triads (3D axes only).
+    s : float, optional
+        Triad length [m], > 0; None is a tenth of the skeleton's length (at least 1 mm).
+    color : str, default "tab:orange"
+        Matplotlib colour of the skeleton.
+    lw : float, default 3.0
+        Line width of the skeleton [pt].
+    alpha : float, default 1.0
+        Opacity of the skeleton and triads, from 0 to 1.
+    label : str, optional
+        Legend entry of the skeleton.
+    gid : str, default "robot"
+        The skeleton's gid, prefix of the triads'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``robot`` is None, ``q`` is not a valid configuration, ``frame`` is unknown, or ``s`` is not a
+        number > 0.
+    """
     if robot is None:
         raise KinematicsError("robot must be a kinematics Robot; got None")
     q = robot.neutral() if q is None else q
@@ -119,8 +210,39 @@ def plot_dh_frames(
     ax: Any = None, table: DHTable | None = None, q: ArrayLike | None = None, s: float = 0.1,
     names: bool = True, color: str = "tab:orange", gid: str = "dh",
 ) -> Any:
-    """Draw the frames {0} … {n} of a DH table at ``q`` (default zeros) as triads of length ``s`` [m], joined by
-    the links (Eq. 3.159). Artists: ``gid`` (the chain of origins), ``f"{gid}:frame{i}:x"`` …. Returns the 3D axes."""
+    """Draw the frames {0} … {n} of a DH table as triads joined by the links, chapter equation 3.159.
+
+    The frames are ``table.frames(q)`` (the base applied, the tool not); the limits are fitted to them when
+    the axes autoscale. Artists: ``gid`` (the chain of origins) and ``f"{gid}:frame{i}:x"`` … (the triads).
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        The 3D axes to draw on; None makes a new figure.
+    table : DHTable
+        The DH table (required; None is an error).
+    q : array_like, shape (dof,), optional
+        Joint coordinates [rad or m]; None is zeros.
+    s : float, default 0.1
+        Triad length [m], > 0.
+    names : bool, default True
+        Write {i} at the origin of frame i.
+    color : str, default "tab:orange"
+        Matplotlib colour of the links.
+    gid : str, default "dh"
+        The chain's gid, prefix of the triads'.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``table`` is None, ``q`` is not finite or does not hold ``table.dof`` values, ``s`` is not a number
+        > 0, or ``ax`` is a 2D axes.
+    """
     if table is None:
         raise KinematicsError("table must be a DHTable; got None")
     q = np.zeros(table.dof) if q is None else q
@@ -136,9 +258,33 @@ def plot_dh_frames(
 
 
 def dh_steps(a: float, alpha: float, d: float, theta: float) -> list[NDArray[np.float64]]:
-    """The five frames of the standard DH construction (Eq. 3.162), from frame {i−1} (the identity) to {i}:
-    ``[I, Rz(θ), Rz(θ)Tz(d), Rz(θ)Tz(d)Tx(a), Rz(θ)Tz(d)Tx(a)Rx(α)]`` — turn about z_{i−1} by θ, slide along it
-    by d, slide along the new x (the common normal) by a, turn about that x by α."""
+    """The five frames of the standard DH construction (chapter equation 3.162), from frame {i−1} to {i}.
+
+    The four steps: turn about z_{i−1} by θ, slide along it by d, slide along the new x (the common normal)
+    by a, turn about that x by α.
+
+    Parameters
+    ----------
+    a : float
+        Link length [m], along the common normal.
+    alpha : float
+        Link twist [rad], about the common normal.
+    d : float
+        Link offset [m], along z_{i−1}.
+    theta : float
+        Joint angle [rad], about z_{i−1}.
+
+    Returns
+    -------
+    list of ndarray, shape (4, 4)
+        ``[I, Rz(θ), Rz(θ)Tz(d), Rz(θ)Tz(d)Tx(a), Rz(θ)Tz(d)Tx(a)Rx(α)]``, each in frame {i−1} (the first is
+        {i−1} itself, the last the link's transform, frame {i}).
+
+    Raises
+    ------
+    KinematicsError
+        If a parameter is not a finite number.
+    """
     a, alpha = check_scalar(a, "a"), check_scalar(alpha, "alpha")
     d, theta = check_scalar(d, "d"), check_scalar(theta, "theta")
     steps = [make_transform(rot_z(theta)), make_transform(p=[0.0, 0.0, d]), make_transform(p=[a, 0.0, 0.0]),
@@ -160,16 +306,50 @@ def plot_dh_construction(
     ax: Any = None, a: float = 0.4, alpha: float = 0.8, d: float = 0.3, theta: float = 0.6, s: float = 0.2,
     upto: int = 4, intermediate: bool = True, gid: str = "dh",
 ) -> Any:
-    """Draw one standard DH link (Fig. 3.21): the axes z_{i−1} and z_i of two joints (skew lines in general),
-    their common normal x_i, and the four parameters — θ (turn about z_{i−1} from x_{i−1} to x_i), d (slide along
-    z_{i−1}), a (length of the common normal) and α (turn about x_i from z_{i−1} to z_i) — with the frames {i−1}
-    and {i} as triads of length ``s`` [m] and, if ``intermediate``, the frames between the steps (thin).
-    ``upto`` (0–4) draws only the first steps of the construction (the last frame drawn is the current one).
+    """Draw the construction of one standard DH link (chapter figure 3.21), step by step.
 
-    Artists: ``f"{gid}:frame0:x"`` … ``f"{gid}:frame{upto}:z"`` (the frames of :func:`dh_steps`), ``f"{gid}:z_prev"``
-    and ``f"{gid}:z_next"`` (the joint axes; z_next once α is applied), ``f"{gid}:theta"``, ``f"{gid}:d"``,
-    ``f"{gid}:a"``, ``f"{gid}:alpha"`` (arcs and segments, each once its step is done), labels
-    ``f"{gid}:label:θ"`` …. Returns the 3D axes.
+    The axes z_{i−1} and z_i of two joints (skew lines in general), their common normal x_i, and the four
+    parameters: θ (turn about z_{i−1} from x_{i−1} to x_i), d (slide along z_{i−1}), a (length of the common
+    normal) and α (turn about x_i from z_{i−1} to z_i). The frames {i−1} and the last step's are drawn as
+    triads of length ``s`` with their axis letters, and, if ``intermediate``, the frames between them thin;
+    the limits are fitted to the construction when the axes autoscale.
+
+    Artists: ``f"{gid}:frame0:x"`` … ``f"{gid}:frame{upto}:z"`` (the frames of :func:`dh_steps`),
+    ``f"{gid}:z_prev"`` and ``f"{gid}:z_next"`` (the joint axes; z_next once α is applied), ``f"{gid}:theta"``,
+    ``f"{gid}:d"``, ``f"{gid}:a"``, ``f"{gid}:alpha"`` (arcs and segments, each once its step is done), and
+    the labels ``f"{gid}:label:θ"`` ….
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        The 3D axes to draw on; None makes a new figure.
+    a : float, default 0.4
+        Link length [m].
+    alpha : float, default 0.8
+        Link twist [rad].
+    d : float, default 0.3
+        Link offset [m].
+    theta : float, default 0.6
+        Joint angle [rad].
+    s : float, default 0.2
+        Triad length [m], > 0.
+    upto : int, default 4
+        The number of steps drawn, from 0 (frame {i−1} only) to 4 (the whole link).
+    intermediate : bool, default True
+        Draw the frames between {i−1} and the last step's.
+    gid : str, default "dh"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``upto`` is not an integer from 0 to 4, a parameter is not a finite number, ``s`` is not > 0, or
+        ``ax`` is a 2D axes.
     """
     ax = axes_for(ax, 3)
     if isinstance(upto, bool) or not isinstance(upto, (int, np.integer)) or not 0 <= upto <= 4:

@@ -1,4 +1,4 @@
-"""Manipulability ellipses and ellipsoids (§3.9.3): the velocities {J q̇ : |q̇| ≤ 1} a Jacobian reaches."""
+"""Manipulability ellipses and ellipsoids (§3.9.3): the velocities {J q̇ : ‖q̇‖ ≤ 1} a Jacobian reaches."""
 
 from __future__ import annotations
 
@@ -13,11 +13,28 @@ from ._axes import axes_for, is_3d
 
 
 def ellipse_axes(J: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(radii, directions)`` of the velocity ellipse (m = 2) or ellipsoid (m = 3) of an m × n Jacobian J.
+    """The semi-axes of the velocity ellipse (m = 2) or ellipsoid (m = 3) of an m × n Jacobian.
 
-    The image of the unit ball of joint rates, {J q̇ : |q̇| ≤ 1}, has semi-axes σ_k u_k: ``radii`` (m,) are the
-    singular values of J (largest first) and the columns of ``directions`` (m, m) the left singular vectors u_k.
-    The product of the radii is the manipulability √det(J Jᵀ); a zero radius is a singular direction.
+    The image of the unit ball of joint rates, {J q̇ : ‖q̇‖ ≤ 1}, has semi-axes σ_k u_k, from the singular value
+    decomposition of J. The product of the radii is the manipulability √det(J Jᵀ); a zero radius is a
+    singular direction.
+
+    Parameters
+    ----------
+    J : array_like, shape (m, n)
+        A velocity Jacobian of m = 2 or 3 rows (e.g. the linear rows of ``robot.jacobian``).
+
+    Returns
+    -------
+    radii : ndarray, shape (m,)
+        The singular values σ_k of J, largest first, with zeros appended when J has fewer columns than rows.
+    directions : ndarray, shape (m, m)
+        The left singular vectors u_k as columns, in the order of ``radii``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is not a finite 2D array of 2 or 3 rows.
     """
     J = check_array(J, "J", (None, None), batch=False)
     if J.shape[0] not in (2, 3):
@@ -39,10 +56,44 @@ def plot_ellipse(
     label: str | None = None,
     gid: str = "ellipse",
 ) -> Any:
-    """Draw the velocity ellipse of a 2 × n Jacobian ``J`` at ``center`` (x, y) [m], scaled by ``scale`` [s]
-    (a rate of 1 rad/s then draws ``scale`` metres per m/s). Artists: ``gid`` (the outline, 200 points),
-    ``f"{gid}:fill"``, and with ``axes`` ``f"{gid}:axis0"``, ``f"{gid}:axis1"`` (segments centre → centre +
-    scale·σ_k u_k, :func:`ellipse_axes`). Returns the axes."""
+    """Draw the velocity ellipse {J q̇ : ‖q̇‖ ≤ 1} of a 2 × n Jacobian, filled, at a point.
+
+    Velocities [m/s] are drawn ``scale`` × as long [m]. Artists: ``gid`` (the outline, 200 points),
+    ``f"{gid}:fill"`` and, with ``axes``, ``f"{gid}:axis0"``, ``f"{gid}:axis1"`` (segments centre → centre +
+    scale·σ_k u_k, :func:`ellipse_axes`).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; None makes a new 2D figure.
+    J : array_like, shape (2, n)
+        The Jacobian (required; None is an error).
+    center : array_like, shape (2,), default (0, 0)
+        Centre (x, y) [m] of the ellipse, e.g. the hand's position.
+    scale : float, default 1.0
+        Drawn length per speed [s], > 0.
+    color : str, default "tab:blue"
+        Matplotlib colour of the outline, fill and semi-axes.
+    alpha : float, default 0.25
+        Opacity of the fill, from 0 to 1.
+    axes : bool, default True
+        Draw the semi-axes.
+    label : str, optional
+        Legend entry of the outline.
+    gid : str, default "ellipse"
+        The outline's gid, prefix of the others'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is None, not finite or not of 2 rows, ``center`` is not finite or of a wrong shape, or
+        ``scale`` is not a number > 0.
+    """
     if J is None:
         raise KinematicsError("J must be a 2 × n Jacobian; got None")
     radii, U = ellipse_axes(J)
@@ -72,9 +123,41 @@ def plot_ellipsoid(
     axes: bool = True,
     gid: str = "ellipsoid",
 ) -> Any:
-    """Draw the velocity ellipsoid of a 3 × n Jacobian (e.g. the linear rows of ``robot.jacobian``) at ``center``
-    [m] on 3D axes, scaled by ``scale`` [s]. Artists: ``gid`` (the surface) and ``f"{gid}:axis0"`` … ``":axis2"``
-    (centre → centre + scale·σ_k u_k). Returns the 3D axes."""
+    """Draw the velocity ellipsoid {J q̇ : ‖q̇‖ ≤ 1} of a 3 × n Jacobian, as a surface at a point.
+
+    Velocities [m/s] are drawn ``scale`` × as long [m]. Artists: ``gid`` (the surface) and, with ``axes``,
+    ``f"{gid}:axis0"`` … ``f"{gid}:axis2"`` (segments centre → centre + scale·σ_k u_k, :func:`ellipse_axes`).
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        The 3D axes to draw on; None makes a new figure.
+    J : array_like, shape (3, n)
+        The Jacobian, e.g. the linear rows ``robot.jacobian(q)[:3]`` (required; None is an error).
+    center : array_like, shape (3,), default (0, 0, 0)
+        Centre [m] of the ellipsoid.
+    scale : float, default 1.0
+        Drawn length per speed [s], > 0.
+    color : str, default "tab:blue"
+        Matplotlib colour of the surface and semi-axes.
+    alpha : float, default 0.2
+        Opacity of the surface, from 0 to 1.
+    axes : bool, default True
+        Draw the semi-axes.
+    gid : str, default "ellipsoid"
+        The surface's gid, prefix of the semi-axes'.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``J`` is None, not finite or not of 3 rows, ``center`` is not finite or of a wrong shape, ``scale``
+        is not a number > 0, or ``ax`` is a 2D axes.
+    """
     if J is None:
         raise KinematicsError("J must be a 3 × n Jacobian; got None")
     radii, U = ellipse_axes(J)

@@ -47,8 +47,26 @@ LIGHTS = {"green": "#2ca02c", "amber": "#ff9f1c", "red": "#d62728"}
 
 @dataclass(frozen=True)
 class Control:
-    """One control of an explorer: ``kind`` "float" (a slider from ``low`` to ``high`` in steps of ``step``),
-    "int" (an integer slider), "choice" (one of ``options``) or "bool" (a check box); ``label`` is shown beside it."""
+    """One control of an explorer: a slider, a choice or a check box.
+
+    Parameters
+    ----------
+    name : str
+        The keyword the value is passed to ``Explorer.update`` and to the drawing callback under.
+    value : float, int, str or bool
+        The initial value.
+    kind : {"float", "int", "choice", "bool"}, default "float"
+        "float": a slider from ``low`` to ``high`` in steps of ``step``; "int": an integer slider from ``low``
+        to ``high``; "choice": toggle buttons, one per option; "bool": a check box.
+    low, high : float
+        The range of a slider, ends included; default 0.0 and 1.0.
+    step : float, default 0.01
+        The step of a "float" slider.
+    options : tuple of str, default ()
+        The values of a "choice".
+    label : str, default ""
+        Text shown beside the control; "" shows ``name``.
+    """
 
     name: str
     value: Any
@@ -60,7 +78,24 @@ class Control:
     label: str = ""
 
     def check(self, value: Any) -> Any:
-        """``value`` for this control, or KinematicsError naming the control and what it accepts."""
+        """Validate a value for this control.
+
+        Parameters
+        ----------
+        value : float, int, str or bool
+            The candidate value.
+
+        Returns
+        -------
+        float, int, str or bool
+            ``value`` as the control holds it: a float, an int (for "int"), one of ``options`` or a bool.
+
+        Raises
+        ------
+        KinematicsError
+            Naming the control and what it accepts, if ``value`` is not one of ``options``, not a bool for
+            "bool", not a finite number in [``low``, ``high``] for a slider, or not a whole number for "int".
+        """
         what = f"{self.name} ({self.label or self.kind})"
         if self.kind == "choice":
             return check_choice(value, what, self.options)
@@ -82,7 +117,41 @@ class Control:
 class Explorer:
     """An interactive figure: ``controls`` → ``update(**values)`` → ``draw(ax, **values)`` on ``figure``.
 
-    ``draw`` draws on the cleared axes and returns ``info`` (what it computed: poses, centres, singular values …).
+    On construction the explorer checks the controls' initial values and draws once. The figure is not managed
+    by pyplot: it is shown as a PNG (:meth:`png`), in the live ``widget`` or when the explorer is displayed.
+
+    Parameters
+    ----------
+    title : str
+        Shown in the widget between the controls and the figure.
+    controls : sequence of Control
+        The controls, in the order shown.
+    draw : callable
+        ``draw(ax, **values) -> dict``: draws on the cleared axes, with one keyword per control, and returns
+        ``info``, what it computed (poses, centres, singular values …).
+    figsize : tuple of float, default (6.0, 5.0)
+        ``(width, height)`` of the figure [inch].
+    dim : {2, 3}, default 2
+        The axes' dimension.
+    status : callable, optional
+        ``status(info) -> (light, text)``: the status line at the foot of the figure, ``light`` one of "green",
+        "amber" and "red"; None shows none.
+
+    Attributes
+    ----------
+    values : dict
+        The current value of every control, by name.
+    info : dict
+        What the last ``draw`` returned, with ``"light"`` and ``"status"`` added ("" without ``status``).
+    figure : matplotlib.figure.Figure
+        The figure.
+    ax : matplotlib.axes.Axes
+        Its axes, 2D or 3D.
+
+    Raises
+    ------
+    KinematicsError
+        If a control's initial value is not valid for it (see ``Control.check``).
     """
 
     title: str
@@ -112,9 +181,24 @@ class Explorer:
 
     # -- the callback -------------------------------------------------------------------------------
     def update(self, **values: Any) -> dict[str, Any]:
-        """Set the controls named in ``values`` (the others keep theirs), redraw, and return :attr:`info`.
+        """Set the controls named in ``values`` (the others keep theirs), redraw, and return ``info``.
 
-        This is what the sliders call; an unknown name or a value outside a control's range is a KinematicsError.
+        This is what the sliders call; the live widget's picture is refreshed when it has been built.
+
+        Parameters
+        ----------
+        **values : float, int, str or bool
+            New values of controls, by name.
+
+        Returns
+        -------
+        dict
+            ``info``: what ``draw`` returned, with ``"light"`` and ``"status"``.
+
+        Raises
+        ------
+        KinematicsError
+            If a name is not a control's, or a value is not valid for its control (see ``Control.check``).
         """
         for name, value in values.items():
             if name not in self._controls:
@@ -140,17 +224,50 @@ class Explorer:
         return self.info
 
     def drawn(self, gid: str) -> NDArray[np.float64]:
-        """The coordinates drawn by the artist ``gid`` (see :func:`kinematics.plotting.drawn`)."""
+        """The coordinates drawn by an artist on the explorer's axes (see :func:`~kinematics.plotting.drawn`).
+
+        Parameters
+        ----------
+        gid : str
+            The artist's gid (see :meth:`gids`).
+
+        Returns
+        -------
+        ndarray
+            The coordinates, read back from matplotlib.
+
+        Raises
+        ------
+        KinematicsError
+            If no artist on the axes has ``gid``.
+        """
         return drawn(self.ax, gid)
 
     def gids(self) -> list[str]:
-        """The gids of the drawn artists."""
+        """The gids of the artists drawn on the explorer's axes.
+
+        Returns
+        -------
+        list of str
+            The gids (the status line, drawn on the figure, is not among them).
+        """
         return gids(self.ax)
 
     # -- output -------------------------------------------------------------------------------------
     def png(self, tight: bool = True) -> bytes:
-        """The figure in its current state as PNG bytes (Agg, at the figure's dpi); ``tight`` trims the margins
-        (a second drawing pass: the live widget skips it, which halves the time a slider takes to redraw)."""
+        """The figure in its current state as a PNG image, rendered by Agg at the figure's dpi.
+
+        Parameters
+        ----------
+        tight : bool, default True
+            Trim the margins: a second drawing pass, which the live widget skips (it halves the time a
+            slider takes to redraw).
+
+        Returns
+        -------
+        bytes
+            The PNG file's content.
+        """
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         FigureCanvasAgg(self.figure)
@@ -163,8 +280,10 @@ class Explorer:
 
     @property
     def widget(self) -> Any:
-        """The ipywidgets box: the title, one control per :attr:`controls` and the figure with its status line
-        (built on first use)."""
+        """The ipywidgets box of the controls, the title and the figure with its status line, built on first use.
+
+        Needs ``ipywidgets`` (an ImportError without it).
+        """
         if self._widget is None:
             import ipywidgets as w
 
@@ -195,7 +314,13 @@ class Explorer:
         return box
 
     def controls_widgets(self) -> dict[str, Any]:
-        """The control widgets by name (builds :attr:`widget`)."""
+        """The control widgets by name, building ``widget`` if needed.
+
+        Returns
+        -------
+        dict
+            Control name → its ipywidgets widget (a slider, toggle buttons or a check box).
+        """
         rows = self.widget.children[0].children
         return {control.name: row for control, row in zip(self.controls, rows, strict=True)}
 
@@ -234,9 +359,30 @@ GIMBAL_AMBER = 0.3
 
 
 def euler_rate_map(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
-    """E (3, 3) with ω = E (α̇, β̇, γ̇): the angular velocity [rad/s] in world axes produced by the rates of the Euler
-    angles ``angles`` (conventions of ``euler_to_matrix``). Its columns are the three gimbal axes; at gimbal lock
-    two of them line up and σ_min(E) = 0 (Eq. 3.82)."""
+    """The map E from the rates of Euler angles to the angular velocity, ω = E (α̇, β̇, γ̇), in world axes.
+
+    Its columns are the three gimbal axes; at gimbal lock two of them line up and σ_min(E) = 0 (Eq. 3.82).
+
+    Parameters
+    ----------
+    angles : array_like, shape (3,)
+        The Euler angles (α, β, γ) [rad], with the conventions of ``kinematics.euler_to_matrix``.
+    order : str, default "ZYX"
+        The axes of the three rotations, e.g. "ZYX" or "ZYZ" (one of ``kinematics.spatial.euler.ORDERS``).
+    frame : {"current", "fixed"}, default "current"
+        "current": each rotation about an axis of the frame the earlier ones made, R = R1(α) R2(β) R3(γ);
+        "fixed": about the world axes, R = R3(γ) R2(β) R1(α).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        E, [rad/s] of ω per [rad/s] of the rates.
+
+    Raises
+    ------
+    KinematicsError
+        If ``angles`` is not finite or of a wrong shape, or ``order`` or ``frame`` is not one of its choices.
+    """
     a, b, c = check_array(angles, "angles", (3,), batch=False)
     order = check_choice(order, "order", ORDERS)
     frame = check_choice(frame, "frame", ("current", "fixed"))
@@ -251,11 +397,34 @@ def euler_rate_map(angles: ArrayLike, order: str = "ZYX", frame: str = "current"
 
 
 def euler_explorer(order: str = "ZYX", frame: str = "current", angles: ArrayLike = (0.5, 0.4, -0.3)) -> Explorer:
-    """Sliders for the three Euler angles (α, β, γ) [rad] of ``order``/``frame`` (as ``kin.euler_to_matrix``)
-    drive the body triad R (whose axes are R's columns, Eq. 3.48). Dashed: the three gimbal axes (columns of
-    :func:`euler_rate_map`); the light turns amber, then red as σ_min of that map falls to 0 at gimbal lock.
+    """An explorer of Euler angles: three sliders turn a triad, with the gimbal axes and a gimbal-lock light.
 
-    info: ``R``, ``sigma`` (singular values of the rate map), ``sigma_min``, ``gimbal_lock`` (σ_min < 0.05)."""
+    The sliders set the angles (α, β, γ) in [−π, π] of ``order`` and ``frame`` (as
+    ``kinematics.euler_to_matrix``); the body triad shows R (its axes are R's columns, Eq. 3.48). Dashed: the
+    three gimbal axes, the columns of :func:`euler_rate_map`; the light turns amber as σ_min of that map falls
+    below 0.3, red below 0.05 (gimbal lock).
+
+    Parameters
+    ----------
+    order : str, default "ZYX"
+        The axes of the three rotations (one of ``kinematics.spatial.euler.ORDERS``).
+    frame : {"current", "fixed"}, default "current"
+        About the axes of the frame the earlier rotations made, or about the world axes.
+    angles : array_like, shape (3,), default (0.5, 0.4, -0.3)
+        The initial angles (α, β, γ) [rad], each in [−π, π].
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``R`` (3, 3), ``E`` (the rate map), ``sigma`` (its singular values, largest first),
+        ``sigma_min`` and ``gimbal_lock`` (σ_min < 0.05).
+
+    Raises
+    ------
+    KinematicsError
+        If ``order`` or ``frame`` is not one of its choices, or ``angles`` is not finite, of a wrong shape or
+        outside [−π, π].
+    """
     order = check_choice(order, "order", ORDERS)
     frame = check_choice(frame, "frame", ("current", "fixed"))
     start = check_array(angles, "angles", (3,), batch=False)
@@ -290,11 +459,33 @@ def euler_explorer(order: str = "ZYX", frame: str = "current", angles: ArrayLike
 
 # -- Denavit–Hartenberg --------------------------------------------------------------------------------------
 def dh_explorer(a: float = 0.5, alpha: float = 0.8, d: float = 0.4, theta: float = 0.7) -> Explorer:
-    """Sliders for one standard DH row (θ, d [m], a [m], α) and the step of the construction (0–4) redraw the
-    four-step frame construction of Fig. 3.21 (:func:`~kinematics.plotting.plot_dh_construction`).
+    """An explorer of one standard DH link: sliders for θ, d, a, α and the step redraw its construction.
 
-    info: ``frames`` (the five frames of :func:`~kinematics.plotting.dh_steps`), ``H`` (frame {i} in {i−1},
-    Eq. 3.162)."""
+    The figure is the four-step frame construction of chapter figure 3.21
+    (:func:`~kinematics.plotting.plot_dh_construction`), drawn up to the step (0–4) of the last slider.
+
+    Parameters
+    ----------
+    a : float, default 0.5
+        Initial link length [m], in [0, 0.8].
+    alpha : float, default 0.8
+        Initial link twist [rad], in [−π, π].
+    d : float, default 0.4
+        Initial link offset [m], in [−0.5, 0.8].
+    theta : float, default 0.7
+        Initial joint angle [rad], in [−π, π].
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``frames`` (the five frames of :func:`~kinematics.plotting.dh_steps`) and ``H``
+        (frame {i} in {i−1}, Eq. 3.162).
+
+    Raises
+    ------
+    KinematicsError
+        If a parameter is not a finite number in its range.
+    """
 
     def draw(ax: Any, theta: float, d: float, a: float, alpha: float, step: int) -> dict[str, Any]:
         plot_dh_construction(ax, a=a, alpha=alpha, d=d, theta=theta, s=0.3, upto=step)
@@ -319,14 +510,36 @@ def dh_explorer(a: float = 0.5, alpha: float = 0.8, d: float = 0.4, theta: float
 
 # -- planar 2R inverse kinematics ----------------------------------------------------------------------------
 def ik_2r_explorer(l1: float = 0.5, l2: float = 0.5, target: ArrayLike = (0.6, 0.4), elbow: str = "up") -> Explorer:
-    """A planar 2R arm (links ``l1``, ``l2`` [m]) reaching a target (x, y) [m] you move, with an elbow up/down
-    toggle: the closed form of Eqs. 3.170–3.184 (``closed_form.planar_2r_ik``), the workspace (the annulus
-    |l1 − l2| ≤ r ≤ l1 + l2, a disk when l1 = l2) and the manipulability ellipse of the Jacobian's position rows
-    (Eq. 3.212) at the hand — its semi-axes are the singular values. "up" is the solution with θ2 ≤ 0 (the elbow on
-    the left of the line from the base to the target). Out of reach, the arm points at the target, stretched or
-    folded.
+    """An explorer of a planar 2R arm reaching a target you move, with an elbow up/down toggle.
 
-    info: ``q`` (θ1, θ2), ``reachable``, ``hand``, ``elbow_point``, ``J`` (2 × 2), ``sigma``, ``manipulability``."""
+    The arm follows the closed form of Eqs. 3.170–3.184 (``closed_form.planar_2r_ik``), over the workspace
+    (the annulus ``|l1 − l2| ≤ r ≤ l1 + l2``, a disk when l1 = l2) and, when shown, the manipulability ellipse of
+    the Jacobian's position rows (Eq. 3.212) at the hand, at a scale of 0.25 s: its semi-axes are the singular
+    values. "up" is the solution with θ2 ≤ 0 (the elbow on the left of the line from the base to the target).
+    Out of reach, the arm points at the target, stretched or folded, and the light is red; it is amber near a
+    singularity (σ_min below 5 % of l1 + l2).
+
+    Parameters
+    ----------
+    l1, l2 : float, default 0.5
+        Link lengths [m], > 0.
+    target : array_like, shape (2,), default (0.6, 0.4)
+        Initial target (x, y) [m], each within ±1.1 (l1 + l2) (the sliders' range).
+    elbow : {"up", "down"}, default "up"
+        Initial elbow solution.
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``q`` (θ1, θ2) [rad], ``reachable``, ``hand`` and ``elbow_point`` (x, y) [m], ``J``
+        (2 × 2), ``sigma`` (its singular values, largest first) and ``manipulability`` (``|det J|``).
+
+    Raises
+    ------
+    KinematicsError
+        If a length is not a number > 0, ``target`` is not finite, of a wrong shape or out of the sliders'
+        range, or ``elbow`` is not "up" or "down".
+    """
     l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
     x0, y0 = check_array(target, "target", (2,), batch=False)
     reach = l1 + l2
@@ -385,11 +598,31 @@ FIG_3_7A_Y_AXES = ((-1.0, -1.0), (-1.0, 1.0), (0.0, -1.0))
 
 
 def icr_explorer(positions: ArrayLike = FIG_3_7_POSITIONS, y_axes: ArrayLike = FIG_3_7A_Y_AXES) -> Explorer:
-    """One slider per wheel turns its axle direction φ_i [rad] (y_i = (cos φ_i, sin φ_i)); the figure draws the
-    wheels, their axle lines and the centre they share — or the pairwise intersections when there is none (Figs.
-    3.6–3.7, Eqs. 3.19–3.24). Defaults: the tricycle of Fig. 3.7a; turn wheel 3 by 90° to get Fig. 3.7b.
+    """An explorer of the instantaneous centre of rotation: one slider per wheel turns its axle.
 
-    info: ``y_axes`` (n, 2), ``kind`` ("centre", "axle", "translation", "immobilised"), ``center``, ``residual``."""
+    Slider i sets the axle direction y_i = (cos φ_i, sin φ_i) of wheel i, φ_i in [−π, π]; the figure
+    (:func:`~kinematics.plotting.plot_icr`) draws the wheels, their axle lines and the centre they share, or
+    the pairwise intersections when they are immobilised (chapter figures 3.6–3.7, Eqs. 3.19–3.24). The
+    defaults are the tricycle of figure 3.7a; turn wheel 3 by 90° to get figure 3.7b.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2), default ((-1, -1), (1, -1), (0, 1))
+        Wheel contact points [m], n ≥ 2.
+    y_axes : array_like, shape (n, 2), default ((-1, -1), (-1, 1), (0, -1))
+        Initial axle directions (only their angles are used).
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``y_axes`` (n, 2, unit vectors), and ``kind``, ``center``, ``residual`` and
+        ``pairwise`` of :func:`~kinematics.plotting.wheel_layout`.
+
+    Raises
+    ------
+    KinematicsError
+        If ``positions`` or ``y_axes`` is not finite or of a wrong shape, or there are fewer than 2 wheels.
+    """
     P = check_array(positions, "positions", (None, 2), batch=False)
     Y = check_array(y_axes, "y_axes", (len(P), 2), batch=False)
     if len(P) < 2:
@@ -416,11 +649,30 @@ def icr_explorer(positions: ArrayLike = FIG_3_7_POSITIONS, y_axes: ArrayLike = F
 
 
 def differential_drive_explorer(b: float = 0.4, v_l: float = 0.6, v_r: float = 1.0) -> Explorer:
-    """Sliders for the wheel speeds v_ℓ, v_r [m/s] and the time shown [s] of a differential drive of track ``b``
-    [m] (Fig. 3.8a) draw the arc of the body and of each wheel and the common centre on the axle line.
+    """An explorer of a differential drive: sliders for the wheel speeds draw the arcs and their centre.
 
-    info: ``v``, ``omega`` (Eqs. 3.35, 3.40), ``r`` (v/ω, inf when driving straight), ``kappa`` (Eq. 3.41),
-    ``center`` (None when ω = 0)."""
+    The sliders set v_ℓ and v_r in [−1, 1] m/s and the time shown, 0.1–10 s; the figure
+    (:func:`~kinematics.plotting.plot_differential_drive`, chapter figure 3.8a) draws the arc of the body and of
+    each wheel from the pose (0, 0, 0) and the common centre on the axle line.
+
+    Parameters
+    ----------
+    b : float, default 0.4
+        Track width [m], > 0.
+    v_l, v_r : float
+        Initial wheel speeds [m/s], in [−1, 1]; default 0.6 and 1.0.
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``v`` [m/s] and ``omega`` [rad/s] (Eqs. 3.35, 3.40), ``r`` (v/ω [m], inf when ω = 0),
+        ``kappa`` (Eq. 3.41) and ``center`` ((0, r) [m], None when ω = 0).
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0, or a speed is not a finite number in [−1, 1].
+    """
     drive = DifferentialDrive(b)
 
     def draw(ax: Any, v_l: float, v_r: float, duration: float) -> dict[str, Any]:
@@ -444,11 +696,33 @@ def differential_drive_explorer(b: float = 0.4, v_l: float = 0.6, v_r: float = 1
 
 
 def bicycle_explorer(b: float = 1.2, v: float = 1.0, alpha: float = 0.4) -> Explorer:
-    """Sliders for the rear-wheel speed v [m/s], the steering angle α [rad] (within ±80°: a real steering angle
-    lies in (−π/2, π/2)) and the time shown [s] of a bicycle of wheelbase ``b`` [m] (Fig. 3.8b) draw both axle
-    lines, the centre where they meet, the triangle b = h sin α, r = h cos α (Eqs. 3.44–3.45) and the arc.
+    """An explorer of a bicycle: sliders for the speed and steering angle draw the arc and its centre.
 
-    info: ``omega`` (Eq. 3.46), ``r`` (b / tan α, inf when α = 0), ``h``, ``center``."""
+    The sliders set the rear-wheel speed v in [−2, 2] m/s, the steering angle α within ±80° (a real steering
+    angle lies in (−π/2, π/2)) and the time shown, 0.1–15 s; the figure
+    (:func:`~kinematics.plotting.plot_bicycle`, chapter figure 3.8b) draws both axle lines, the centre where
+    they meet, the triangle b = h sin α, r = h cos α (Eqs. 3.44–3.45) and the arc, from the pose (0, 0, 0).
+
+    Parameters
+    ----------
+    b : float, default 1.2
+        Wheelbase [m], > 0.
+    v : float, default 1.0
+        Initial rear-wheel speed [m/s], in [−2, 2].
+    alpha : float, default 0.4
+        Initial steering angle [rad], within ±80° (±1.396 rad).
+
+    Returns
+    -------
+    Explorer
+        Its ``info``: ``omega`` [rad/s] (Eq. 3.46), ``r`` (b / tan α [m], inf when α = 0), ``h`` [m] and
+        ``center`` ((0, r) [m], None when α = 0).
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0, or ``v`` or ``alpha`` is not a finite number in its range.
+    """
     bike = Bicycle(b)
     limit = np.radians(80.0)
 

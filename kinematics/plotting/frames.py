@@ -13,7 +13,25 @@ from ._axes import AXIS_COLORS, axes_for, is_3d
 
 
 def as_transform(H: ArrayLike | None, name: str = "H") -> NDArray[np.float64]:
-    """A 4×4 transform from None (the identity), a 3×3 rotation (at the origin) or a 4×4 transform (Eq. 3.133)."""
+    """A 4×4 homogeneous transform from None, a rotation or a transform, chapter equation 3.133.
+
+    Parameters
+    ----------
+    H : array_like, shape (3, 3) or (4, 4), or None
+        None (the identity), a rotation matrix (placed at the origin) or a homogeneous transform.
+    name : str, default "H"
+        The argument named in error messages.
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+        The transform ``[[R, p], [0, 1]]``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is of another shape, or is not a valid rotation or transform.
+    """
     if H is None:
         return np.eye(4)
     array = np.asarray(H, dtype=float) if not isinstance(H, np.ndarray) else H
@@ -37,12 +55,42 @@ def plot_transform(
     labels: bool = False,
     gid: str = "triad",
 ) -> Any:
-    """Draw the frame ``H`` (4×4 transform, 3×3 rotation, or None for the world) as a triad on 3D axes.
+    """Draw a frame as a triad on 3D axes.
 
-    The axes x, y, z are the columns of R (Eq. 3.48), drawn as segments of length ``s`` [m] from the
-    origin p in ``colors``; ``name`` is written at the origin, ``labels`` puts x, y, z at the tips.
-    Artists: ``f"{gid}:x"``, ``":y"``, ``":z"`` (segments p → p + s·R[:, k]) and ``f"{gid}:name"``.
-    Returns the 3D axes (a new figure when ``ax`` is None).
+    The axes x, y, z are the columns of R (Eq. 3.48), drawn as segments of length ``s`` from the origin p.
+    Artists: ``f"{gid}:x"``, ``f"{gid}:y"``, ``f"{gid}:z"`` (segments p → p + s·R[:, k]), with ``labels``
+    ``f"{gid}:x-label"`` …, and with ``name`` ``f"{gid}:name"``.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        The 3D axes to draw on; None makes a new figure.
+    H : array_like, shape (4, 4) or (3, 3), optional
+        The frame: a homogeneous transform, or a rotation (at the origin); None is the world frame.
+    s : float, default 1.0
+        Length of the axes [m], > 0.
+    name : str, optional
+        Text written at the origin, e.g. ``"{B}"``.
+    colors : tuple of str, default ("tab:red", "tab:green", "tab:blue")
+        Matplotlib colours of x, y and z (``AXIS_COLORS``).
+    lw : float, default 2.5
+        Line width [pt].
+    alpha : float, default 1.0
+        Opacity, from 0 to 1.
+    labels : bool, default False
+        Write x, y, z at the tips.
+    gid : str, default "triad"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``H`` is not a valid rotation or transform, ``s`` is not a number > 0, or ``ax`` is a 2D axes.
     """
     ax = axes_for(ax, 3)
     T = as_transform(H)
@@ -62,7 +110,27 @@ def plot_transform(
 
 
 def planar_transform(pose: ArrayLike | None, name: str = "pose") -> NDArray[np.float64]:
-    """A 3×3 planar transform [[R(θ), p], [0, 1]] from None, a pose (x, y, θ), a 2×2 rotation or a 3×3 transform."""
+    """A 3×3 planar transform ``[[R(θ), p], [0, 1]]`` from None, a pose, a rotation or a transform.
+
+    Parameters
+    ----------
+    pose : array_like, shape (3,), (2, 2) or (3, 3), or None
+        None (the identity), a pose (x [m], y [m], θ [rad]), a 2×2 rotation (at the origin) or a 3×3 planar
+        transform.
+    name : str, default "pose"
+        The argument named in error messages.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The planar transform.
+
+    Raises
+    ------
+    KinematicsError
+        If ``pose`` is of another shape or not finite, its rotation is not one, or a 3×3 transform's last row is
+        not [0, 0, 1].
+    """
     if pose is None:
         return np.eye(3)
     array = np.asarray(pose, dtype=float)
@@ -96,10 +164,40 @@ def plot_frame_2d(
     alpha: float = 1.0,
     gid: str = "frame",
 ) -> Any:
-    """Draw a planar frame — a pose (x [m], y [m], θ [rad]), a 2×2 rotation or a 3×3 transform — as two arrows.
+    """Draw a planar frame as two arrows.
 
-    Artists: ``f"{gid}:x"`` and ``f"{gid}:y"`` (segments p → p + s·R[:, k], with arrow heads) and
-    ``f"{gid}:name"``. Returns the axes (2D; on a 3D axes the frame lies in the plane z = 0).
+    On 3D axes the frame lies in the plane z = 0, without arrowheads. Artists: ``f"{gid}:x"`` and
+    ``f"{gid}:y"`` (segments p → p + s·R[:, k]) and, with ``name``, ``f"{gid}:name"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D or 3D axes to draw on; None makes a new 2D figure.
+    pose : array_like, shape (3,), (2, 2) or (3, 3), optional
+        The frame: a pose (x [m], y [m], θ [rad]), a 2×2 rotation (at the origin) or a 3×3 planar transform;
+        None is the world frame.
+    s : float, default 1.0
+        Length of the axes [m], > 0.
+    name : str, optional
+        Text written near the origin.
+    colors : tuple of str, default ("tab:red", "tab:green")
+        Matplotlib colours of x and y.
+    lw : float, default 2.0
+        Line width [pt].
+    alpha : float, default 1.0
+        Opacity, from 0 to 1.
+    gid : str, default "frame"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``pose`` is not a valid pose, rotation or planar transform, or ``s`` is not a number > 0.
     """
     ax = axes_for(ax, 2) if ax is None or not is_3d(ax) else ax
     T = planar_transform(pose)

@@ -23,8 +23,36 @@ def plot_pose_2d(
     ax: Any = None, q: ArrayLike = (0.0, 0.0, 0.0), size: float = 0.25, color: str = "k", alpha: float = 1.0,
     gid: str = "pose",
 ) -> Any:
-    """Draw a planar pose (x [m], y [m], θ [rad]) as a triangle of length ``size`` [m] pointing along the heading.
-    Artist ``gid``: the triangle, its tip first. Returns the axes."""
+    """Draw a planar pose as a filled triangle pointing along the heading.
+
+    The tip lies ``size`` ahead of the position, the base 0.6 ``size`` behind it. Artist ``gid``: the
+    triangle's outline, its tip first and last.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    q : array_like, shape (3,), default (0, 0, 0)
+        The pose (x [m], y [m], θ [rad]).
+    size : float, default 0.25
+        Distance from the position to the tip [m], > 0.
+    color : str, default "k"
+        Matplotlib colour of the triangle.
+    alpha : float, default 1.0
+        Opacity of the outline, from 0 to 1 (the fill is 0.35 as opaque).
+    gid : str, default "pose"
+        The outline's gid.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape, or ``size`` is not a number > 0.
+    """
     x, y, theta = check_array(q, "q", (3,), batch=False)
     size = check_scalar(size, "size", positive=True)
     ax = axes_for(ax, 2)
@@ -39,9 +67,38 @@ def plot_path(
     ax: Any = None, path: ArrayLike = ((0.0, 0.0, 0.0),), every: int | None = None, size: float | None = None,
     color: str = "tab:blue", label: str | None = None, gid: str = "path",
 ) -> Any:
-    """Draw a planar path (N, 3) of poses (x, y, θ) as a line with a pose triangle every ``every`` samples (about
-    ten by default) of ``size`` [m] (default 5 % of the path's extent). Artists: ``gid`` (the line) and
-    ``f"{gid}:pose{k}"``. Returns the axes."""
+    """Draw a planar path of poses as a line through the positions, with a pose triangle every few samples.
+
+    Artists: ``gid`` (the line) and ``f"{gid}:pose{k}"`` (the k-th triangle drawn, k from 0; see
+    :func:`plot_pose_2d`).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    path : array_like, shape (N, 3)
+        Poses (x [m], y [m], θ [rad]), N ≥ 1.
+    every : int, optional
+        A triangle at every ``every``-th pose from the first; None draws about ten.
+    size : float, optional
+        Triangle size [m], > 0 (see :func:`plot_pose_2d`); None is 5 % of the path's larger extent in x or y.
+    color : str, default "tab:blue"
+        Matplotlib colour of the line and triangles.
+    label : str, optional
+        Legend entry of the line.
+    gid : str, default "path"
+        The line's gid, prefix of the triangles'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales.
+
+    Raises
+    ------
+    KinematicsError
+        If ``path`` is not finite, of a wrong shape or empty, or ``size`` is not a number > 0.
+    """
     P = check_array(path, "path", (None, 3), batch=False)
     if len(P) == 0:
         raise KinematicsError("path must hold at least one pose; got none")
@@ -69,10 +126,48 @@ def plot_wheel(
     width: float = 0.08, color: str = "k", axle: bool = True, extent: float = 4.0, axle_color: str = "0.45",
     name: str | None = None, gid: str = "wheel",
 ) -> Any:
-    """Draw a wheel at ``position`` [m] whose axle points along ``y_axis``: a ``length`` × ``width`` [m] rectangle
-    along its rolling direction x = (y_y, −y_x) and, with ``axle``, its axle line p + t·y, |t| ≤ ``extent`` — the
-    line of its possible rotation centres (Fig. 3.6a). Artists: ``gid`` (the rectangle), ``f"{gid}:axle"``.
-    Returns the axes."""
+    """Draw a wheel seen from above, with its axle line: the line of its possible rotation centres.
+
+    The wheel is a ``length`` × ``width`` rectangle along its rolling direction x = (y_y, −y_x); the axle line
+    is p + t·y, ``|t| ≤ extent`` (chapter figure 3.6a). Artists: ``gid`` (the rectangle) and, when drawn,
+    ``f"{gid}:axle"`` and ``f"{gid}:name"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    position : array_like, shape (2,), default (0, 0)
+        The wheel's contact point p [m].
+    y_axis : array_like, shape (2,), default (0, 1)
+        Axle direction y, non-zero (normalised here).
+    length : float, default 0.3
+        Length of the rectangle along the rolling direction [m], > 0.
+    width : float, default 0.08
+        Width of the rectangle along the axle [m], > 0.
+    color : str, default "k"
+        Matplotlib colour of the wheel.
+    axle : bool, default True
+        Draw the axle line (dashed).
+    extent : float, default 4.0
+        Half length of the axle line [m].
+    axle_color : str, default "0.45"
+        Matplotlib colour of the axle line.
+    name : str, optional
+        Text written beside the wheel.
+    gid : str, default "wheel"
+        The rectangle's gid, prefix of the others'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``position`` or ``y_axis`` is not finite or of a wrong shape, ``y_axis`` is zero, or ``length`` or
+        ``width`` is not a number > 0.
+    """
     p = check_array(position, "position", (2,), batch=False)
     y = _unit(y_axis, "y_axis")
     x = np.array([y[1], -y[0]])
@@ -90,10 +185,21 @@ def plot_wheel(
 
 @dataclass(frozen=True)
 class WheelLayout:
-    """How a set of wheels may move (§3.2.2): ``kind`` is "centre" (every axle line passes through ``center``,
-    Fig. 3.7a), "axle" (all wheels on one axle line: any of its points is a centre, Fig. 3.6d), "translation"
-    (parallel distinct axle lines: a rotation about a point at infinity, Fig. 3.6c) or "immobilised" (no common
-    point, Fig. 3.7b); ``pairwise`` holds the intersections of pairs of non-parallel axle lines."""
+    """How a set of wheels may move (§3.2.2), as :func:`wheel_layout` finds it.
+
+    Parameters
+    ----------
+    kind : {"centre", "axle", "translation", "immobilised"}
+        "centre": every axle line passes through ``center`` (chapter figure 3.7a); "axle": all wheels on one
+        axle line, any of whose points is a centre (figure 3.6d); "translation": parallel distinct axle lines,
+        a rotation about a point at infinity (figure 3.6c); "immobilised": no common point (figure 3.7b).
+    center : ndarray, shape (2,), or None
+        The common centre [m] when ``kind`` is "centre", else None.
+    pairwise : ndarray, shape (k, 2)
+        The intersections [m] of the pairs of non-parallel axle lines (k = 0 when all are parallel).
+    residual : ndarray, shape (2(n−1),)
+        ``A t − b`` [m] of ``kinematics.mobile.instantaneous_center`` (Eqs. 3.19–3.24).
+    """
 
     kind: str
     center: NDArray[np.float64] | None
@@ -102,8 +208,32 @@ class WheelLayout:
 
 
 def wheel_layout(positions: ArrayLike, y_axes: ArrayLike, tol: float = PARALLEL_TOL) -> WheelLayout:
-    """Classify wheels at ``positions`` (n, 2) [m] with axle directions ``y_axes`` (n, 2) (see :class:`WheelLayout`);
-    the centre and residual are those of ``kin.mobile.instantaneous_center`` (Eqs. 3.19–3.24)."""
+    """Classify how wheels at given positions with given axle directions may move.
+
+    The centre and residual are those of ``kinematics.mobile.instantaneous_center`` (Eqs. 3.19–3.24) for the
+    normalised axle directions; when every pair of axle lines is parallel the kind is "axle" or "translation"
+    and there is no centre.
+
+    Parameters
+    ----------
+    positions : array_like, shape (n, 2)
+        Wheel contact points [m], n ≥ 2.
+    y_axes : array_like, shape (n, 2)
+        Axle directions, non-zero.
+    tol : float, default 1e-9
+        ``|sin|`` of the angle between two axle lines below which they count as parallel (``PARALLEL_TOL``).
+
+    Returns
+    -------
+    WheelLayout
+        The kind of motion, the centre, the pairwise intersections and the residual.
+
+    Raises
+    ------
+    KinematicsError
+        If an argument is not finite or of a wrong shape, there are fewer than 2 wheels, or an axle direction
+        is zero.
+    """
     P = check_array(positions, "positions", (None, 2), batch=False)
     Y = np.array([_unit(y, f"y_axes[{i}]") for i, y in enumerate(check_array(y_axes, "y_axes", (len(P), 2),
                                                                                  batch=False))])
@@ -140,12 +270,42 @@ def plot_icr(
     ax: Any = None, positions: ArrayLike = ((0.0, 0.0), (1.0, 0.0)), y_axes: ArrayLike = ((0.0, 1.0), (0.0, 1.0)),
     extent: float | None = None, body: bool = True, caption: bool = True, gid: str = "icr",
 ) -> Any:
-    """Draw wheels at ``positions`` (n, 2) [m] with axle directions ``y_axes`` (n, 2), their axle lines, the
-    rigid body joining them, and the instantaneous centre of rotation they share (Figs. 3.6–3.7,
-    Eqs. 3.19–3.24) — or, when they share none, the pairwise intersections. Artists: ``f"{gid}:wheel{i}"`` and
-    ``f"{gid}:wheel{i}:axle"`` (i from 1), ``f"{gid}:center"`` (a star, when there is one centre),
-    ``f"{gid}:pairs"`` (crosses, when immobilised), ``f"{gid}:spoke{i}"`` (wheel → centre), ``f"{gid}:body"``.
-    The layout (:func:`wheel_layout`) is in the title. Returns the axes."""
+    """Draw wheels, their axle lines and the instantaneous centre of rotation they share, if any.
+
+    Also drawn: the rigid body joining the wheels and, when they share no centre and are immobilised, the
+    pairwise intersections of their axle lines (chapter figures 3.6–3.7, Eqs. 3.19–3.24); the layout
+    (:func:`wheel_layout`) is said in the title. Artists: ``f"{gid}:wheel{i}"``, ``f"{gid}:wheel{i}:axle"``
+    and ``f"{gid}:wheel{i}:name"`` (i from 1), ``f"{gid}:center"`` (a star) and ``f"{gid}:spoke{i}"`` (wheel →
+    centre) when there is one centre, ``f"{gid}:pairs"`` (crosses) when immobilised, and ``f"{gid}:body"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    positions : array_like, shape (n, 2)
+        Wheel contact points [m], n ≥ 2.
+    y_axes : array_like, shape (n, 2)
+        Axle directions, non-zero.
+    extent : float, optional
+        Half length of the axle lines [m], > 0; None reaches past the wheels and the centre.
+    body : bool, default True
+        Draw the body joining the wheels.
+    caption : bool, default True
+        Say the layout in the title.
+    gid : str, default "icr"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales and limits around the wheels and the centre.
+
+    Raises
+    ------
+    KinematicsError
+        If ``positions`` or ``y_axes`` is not finite or of a wrong shape, there are fewer than 2 wheels, an axle
+        direction is zero, or ``extent`` is not a number > 0.
+    """
     P = check_array(positions, "positions", (None, 2), batch=False)
     layout = wheel_layout(P, y_axes)
     Y = np.array([_unit(y, f"y_axes[{i}]") for i, y in enumerate(np.asarray(y_axes, dtype=float))])
@@ -189,8 +349,28 @@ def _view(ax: Any, points: NDArray[np.float64], margin: float) -> None:
 
 
 def arc_center(q: ArrayLike, v: float, omega: float) -> NDArray[np.float64] | None:
-    """The centre [m] of the arc driven from pose ``q`` with speed ``v`` [m/s] and turn rate ``omega`` [rad/s]:
-    ``(x, y) + (v/ω)·(−sin θ, cos θ)`` on the body y-axis at radius r = v/ω = 1/κ (Eq. 3.18); None when ω = 0."""
+    """The centre of the arc a body drives from a pose with constant speed and turn rate.
+
+    Parameters
+    ----------
+    q : array_like, shape (3,)
+        The pose (x [m], y [m], θ [rad]).
+    v : float
+        Speed along the heading [m/s].
+    omega : float
+        Turn rate ω [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (2,), or None
+        ``(x, y) + (v/ω)·(−sin θ, cos θ)`` [m]: on the body y-axis at the signed radius r = v/ω = 1/κ
+        (Eq. 3.18); None when ω = 0 (a straight line).
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape, or ``v`` or ``omega`` is not a finite number.
+    """
     x, y, theta = check_array(q, "q", (3,), batch=False)
     v, omega = check_scalar(v, "v"), check_scalar(omega, "omega")
     if omega == 0.0:
@@ -202,9 +382,46 @@ def plot_arc(
     ax: Any = None, q: ArrayLike = (0.0, 0.0, 0.0), v: float = 1.0, omega: float = 0.5, duration: float = 2.0,
     n: int = 100, color: str = "tab:blue", center: bool = True, label: str | None = None, gid: str = "arc",
 ) -> Any:
-    """Draw the path of a body driven from ``q`` with constant (v [m/s], ω [rad/s]) for ``duration`` [s] — an arc of
-    radius v/ω, a segment when ω = 0 (exact steps of ``kin.mobile.Unicycle``) — and its centre (:func:`arc_center`).
-    Artists: ``gid`` (n points), ``f"{gid}:center"``, ``f"{gid}:radius"`` (centre → start). Returns the axes."""
+    """Draw the path of a body driven from a pose with constant speed and turn rate, and its centre.
+
+    The path is an arc of radius v/ω, a segment when ω = 0, sampled by exact steps of
+    ``kinematics.mobile.Unicycle``; the centre is :func:`arc_center`'s. Artists: ``gid`` (the path, ``n``
+    points) and, with ``center`` and ω ≠ 0, ``f"{gid}:center"`` and ``f"{gid}:radius"`` (centre → start).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    q : array_like, shape (3,), default (0, 0, 0)
+        The start pose (x [m], y [m], θ [rad]).
+    v : float, default 1.0
+        Speed along the heading [m/s].
+    omega : float, default 0.5
+        Turn rate ω [rad/s].
+    duration : float, default 2.0
+        Time driven [s], ≥ 0.
+    n : int, default 100
+        Number of points of the path (at least 2 are drawn).
+    color : str, default "tab:blue"
+        Matplotlib colour of the path.
+    center : bool, default True
+        Draw the centre and the radius to the start.
+    label : str, optional
+        Legend entry of the path.
+    gid : str, default "arc"
+        The path's gid, prefix of the others'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q`` is not finite or of a wrong shape, ``v`` or ``omega`` is not a finite number, or ``duration``
+        is negative.
+    """
     q0 = check_array(q, "q", (3,), batch=False)
     duration = check_scalar(duration, "duration", nonnegative=True)
     ax = axes_for(ax, 2)
@@ -229,12 +446,41 @@ def plot_differential_drive(
     ax: Any = None, b: float = 0.4, v_l: float = 0.6, v_r: float = 1.0, q: ArrayLike = (0.0, 0.0, 0.0),
     duration: float | None = None, gid: str = "diffdrive",
 ) -> Any:
-    """Fig. 3.8a: a differential drive of track ``b`` [m] at pose ``q`` with wheel speeds ``v_l``, ``v_r`` [m/s] —
-    the wheels on their common axle line, the centre at r = v/ω on it (Eqs. 3.35–3.41), and the arcs the body
-    origin (radius r) and the wheels (radii r ∓ b/2, Eqs. 3.36–3.37) drive in ``duration`` [s].
+    """Draw a differential drive, its centre of rotation and the arcs it drives, chapter figure 3.8a.
 
-    Artists: ``f"{gid}:left"``, ``f"{gid}:right"`` (wheels), ``f"{gid}:axle"``, ``f"{gid}:center"``,
-    ``f"{gid}:path"``, ``f"{gid}:left-path"``, ``f"{gid}:right-path"``, ``f"{gid}:radius"``. Returns the axes."""
+    The wheels with their velocities on their common axle line, the centre at r = v/ω on it (Eqs. 3.35–3.41),
+    and the arcs that the body origin (radius r) and the wheels (radii r ∓ b/2, Eqs. 3.36–3.37) drive in
+    ``duration``. Artists: ``f"{gid}:left"``, ``f"{gid}:right"`` (the wheels), ``f"{gid}:axle"``,
+    ``f"{gid}:path"`` (the body origin's), ``f"{gid}:left-path"``, ``f"{gid}:right-path"`` and, when ω ≠ 0,
+    ``f"{gid}:center"`` and ``f"{gid}:radius"`` (body origin → centre).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    b : float, default 0.4
+        Track width [m], the distance between the wheels; > 0.
+    v_l, v_r : float
+        Ground speeds of the left and right wheels [m/s]; default 0.6 and 1.0.
+    q : array_like, shape (3,), default (0, 0, 0)
+        The start pose (x [m], y [m], θ [rad]) of the body origin, midway between the wheels.
+    duration : float, optional
+        Time driven [s], ≥ 0; None is the shorter of a third of a turn and the time to drive 9 b (1 s when
+        turning on the spot, 0 when standing).
+    gid : str, default "diffdrive"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales and a legend.
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0, a speed is not a finite number, ``q`` is not finite or of a wrong shape,
+        or ``duration`` is negative.
+    """
     drive = DifferentialDrive(b)
     q0 = check_array(q, "q", (3,), batch=False)
     v, omega = (float(x) for x in drive.forward(check_scalar(v_l, "v_l"), check_scalar(v_r, "v_r")))
@@ -281,15 +527,44 @@ def plot_bicycle(
     ax: Any = None, b: float = 1.2, v: float = 1.0, alpha: float = 0.4, q: ArrayLike = (0.0, 0.0, 0.0),
     duration: float | None = None, gid: str = "bicycle",
 ) -> Any:
-    """Fig. 3.8b: a bicycle (Ackermann half model) of wheelbase ``b`` [m] at pose ``q``, rear wheel driven at ``v``
-    [m/s], front wheel steered by ``alpha`` [rad] in (−π/2, π/2) — both axle lines, their intersection (the
-    centre), the right triangle rear wheel – front wheel – centre with legs b and r and hypotenuse h
-    (b = h sin α, r = h cos α, Eqs. 3.44–3.45; the angle at the centre is α), and the arc of the rear wheel
-    (ω = v tan α / b, Eq. 3.46) for ``duration`` [s].
+    """Draw a bicycle (the Ackermann half model), its centre of rotation and the arc it drives, chapter figure 3.8b.
 
-    Artists: ``f"{gid}:rear"``, ``f"{gid}:front"`` (wheels) with ``":axle"`` lines, ``f"{gid}:center"``,
-    ``f"{gid}:triangle"`` (rear, front, centre, rear), ``f"{gid}:path"``, labels ``f"{gid}:label:b"`` ….
-    Returns the axes."""
+    Both axle lines, their intersection (the centre), the right triangle rear wheel – front wheel – centre
+    with legs b and r and hypotenuse h (b = h sin α, r = h cos α, Eqs. 3.44–3.45; the angle at the centre is
+    α), and the arc of the rear wheel (ω = v tan α / b, Eq. 3.46) in ``duration``. Artists: ``f"{gid}:rear"``,
+    ``f"{gid}:front"`` (the wheels, with ``f"{gid}:rear:axle"``, ``f"{gid}:front:axle"``), ``f"{gid}:path"``
+    and, when α ≠ 0, ``f"{gid}:center"``, ``f"{gid}:triangle"`` (rear, front, centre, rear), ``f"{gid}:alpha"``
+    (the arc of α at the centre) and the labels ``f"{gid}:label:b"``, ``":r"``, ``":h"``, ``":α"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    b : float, default 1.2
+        Wheelbase [m], from the rear to the front wheel; > 0.
+    v : float, default 1.0
+        Speed of the rear wheel [m/s].
+    alpha : float, default 0.4
+        Steering angle of the front wheel [rad], in (−π/2, π/2).
+    q : array_like, shape (3,), default (0, 0, 0)
+        The start pose (x [m], y [m], θ [rad]) of the rear wheel, the body origin.
+    duration : float, optional
+        Time driven [s], ≥ 0; None is the shorter of a third of a turn and the time to drive 6 b (0 when
+        v = 0).
+    gid : str, default "bicycle"
+        Prefix of the artists' gids.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales and a legend.
+
+    Raises
+    ------
+    KinematicsError
+        If ``b`` is not a number > 0, ``alpha`` is not in (−π/2, π/2), ``v`` is not a finite number, ``q`` is
+        not finite or of a wrong shape, or ``duration`` is negative.
+    """
     bike = Bicycle(b)
     alpha = check_scalar(alpha, "alpha")
     if not abs(alpha) < np.pi / 2:

@@ -26,10 +26,49 @@ def plot_workspace(
     vmax: float | None = None,
     gid: str = "workspace",
 ) -> Any:
-    """Scatter workspace points (N, 2) or (N, 3) [m], coloured by ``values`` (N,) with a colour bar labelled
-    ``label`` (e.g. "manipulability" or "reachability"). ``points`` may also be a
-    :class:`~kinematics.workspace.ReachabilityMap` (its voxel centres, coloured by reachability in [0, 1]).
-    3D points go on 3D axes with equal scales. Artist ``gid``: the scatter. Returns the axes."""
+    """Scatter workspace points, coloured by a quantity with a labelled colour bar.
+
+    3D points go on 3D axes, with limits fitted to them and equal scales; 2D points on 2D axes, with equal
+    scales (2D points on 3D axes lie in the plane z = 0). Artist ``gid``: the scatter.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on; None makes a new figure of the points' dimension.
+    points : array_like, shape (N, 2) or (N, 3), or ReachabilityMap
+        Positions [m], or a ``kinematics.workspace.ReachabilityMap``: its voxel centres, coloured by their
+        reachability (values in [0, 1], unless ``values`` is given).
+    values : array_like, shape (N,), optional
+        A quantity per point (e.g. the manipulability) to colour by; None draws every point in ``color``.
+    label : str, optional
+        Label of the colour bar; None is "value" (for a ReachabilityMap coloured by its reachability,
+        "reachability (fraction of orientations)").
+    cmap : str, default "viridis"
+        Matplotlib colour map of ``values``.
+    size : float, default 6.0
+        Marker area [pt²].
+    color : str, default "tab:blue"
+        Matplotlib colour of the points without ``values``.
+    alpha : float, default 0.8
+        Opacity, from 0 to 1.
+    colorbar : bool, default True
+        Add a colour bar when the points are coloured by values.
+    vmin, vmax : float, optional
+        Range of the colour map; None is the range of the values (0 and 1 for a ReachabilityMap's reachability).
+    gid : str, default "workspace"
+        The scatter's gid.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    KinematicsError
+        If ``points`` is None, not finite or of a wrong shape, or ``values`` does not hold one finite number
+        per point.
+    """
     if points is not None and hasattr(points, "centers") and hasattr(points, "reachability"):
         if values is None:
             values, vmin, vmax = points.reachability, 0.0 if vmin is None else vmin, 1.0 if vmax is None else vmax
@@ -70,9 +109,42 @@ def plot_annulus(
     label: str | None = None,
     gid: str = "annulus",
 ) -> Any:
-    """Fill the annulus r_inner ≤ |p − center| ≤ r_outer [m] — a disk when r_inner = 0: the workspace of a planar
-    2R arm is the annulus |l₁ − l₂| ≤ r ≤ l₁ + l₂, a full disk when l₁ = l₂ (§3.8.1). Artists: ``gid`` (the
-    filled region), ``f"{gid}:outer"`` and ``f"{gid}:inner"`` (the boundary circles). Returns the axes."""
+    """Fill the annulus r_inner ≤ ‖p − center‖ ≤ r_outer, a disk when r_inner = 0.
+
+    The workspace of a planar 2R arm is the annulus ``|l₁ − l₂| ≤ r ≤ l₁ + l₂``, a full disk when l₁ = l₂
+    (§3.8.1). Artists: ``gid`` (the filled region), ``f"{gid}:outer"`` and, when r_inner > 0,
+    ``f"{gid}:inner"`` (the boundary circles).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        The 2D axes to draw on; None makes a new figure.
+    r_inner : float, default 0.0
+        Inner radius [m], ≥ 0 and smaller than ``r_outer``.
+    r_outer : float, default 1.0
+        Outer radius [m], > 0.
+    center : array_like, shape (2,), default (0, 0)
+        Centre [m].
+    color : str, default "tab:green"
+        Matplotlib colour of the region and its boundary.
+    alpha : float, default 0.15
+        Opacity of the region, from 0 to 1.
+    label : str, optional
+        Legend entry of the region.
+    gid : str, default "annulus"
+        The region's gid, prefix of the circles'.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on, with equal scales.
+
+    Raises
+    ------
+    KinematicsError
+        If a radius is not a finite number, ``r_inner`` is negative or not below ``r_outer``, ``r_outer`` is not
+        > 0, or ``center`` is not finite or of a wrong shape.
+    """
     from matplotlib.patches import Wedge
 
     r_inner = check_scalar(r_inner, "r_inner", nonnegative=True)

@@ -333,6 +333,23 @@ def test_figs_3_25_and_3_26_the_geometric_2r_solution():
         plotting.plot_2r_ik_geometry(None, l1, l2, 1.5, 0.0)
 
 
+def sweep(arc, centre):
+    """The signed angle an arc turns through, summed along its points (not wrapped into (−π, π])."""
+    a, b = arc[:-1] - centre, arc[1:] - centre
+    return float(np.sum(np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], np.einsum("ij,ij->i", a, b))))
+
+
+@pytest.mark.parametrize("x, y", [(0.5, 0.55), (-0.6, 0.05), (-0.6, -0.05), (-0.3, -0.4)])
+def test_the_psi_arc_turns_the_short_way_from_the_reach_line_to_the_upper_arm(x, y):
+    l1 = l2 = 0.5
+    ax = plotting.plot_2r_ik_geometry(None, l1, l2, x, y)
+    r = np.hypot(x, y)
+    psi = sweep(drawn(ax, "ik:psi"), np.zeros(2))
+    assert abs(psi) == pytest.approx(np.arccos((r**2 + l1**2 - l2**2) / (2 * l1 * r)))  # Eq. 3.188, |ψ| < π
+    elbow = drawn(ax, "ik:solution0")[1]
+    assert kin.wrap_angle(np.arctan2(y, x) + psi - np.arctan2(elbow[1], elbow[0])) == pytest.approx(0.0, abs=1e-9)
+
+
 def test_fig_3_26a_the_stretched_arm_has_a_straight_elbow_and_no_zero_angle_labels():
     ax = plotting.plot_2r_ik_geometry(None, 0.6, 0.4, 1.0, 0.0)  # on the outer boundary: θ2 = 0, β = ψ = 0
     base, elbow, hand = drawn(ax, "ik:solution0")

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..closed_form import planar_2r_ik_geometric
+from ..spatial.angles import wrap_angle
 from ..validation import check_array, check_scalar
 from ._axes import axes_for, is_3d
 from .chains import plot_chain
@@ -76,7 +77,7 @@ def plot_2r_ik_geometry(
     r = float(np.hypot(x, y))
     beta = float(np.arctan2(y, x))
     t1, t2 = solutions[0]
-    psi = t1 - beta  # θ1 = β + ψ when θ2 < 0 (Eq. 3.189)
+    psi = float(wrap_angle(t1 - beta))  # θ1 = β + ψ when θ2 < 0 (Eq. 3.189), ψ the short way round
     _arc_2d(ax, np.zeros(2), 0.25 * r, 0.0, beta, "tab:blue", f"{gid}:beta")
     _arc_2d(ax, np.zeros(2), 0.4 * r, beta, psi, "tab:purple", f"{gid}:psi")
     ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)

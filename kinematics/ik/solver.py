@@ -391,7 +391,7 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
     far, given = _distance(target), target
     if far > FAR_TARGET:  # solve towards it at FAR_TARGET, where every square stays finite; report the true errors
         target = _scaled(given, FAR_TARGET / far)
-    goal = _goal(target, pose, mask)
+    goal = PoseGoal(pin.SE3(target)) if pose else _goal(target, pose, mask)
     settings = Settings(method, tol_p, tol_o, step, damping, patience, ik_chain.limited and bool(respect_limits),
                         callback, collision_free is not False and check_collision_free(collision_free),
                         tol_p * tol_p + tol_o * tol_o, GAUSS_NEWTON_BELOW[method])

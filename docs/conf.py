@@ -54,7 +54,7 @@ autodoc_typehints = "none"  # the numpydoc sections say the types; signatures st
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 # every docstring of the API reference passes numpydoc's validation (a failure is a warning, so -W fails the build);
-# the check set and the names not validated yet are in docs/docstring_rules.py, shared with tests/test_docstrings.py
+# the check set and the names excluded are in docs/docstring_rules.py, shared with tests/test_docstrings.py
 numpydoc_validation_checks = docstring_rules.CHECKS
 numpydoc_validation_exclude = set(docstring_rules.EXCLUDE)
 nitpicky = True

@@ -20,10 +20,6 @@ CHECKS = {
 }
 """``numpydoc_validation_checks``: all of numpydoc's checks but ES01, EX01, SA01 and SS05."""
 
-PART_B: tuple[str, ...] = ()
-"""Names (regular expressions) whose docstrings part B of issue 16 rewrites, skipped until then: the packages
-``ik``, ``workspace``, ``viewer``, ``cli``, ``plotting`` and ``exercises`` and what ``Robot`` binds from ``ik``.
-Part B empties this tuple."""
-
-EXCLUDE = PART_B
-"""``numpydoc_validation_exclude``: the names not validated (yet)."""
+EXCLUDE = (r"^kinematics\.(ik\.)?IKResult\.(q|success|iterations|position_error|orientation_error|message|in_collision)$",)
+"""``numpydoc_validation_exclude``: the fields of the named tuple ``IKResult``, whose docstrings are Python's
+("Alias for field number N"); the class docstring documents them."""

@@ -2,8 +2,8 @@
 
 The names: everything in ``kinematics.__all__``, the public members of ``kinematics.Robot``, and every public
 function, class and method of the modules listed below (for ``kinematics.robot``, the names of its
-``__all__``). The check set and the names not validated yet come from ``docs/docstring_rules.py``, which
-``docs/conf.py`` uses too, so the rule holds without building the docs.
+``__all__``). The check set comes from ``docs/docstring_rules.py``, which ``docs/conf.py`` uses too, so the
+rule holds without building the docs.
 """
 
 import functools
@@ -27,7 +27,6 @@ rules = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(rules)
 
 CHECKS = get_validation_checks(rules.CHECKS)
-SKIPPED = re.compile("|".join(rules.PART_B)) if rules.PART_B else None
 
 MODULES = ("kinematics", "kinematics.errors", "kinematics.validation", "kinematics.files", "kinematics.velocity",
            "kinematics.jacobians")
@@ -75,7 +74,7 @@ def _module_names(module_name):
 
 
 def public_names():
-    """Every name validated, in a stable order, without the names part B still owns."""
+    """Every name validated, in a stable order."""
     names = [f"kinematics.{name}" for name in kin.__all__]
     names += [f"kinematics.Robot.{member}" for member in dir(kin.Robot) if not member.startswith("_")]
     modules = list(MODULES)
@@ -92,7 +91,7 @@ def public_names():
             if getattr(kin, export, None) is not getattr(module, export):  # not validated as kinematics.NAME already
                 names += _with_members(f"{package}.{export}", getattr(module, export))
     names = list(dict.fromkeys(names))
-    return [name for name in names if SKIPPED is None or not SKIPPED.search(name)]
+    return names
 
 
 NAMES = public_names()
@@ -127,7 +126,7 @@ BOUND = [member for member in dir(kin.Robot) if not member.startswith("_")
 """Methods Robot binds from the algorithm modules: functions whose first parameter is the robot."""
 
 
-@pytest.mark.parametrize("member", [m for m in BOUND if SKIPPED is None or not SKIPPED.search(f"kinematics.Robot.{m}")])
+@pytest.mark.parametrize("member", BOUND)
 def test_bound_methods_document_every_parameter_after_the_robot(member):
     """Their ``# numpydoc ignore=PR01`` spares only ``robot`` (the method's self): the rest are documented."""
     function = getattr(kin.Robot, member)
@@ -139,6 +138,5 @@ def test_every_public_name_has_a_page_in_the_api_reference():
     """docs/api.md lists every name of ``kinematics.__all__`` (the pages of the API reference are generated from
     those lists)."""
     listed = set(re.findall(r"^   (\w+)$", (_RULES_FILE.parent / "api.md").read_text(encoding="utf-8"), re.MULTILINE))
-    missing = [name for name in kin.__all__ if name not in listed
-               and (SKIPPED is None or not SKIPPED.search(f"kinematics.{name}"))]
+    missing = [name for name in kin.__all__ if name not in listed]
     assert not missing, missing

@@ -15,7 +15,7 @@ against the table multiplied out by hand, closed forms against Pinocchio)::
     True
 
 * :func:`check`, :func:`describe`, :func:`exercises`, :class:`Feedback`;
-* :mod:`.notebooks` — the student edition of the notebooks (solutions removed, generated) and the install cell.
+* ``notebooks`` — the student edition of the notebooks (solutions removed, generated) and the install cell.
 """
 
 from . import configuration, dh, inverse, mobile, rotations, transforms, velocity

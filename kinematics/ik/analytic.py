@@ -34,10 +34,10 @@ equal mod 2π (within :data:`DUPLICATE_TOL`) are kept once. An unreachable targe
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from itertools import pairwise
 from math import dist, hypot, pi, sqrt, tau
-from typing import Any, Protocol, TypeVar
+from typing import Any
 
 import eigenpy
 import numpy as np
@@ -49,6 +49,7 @@ from pinocchio import forwardKinematics, updateFramePlacement
 from ..errors import KinematicsError
 from ..validation import check_array, check_scalar, check_transform
 from .collision import check_collision_free, drop_colliding
+from .protocols import IKRobot
 
 FK_TOL = 1e-9
 """Every returned row reproduces the target to this, on every entry of the 4×4 pose [m or 1]."""
@@ -64,61 +65,6 @@ BATCH_THREADS = 2
 """Worker threads EAIK's batched call uses (this machine's cores)."""
 _SOLVER_CACHE = 64
 """Solvers kept per chain for distinct values of the held joints."""
-_T = TypeVar("_T")
-
-
-class JointLike(Protocol):
-    @property
-    def name(self) -> str: ...
-
-    @property
-    def kind(self) -> str: ...
-
-    @property
-    def idx_user(self) -> int: ...
-
-    @property
-    def idx_q(self) -> int: ...
-
-
-class CoordinatesLike(Protocol):
-    @property
-    def joints(self) -> Sequence[JointLike]: ...
-
-    @property
-    def lower(self) -> NDArray[np.float64]: ...
-
-    @property
-    def upper(self) -> NDArray[np.float64]: ...
-
-    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
-
-
-class AnalyticRobot(Protocol):
-    """What the analytic solver uses of a :class:`~kinematics.robot.Robot` (it never imports the robot package)."""
-
-    @property
-    def model(self) -> pin.Model: ...
-
-    @property
-    def data(self) -> pin.Data: ...
-
-    @property
-    def coordinates(self) -> CoordinatesLike: ...
-
-    @property
-    def dof(self) -> int: ...
-
-    @property
-    def name(self) -> str: ...
-
-    def frame_id(self, frame: str | None = ..., name: str = ...) -> int: ...
-
-    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
 
 
 def hold_value(lower: float, upper: float) -> float:
@@ -214,7 +160,7 @@ _KEY_WEIGHTS = 1.0 + np.modf(np.sqrt(np.arange(2, 66)))[0]
 _KEY_SPAN = float(_KEY_WEIGHTS.sum())
 
 
-def check_fixed(robot: AnalyticRobot, fixed: Mapping[str, float] | None) -> tuple[tuple[int, float], ...]:
+def check_fixed(robot: IKRobot, fixed: Mapping[str, float] | None) -> tuple[tuple[int, float], ...]:
     """The ``fixed`` argument, validated, as sorted (user index, value) pairs.
 
     Parameters
@@ -273,7 +219,7 @@ class AnalyticChain:
         chain joints are free.
     """
 
-    def __init__(self, robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> None:
+    def __init__(self, robot: IKRobot, fid: int, held: tuple[int, ...]) -> None:
         model = robot.model
         self.robot, self.fid, self.model = robot, fid, model
         self.frame = model.frames[fid].name
@@ -606,7 +552,7 @@ class _Polisher:
         return np.reshape(self._cod.solve(e), J.shape[1])
 
 
-def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:
+def analytic_chain(robot: IKRobot, fid: int, held: tuple[int, ...]) -> AnalyticChain:
     """The robot's analytic chain of one frame with some joints held, from the robot's cache.
 
     Parameters
@@ -627,7 +573,7 @@ def analytic_chain(robot: AnalyticRobot, fid: int, held: tuple[int, ...]) -> Ana
 
 
 # robot is the self of the method Robot.ik_solutions: the docstring documents the parameters after it
-def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = None,
+def ik_solutions(robot: IKRobot, target: ArrayLike, frame: str | None = None,
                  fixed: Mapping[str, float] | None = None, *, verify: bool = True,
                  collision_free: bool = False) -> NDArray[np.float64]:  # numpydoc ignore=PR01
     """Every analytic solution that puts ``frame`` (default ``robot.ee_frame``) at ``target``.
@@ -677,7 +623,7 @@ def ik_solutions(robot: AnalyticRobot, target: ArrayLike, frame: str | None = No
     collision_free = check_collision_free(collision_free)
     chain = analytic_chain(robot, fid, tuple(u for u, _ in pairs))
     rows = chain.solve(T, tuple(v for _, v in pairs), verify=verify)
-    return drop_colliding(robot, rows) if collision_free and len(rows) else rows  # type: ignore[arg-type]
+    return drop_colliding(robot, rows) if collision_free and len(rows) else rows
 
 
 def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:
@@ -702,7 +648,7 @@ def redundant_hold(chain: Sequence[int], held: Sequence[int]) -> list[int]:
     return free[len(free) - extra:] if extra > 0 else []
 
 
-def chain_joints(robot: AnalyticRobot, fid: int) -> list[int]:
+def chain_joints(robot: IKRobot, fid: int) -> list[int]:
     """The joints on the way from the root to a frame.
 
     Parameters

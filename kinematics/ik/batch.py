@@ -26,9 +26,9 @@ branches of all targets).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Mapping
 from math import inf
-from typing import Any, Protocol, TypeVar, cast
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -39,7 +39,6 @@ from ..validation import check_array, check_choice, check_count, check_rng, chec
 from .analytic import (
     BATCH_THREADS,
     MAX_JOINTS,
-    AnalyticRobot,
     analytic_chain,
     chain_joints,
     check_fixed,
@@ -48,6 +47,7 @@ from .analytic import (
     redundant_hold,
 )
 from .collision import check_collision_free
+from .protocols import IKRobot
 from .result import IKBatchResult
 from .solver import (
     DAMPING,
@@ -73,29 +73,6 @@ single-target solver (its own seed table and restarts): a batched pass costs abo
 for hundreds."""
 STEP_LIMIT = 1e6
 """[rad² or m²] An undamped step longer than this, or not finite, is taken again with damping: J was singular."""
-_T = TypeVar("_T")
-
-
-class ChainLike(Protocol):
-    @property
-    def has_jacobians(self) -> bool: ...
-
-    def poses_and_jacobians(self, Q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
-
-
-class BatchRobot(AnalyticRobot, Protocol):
-    """What the batched solver uses of a :class:`~kinematics.robot.Robot`."""
-
-    @property
-    def joint_names(self) -> list[str]: ...
-
-    def chain_fk(self, frame: str | None = ...) -> ChainLike: ...
-
-    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
-
-    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
 
 
 def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -186,7 +163,7 @@ SPD_VECTORISED_FROM = 48
 """Systems solved at once from which :func:`spd_solve` beats numpy's (LAPACK per system) solve."""
 
 
-def check_q0_batch(robot: BatchRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
+def check_q0_batch(robot: IKRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
     """The ``q0`` of a batch as one start per target.
 
     Parameters
@@ -226,7 +203,7 @@ def _lapack_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.
 class _Limits:
     """The robot's limits in user coordinates, with the projection of :mod:`kinematics.ik.solver`."""
 
-    def __init__(self, robot: BatchRobot) -> None:
+    def __init__(self, robot: IKRobot) -> None:
         coordinates = robot.coordinates
         self.lower, self.upper = coordinates.lower.copy(), coordinates.upper.copy()
         angular = np.zeros(robot.dof, dtype=bool)
@@ -254,7 +231,7 @@ class _Limits:
 
 
 # robot is the self of the method Robot.ik_batch: the docstring documents the parameters after it
-def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+def solve_ik_batch(robot: IKRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                    method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
                    respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
                    orientation_tol: float | None = None, fixed: Mapping[str, float] | None = None,
@@ -325,12 +302,12 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
                            rng, orientation_tol, fixed, damping, patience)
 
 
-def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.float64], frame: str | None,
+def _collision_free(robot: IKRobot, result: IKBatchResult, T: NDArray[np.float64], frame: str | None,
                     q0: ArrayLike | None, method: str, tol: float, max_iter: int | None, respect_limits: bool,
                     rng: int | np.random.Generator | None, orientation_tol: float | None,
                     fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
     """``result`` with its solutions in self-collision solved again by ``robot.ik(..., collision_free=True)``."""
-    colliding = robot.in_collision_batch(result.q)  # type: ignore[attr-defined]  # a Robot has it
+    colliding = robot.in_collision_batch(result.q)
     q, success, iterations = result.q.copy(), result.success.copy(), result.iterations.copy()
     position_error, orientation_error = result.position_error.copy(), result.orientation_error.copy()
     Q0 = check_q0_batch(robot, q0, len(T))
@@ -338,10 +315,10 @@ def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.floa
     for i in retried:
         start = None if Q0 is None else Q0[i]
         if method == "analytic":
-            again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,  # type: ignore[arg-type]
+            again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,
                              collision_free=True)
         else:
-            again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,  # type: ignore[arg-type]
+            again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,
                              rng, orientation_tol=orientation_tol, damping=damping, patience=patience,
                              collision_free=True)
         q[i], success[i] = again.q, again.success and not again.in_collision
@@ -354,7 +331,7 @@ def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.floa
                          in_collision=colliding)
 
 
-def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
+def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
                  tol: float, max_iter: int | None, restarts: int | None, respect_limits: bool,
                  rng: int | np.random.Generator | None, orientation_tol: float | None,
                  fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
@@ -386,7 +363,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
     use_limits = bool(respect_limits) and limits.limited
     if Q0 is None:
         pose = T.ndim == 3
-        table = chain(robot, fid).seed_table  # type: ignore[arg-type]  # a Robot is both protocols
+        table = chain(robot, fid).seed_table
         table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, TABLE_STARTS)
         Q = table_seeds[0].copy()
     else:
@@ -399,14 +376,13 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
     free[[u for u, _ in pairs]] = False
     solver = _Descent(robot, robot.model.frames[fid].name, T, method, tol_p, tol_o, damping, patience, max_iter,
                       limits if use_limits else None, free)
-    if restarts and generator is None:
+    if generator is None:
         generator = np.random.default_rng()
-
 
     def restart(targets: NDArray[np.intp], starts: NDArray[np.int64]) -> NDArray[np.float64]:
         """New starts for ``targets`` that have made ``starts`` starts: the seed table's next entries for the
         first TABLE_STARTS (as robot.ik), then random configurations within the limits; held joints kept."""
-        start = robot.coordinates.sample(generator, len(targets))  # type: ignore[attr-defined]  # Coordinates
+        start = robot.coordinates.sample(generator, len(targets))
         if Q0 is None:  # the next entries of the seed table (q0, when given, counts as the table's first)
             for rank in range(1, TABLE_STARTS):
                 use = starts == rank
@@ -417,7 +393,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
 
     if not pairs:
         def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int]:
-            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,  # type: ignore[arg-type]
+            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,
                               generator, orientation_tol=tol_o, damping=damping, patience=patience)
             return result.q, result.success, result.iterations
 
@@ -438,7 +414,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
 class _Descent:
     """One start for a set of targets: the vectorised loop of steps 5, 2, 1, 3, 4 (see the module docstring)."""
 
-    def __init__(self, robot: BatchRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
+    def __init__(self, robot: IKRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
                  tol_o: float, damping: float, patience: int, max_iter: int, limits: _Limits | None,
                  free: NDArray[np.bool_]) -> None:
         self.robot, self.frame, self.method = robot, frame, method
@@ -484,7 +460,7 @@ class _Descent:
             H, J = self.poses_and_jacobians(Q)
             ep = self.p_target[active] - H[:, :3, 3]
             if self.pose:
-                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]
+                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]  # pose: R_target is set
                 e = np.concatenate([ep, er], axis=1)
                 oe2 = np.einsum("ni,ni->n", er, er)
             else:
@@ -574,7 +550,7 @@ class _Descent:
         return limits.project(new)
 
 
-def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
+def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
                    pairs: tuple[tuple[int, float], ...], threads: int = BATCH_THREADS) -> IKBatchResult:
     """``method="analytic"`` for N poses: per target, the verified analytic branch nearest its start.
 

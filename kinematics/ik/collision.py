@@ -14,23 +14,11 @@ robot's collision geometry with adjacent and SRDF-disabled link pairs skipped):
 
 from __future__ import annotations
 
-from typing import Protocol
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-
-
-class CollisionRobot(Protocol):
-    """What the filter uses of a :class:`~kinematics.robot.Robot` (the algorithms never import the robot package)."""
-
-    @property
-    def dof(self) -> int: ...
-
-    def in_collision(self, q: ArrayLike) -> bool: ...
-
-    def in_collision_batch(self, Q: ArrayLike) -> NDArray[np.bool_]: ...
+from .protocols import IKRobot
 
 
 def check_collision_free(value: object) -> bool:
@@ -56,7 +44,7 @@ def check_collision_free(value: object) -> bool:
     raise KinematicsError(f"collision_free must be True or False; got {value!r:.80}")
 
 
-def collides(robot: CollisionRobot, q: ArrayLike) -> bool:
+def collides(robot: IKRobot, q: ArrayLike) -> bool:
     """Whether one configuration is in self-collision.
 
     Parameters
@@ -79,7 +67,7 @@ def collides(robot: CollisionRobot, q: ArrayLike) -> bool:
     return bool(robot.in_collision(q))
 
 
-def collision_free_mask(robot: CollisionRobot, Q: ArrayLike) -> NDArray[np.bool_]:
+def collision_free_mask(robot: IKRobot, Q: ArrayLike) -> NDArray[np.bool_]:
     """Which of many configurations are free of self-collision.
 
     Parameters
@@ -102,7 +90,7 @@ def collision_free_mask(robot: CollisionRobot, Q: ArrayLike) -> NDArray[np.bool_
     return ~robot.in_collision_batch(Q)
 
 
-def drop_colliding(robot: CollisionRobot, Q: ArrayLike) -> NDArray[np.float64]:
+def drop_colliding(robot: IKRobot, Q: ArrayLike) -> NDArray[np.float64]:
     """The rows of ``Q`` that are free of self-collision, in their order.
 
     Parameters

@@ -11,7 +11,6 @@ the same angle of ``q0`` (so a joint with ±2π limits never jumps by a turn), t
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -19,19 +18,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_transform
-from .analytic import MAX_JOINTS, AnalyticRobot, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
+from .analytic import MAX_JOINTS, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
 from .collision import collision_free_mask
+from .protocols import IKRobot
 from .result import IKResult
 
 
-class NamedRobot(AnalyticRobot, Protocol):
-    @property
-    def joint_names(self) -> list[str]: ...
-
-    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
-
-
-def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
+def held_values(robot: IKRobot, fid: int, q0: NDArray[np.float64] | None,
                 pairs: tuple[tuple[int, float], ...]) -> tuple[tuple[int, ...], tuple[float, ...], str]:
     """The joints held in an analytic solve near ``q0``, their values, and a note on the redundant ones.
 
@@ -93,7 +86,7 @@ def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> in
     return int(np.argmin(np.einsum("ki,ki->k", d, d)))
 
 
-def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                 fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False) -> IKResult:
     """The analytic branch nearest ``q0``, as an :class:`~kinematics.IKResult`.
 
@@ -142,7 +135,7 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
     rows = chain.solve(T, values, centre=q_start)
     colliding = None
     if collision_free and len(rows):
-        free = collision_free_mask(robot, rows)  # type: ignore[arg-type]  # a Robot is both protocols
+        free = collision_free_mask(robot, rows)
         if free.any():
             rows, colliding = rows[free], False
         else:
@@ -163,7 +156,7 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
     return IKResult(q, success, 0, position_error, orientation_error, message + note, colliding)
 
 
-def pose_errors(robot: AnalyticRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
+def pose_errors(robot: IKRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
     """Position and orientation errors of the frame at ``q`` against the pose ``T``.
 
     Parameters

@@ -27,9 +27,10 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..validation import check_choice, check_scalar
 from .analytic import analytic_chain, check_fixed, check_targets
-from .batch import BatchRobot, rotation_error, solve_ik_batch
+from .batch import rotation_error, solve_ik_batch
 from .collision import check_collision_free, collision_free_mask
 from .nearest import held_values, nearest_row
+from .protocols import IKRobot
 from .result import IKBatchResult
 from .solver import solve_ik
 
@@ -115,7 +116,7 @@ def world_twists(T_prev: NDArray[np.float64], T: NDArray[np.float64]) -> NDArray
     return np.concatenate([T[:, :3, 3] - T_prev[:, :3, 3], rotation_error(T[:, :3, :3], T_prev[:, :3, :3])], axis=1)
 
 
-def predicted_steps(robot: BatchRobot, frame: str, Q_prev: NDArray[np.float64], T_prev: NDArray[np.float64],
+def predicted_steps(robot: IKRobot, frame: str, Q_prev: NDArray[np.float64], T_prev: NDArray[np.float64],
                     T: NDArray[np.float64], free: NDArray[np.bool_]) -> NDArray[np.float64]:
     """The length ‖J⁺Δx‖ of the joint step a continuous path takes for each pose step, to first order.
 
@@ -144,7 +145,7 @@ def predicted_steps(robot: BatchRobot, frame: str, Q_prev: NDArray[np.float64], 
     return np.linalg.norm(dq[:, :, 0], axis=1)
 
 
-def _too_far(robot: BatchRobot, frame: str, q_prev: NDArray[np.float64], q: NDArray[np.float64],
+def _too_far(robot: IKRobot, frame: str, q_prev: NDArray[np.float64], q: NDArray[np.float64],
              T_prev: NDArray[np.float64], T: NDArray[np.float64], free: NDArray[np.bool_]) -> bool:
     """Whether the step from ``q_prev`` to ``q`` is longer than the continuity bound for the pose step T_prev → T."""
     bound = predicted_steps(robot, frame, q_prev[None], T_prev[None], T[None], free)[0]
@@ -152,7 +153,7 @@ def _too_far(robot: BatchRobot, frame: str, q_prev: NDArray[np.float64], q: NDAr
 
 
 # robot is the self of the method Robot.ik_path: the docstring documents the parameters after it
-def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                   method: str = "auto", tol: float = 1e-6, fixed: Mapping[str, float] | None = None, *,
                   collision_free: bool = False) -> IKPathResult:  # numpydoc ignore=PR01
     """A continuous joint path through N poses of ``frame`` (default ``robot.ee_frame``).
@@ -228,7 +229,7 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
         if chain is not None:
             rows = chain.solve(T[i], values, centre=q_prev)
             if collision_free and len(rows):
-                rows = rows[collision_free_mask(robot, rows)]  # type: ignore[arg-type]  # a Robot has in_collision_batch
+                rows = rows[collision_free_mask(robot, rows)]
             if len(rows):
                 candidate = rows[nearest_row(rows, q_prev)]
             if q_prev is not None and (candidate is None or
@@ -244,7 +245,7 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
                     candidate = q_newton
                     iterations[i] = newton.iterations[0]
         else:
-            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol,  # type: ignore[arg-type]
+            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol,
                               collision_free=collision_free)
             iterations[i] = result.iterations
             if result.success and not result.in_collision:
@@ -259,7 +260,7 @@ def solve_ik_path(robot: BatchRobot, poses: ArrayLike, frame: str | None = None,
     position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     success &= (position_error <= tol) & (orientation_error <= tol)
-    colliding = robot.in_collision_batch(Q) if collision_free else None  # type: ignore[attr-defined]
+    colliding = robot.in_collision_batch(Q) if collision_free else None
     if colliding is not None:
         success &= ~colliding
     J = robot.jacobian_batch(Q, name)

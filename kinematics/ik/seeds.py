@@ -28,13 +28,14 @@ on Python floats: for a dozen numbers it is cheaper than numpy.
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from math import atan2, cos, inf, sin
-from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
+
+from .protocols import IKRobot
 
 RANK_BINS = 4096
 """Resolution of the lookup from a target's first feature to its rank among the sorted entries."""
@@ -43,47 +44,6 @@ _BaseAxis = tuple[NDArray[np.float64], NDArray[np.float64], int]
 """(basis [u, v, a] (3, 3), point c (3,), user index) of a base joint: see :func:`_base_axis`."""
 _ToolAxis = tuple[NDArray[np.float64], int]
 """(axis b in the frame's own axes (3,), user index) of a tool-roll joint: see :func:`_tool_axis`."""
-
-
-class JointLike(Protocol):
-    """How a joint appears among a robot's coordinates (:class:`kinematics.robot.coordinates.JointCoordinates`)."""
-
-    @property
-    def kind(self) -> str: ...
-
-    @property
-    def idx_q(self) -> int: ...
-
-    @property
-    def idx_v(self) -> int: ...
-
-    @property
-    def idx_user(self) -> int: ...
-
-    @property
-    def size(self) -> int: ...
-
-
-class SeedCoordinates(Protocol):
-    """What the seed table reads of a robot's coordinates (:class:`kinematics.robot.coordinates.Coordinates`)."""
-
-    @property
-    def joints(self) -> Sequence[JointLike]: ...
-
-
-class SeedRobot(Protocol):
-    """What the seed table uses of a :class:`~kinematics.robot.Robot` (a protocol: the algorithms never import
-    the robot package)."""
-
-    @property
-    def model(self) -> pin.Model: ...
-
-    @property
-    def coordinates(self) -> SeedCoordinates: ...
-
-    def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
-
-    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
 
 
 class SeedTable:
@@ -105,7 +65,7 @@ class SeedTable:
         The weight w [m²] of the entries' −w·ln(manipulability) term in the distance.
     """
 
-    def __init__(self, robot: SeedRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
+    def __init__(self, robot: IKRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
                  conditioning: float) -> None:
         self.length, self.window = length, window
         H = robot.fk_batch(Q, robot.model.frames[fid].name)
@@ -324,7 +284,7 @@ class SeedTable:
         return [[cs * x + sn * y, cs * y - sn * x, z] for x, y, z in vectors], azimuth
 
 
-def _log_manipulability(robot: SeedRobot, fid: int, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+def _log_manipulability(robot: IKRobot, fid: int, Q: NDArray[np.float64]) -> NDArray[np.float64]:
     """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's Jacobian
     (√det(JᵀJ) with fewer than six joints); at a singularity, a floor of ln 1e-12."""
     J = robot.jacobian_batch(Q, robot.model.frames[fid].name)
@@ -343,7 +303,7 @@ def _normal(b: NDArray[np.float64]) -> NDArray[np.float64]:
     return e / np.linalg.norm(e)
 
 
-def _chain_ends(robot: SeedRobot, fid: int) -> tuple[int, int]:
+def _chain_ends(robot: IKRobot, fid: int) -> tuple[int, int]:
     """Pinocchio indices of the first and the last joint on the way from the root to frame ``fid`` (0, 0 if none)."""
     model = robot.model
     last = first = model.frames[fid].parentJoint
@@ -352,7 +312,7 @@ def _chain_ends(robot: SeedRobot, fid: int) -> tuple[int, int]:
     return first, last
 
 
-def _base_axis(robot: SeedRobot, fid: int) -> _BaseAxis | None:
+def _base_axis(robot: IKRobot, fid: int) -> _BaseAxis | None:
     """(basis [u, v, a] (3, 3), point c (3,), user index) of the first joint on the way to frame ``fid``
     if it is revolute or continuous (its axis a through c is fixed in the world), else None."""
     first, _ = _chain_ends(robot, fid)
@@ -374,7 +334,7 @@ def _base_axis(robot: SeedRobot, fid: int) -> _BaseAxis | None:
     return np.column_stack([u, np.cross(a, u), a]), c, joint.idx_user
 
 
-def _tool_axis(robot: SeedRobot, fid: int, base: _BaseAxis | None) -> _ToolAxis | None:
+def _tool_axis(robot: IKRobot, fid: int, base: _BaseAxis | None) -> _ToolAxis | None:
     """(axis b in the frame's own axes (3,), user index) of the frame's parent joint if it is revolute
     or continuous, is not the base joint, and its axis passes through the frame's origin; else None."""
     first, last = _chain_ends(robot, fid)

@@ -57,10 +57,10 @@ every solution within ``restarts`` collides.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Mapping
 from math import ceil, hypot, inf, pi, sqrt
 from operator import gt, lt
-from typing import Any, NamedTuple, Protocol, TypeVar
+from typing import NamedTuple
 
 import eigenpy
 import numpy as np
@@ -73,8 +73,9 @@ from ..spatial.angles import wrap_array
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
 from .collision import check_collision_free, collides
 from .nearest import analytic_ik
+from .protocols import IKRobot
 from .result import IKResult
-from .seeds import SeedCoordinates, SeedRobot, SeedTable
+from .seeds import SeedTable
 
 METHODS = ("dls", "pinv", "transpose")
 """The numerical methods; ``"analytic"`` is also accepted (see :func:`solve_ik`)."""
@@ -117,52 +118,9 @@ FAR_TARGET = 1e15
 _TWO_PI = 2.0 * pi
 _POSE_MASK = (True,) * 6
 _POSITION_MASK = (True, True, True, False, False, False)
-_T = TypeVar("_T")
 
 Callback = Callable[[NDArray[np.float64], float, float], object]
 """``callback(q, position_error, orientation_error)``: sees every iterate, in user coordinates."""
-
-
-class CoordinatesLike(SeedCoordinates, Protocol):
-    """What the solver uses of a robot's coordinates (:class:`kinematics.robot.coordinates.Coordinates`)."""
-
-    @property
-    def lower(self) -> NDArray[np.float64]: ...
-
-    @property
-    def upper(self) -> NDArray[np.float64]: ...
-
-    def sample(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]: ...
-
-    def to_pinocchio(self, q: NDArray[np.float64]) -> NDArray[np.float64]: ...
-
-    def from_pinocchio(self, q_pin: ArrayLike) -> NDArray[np.float64]: ...
-
-
-class RobotLike(SeedRobot, Protocol):
-    """What the solver uses of a :class:`~kinematics.robot.Robot` (a protocol: the algorithms never import
-    the robot package)."""
-
-    @property
-    def coordinates(self) -> CoordinatesLike: ...
-
-    @property
-    def dof(self) -> int: ...
-
-    @property
-    def data(self) -> pin.Data: ...
-
-    def frame_id(self, frame: str | None = ..., name: str = ...) -> int: ...
-
-    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
-
-    def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def in_collision(self, q: ArrayLike) -> bool: ...
-
-    def in_collision_batch(self, Q: ArrayLike) -> NDArray[np.bool_]: ...
 
 
 class PoseGoal(NamedTuple):
@@ -260,7 +218,7 @@ class Chain:
         Pinocchio frame index of the frame solved for.
     """
 
-    def __init__(self, robot: RobotLike, fid: int) -> None:
+    def __init__(self, robot: IKRobot, fid: int) -> None:
         self.robot, self.model, self.fid = robot, robot.model, fid
         coordinates = robot.coordinates
         self.same_q = all(joint.kind in ("revolute", "prismatic") for joint in coordinates.joints)
@@ -384,7 +342,7 @@ class Workspace:
         The robot; ``robot.data`` is this thread's Pinocchio data.
     """
 
-    def __init__(self, robot: RobotLike) -> None:
+    def __init__(self, robot: IKRobot) -> None:
         self.data = robot.data
         nv = robot.model.nv
         self.cod = eigenpy.CompleteOrthogonalDecomposition(6, nv)
@@ -392,7 +350,7 @@ class Workspace:
         self.llt, self.lu = eigenpy.LLT(6), eigenpy.PartialPivLU(6)
 
 
-def chain(robot: RobotLike, fid: int) -> Chain:
+def chain(robot: IKRobot, fid: int) -> Chain:
     """The robot's IK chain of one frame, from the robot's cache.
 
     Parameters
@@ -450,7 +408,7 @@ def _check_mask(mask: ArrayLike | None, pose: bool) -> tuple[bool, ...]:
 
 
 # robot is the self of the method Robot.ik: the docstring documents the parameters after it
-def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
              method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
              respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
              orientation_tol: float | None = None, mask: ArrayLike | None = None, step: float = 1.0,
@@ -522,7 +480,7 @@ def solve_ik(robot: RobotLike, target: ArrayLike, frame: str | None = None, q0: 
         numerical method.
     """
     if method == "analytic":
-        return analytic_ik(robot, target, frame, q0, fixed, tol,  # type: ignore[arg-type]  # a Robot is both
+        return analytic_ik(robot, target, frame, q0, fixed, tol,
                            check_collision_free(collision_free))
     if fixed is not None:
         raise KinematicsError("fixed applies to method='analytic' only (robot.ik_batch takes it for every method); got "

@@ -40,6 +40,17 @@ def test_at_least_the_required_robots_are_shipped_and_named_after_their_files():
     assert all(f"{name}.toml" in readme for name in names)
 
 
+def test_a_shipped_name_loads_as_its_file_does_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # no robots/ folder here
+    for path in DESCRIPTIONS:
+        assert load_description(path.stem).to_urdf() == load_description(path).to_urdf()
+    (tmp_path / "puma560").write_text('kind = "dh"\nname = "local"\n', encoding="utf-8")  # a file wins over a name
+    with pytest.raises(KinematicsError, match="puma560"):
+        load_description("puma560")
+    with pytest.raises(KinematicsError, match="not found"):
+        load_description("no_such_robot")
+
+
 def rows(table):
     return [(l.a, l.alpha, l.d, l.theta, l.joint) for l in table.links]
 

@@ -20,19 +20,21 @@ from ..errors import KinematicsError
 from .dh import table_from_description
 from .fields import read_toml, string
 from .mobile import MobileBase, MobileManipulator, base_from_description, manipulator_from_description
+from .shipped import shipped_names, shipped_path
 
 KINDS = ("dh", "mobile_base", "mobile_manipulator")
 
 
 def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | MobileManipulator:
-    """Load a robot description file (``robots/*.toml``), dispatching on its ``kind``.
+    """Load a robot description file (a TOML file of ``robots/``), dispatching on its ``kind``.
 
     Files a description refers to (a manipulator's base and arm) are read relative to its folder.
 
     Parameters
     ----------
     path : str or os.PathLike
-        The description file (format in ``robots/README.md``).
+        The description file (format in ``robots/README.md``), or a shipped robot's name (``"puma560"``,
+        ``kin.robot_names()``) where no file of that name exists.
 
     Returns
     -------
@@ -45,6 +47,8 @@ def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | Mob
     KinematicsError
         For any problem of the file or of the files it refers to, the message starting with the file name.
     """
+    if isinstance(path, str) and not os.path.exists(path) and path in shipped_names():
+        path = shipped_path(path)
     path = Path(path)
     data = read_toml(path)
     try:

@@ -616,3 +616,10 @@ def test_scalar_last_storage_is_scipys_and_pinocchios():
     np.testing.assert_array_equal(kin.quat_from_xyzw(xyzw), q)
     np.testing.assert_array_equal(kin.quat_to_xyzw([1.0, 2.0, 3.0, 4.0]), [2.0, 3.0, 4.0, 1.0])  # no normalising
     np.testing.assert_array_equal(kin.quat_from_xyzw([2.0, 3.0, 4.0, 1.0]), [1.0, 2.0, 3.0, 4.0])
+
+
+@pytest.mark.parametrize("q", [[-1.0, 0.0, 0.0, 0.0], [-1.0, -0.0, 0.0, -0.0], [0.0, -1.0, 0.0, 0.0]])
+def test_canonical_quaternions_have_no_negative_zeros(q):
+    canonical = kin.quat_canonical(q)
+    assert not np.signbit(canonical[canonical == 0.0]).any()  # [1, 0, 0, 0] prints as such, not [1, -0, -0, -0]
+    np.testing.assert_array_equal(np.abs(canonical), np.abs(q))

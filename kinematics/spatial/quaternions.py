@@ -153,7 +153,7 @@ def _canonical(q: NDArray[np.float64]) -> NDArray[np.float64]:
     w = q[..., 0]
     w[np.abs(w) <= HALF_TURN_W] = 0.0
     flip = _lead_negative(w, q[..., 1], q[..., 2], q[..., 3])
-    return np.where(flip[..., None], -q, q)
+    return np.where(flip[..., None], -q, q) + 0.0  # + 0.0: no negative zeros (−0.0 + 0.0 = 0.0)
 
 
 def _lead_negative(

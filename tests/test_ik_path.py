@@ -80,10 +80,11 @@ def test_panda_line_and_circle(panda):
         result = panda.ik_path(poses, q0=q, method="dls")
         assert result.method == "dls"
         check_continuity(panda, result, poses)
-        auto = panda.ik_path(poses, q0=q)
-        assert auto.method == "analytic" and "panda_joint7" in auto.message  # joint 7 held at q0
-        np.testing.assert_array_equal(auto.q[:, 6], q[6])
-        check_continuity(panda, auto, poses, columns=slice(0, 6))  # the bound of the six joints that move
+        assert panda.ik_path(poses, q0=q).method == "dls"  # auto: analytic would have to hold a joint
+        held = panda.ik_path(poses, q0=q, method="analytic")
+        assert held.method == "analytic" and "panda_joint7" in held.message  # joint 7 held at q0
+        np.testing.assert_array_equal(held.q[:, 6], q[6])
+        check_continuity(panda, held, poses, columns=slice(0, 6))  # the bound of the six joints that move
 
 
 def test_the_report_names_unreachable_and_singular_stretches(ur5):

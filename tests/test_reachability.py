@@ -65,6 +65,13 @@ def test_each_cell_is_the_analytic_verdict(ur5, ur5_map):
     assert (m.lookup(positions) >= 0).all()
 
 
+def test_auto_is_analytic_only_where_no_joint_is_held():
+    panda = kin.load("panda")  # 7 chain joints: an analytic solve would hold one, so the map would not be exact
+    assert kin.workspace.reachability_map(panda, 0.6, 2, rng=0, scheduler="sync").method == "dls"
+    held = kin.workspace.reachability_map(panda, 0.6, 2, rng=0, scheduler="sync", method="analytic")
+    assert held.method == "analytic"  # asked for: joint 7 held, a lower bound like the numerical map
+
+
 def test_numerical_map_is_a_lower_bound_of_the_analytic_one(ur5, ur5_map):
     numerical = kin.workspace.reachability_map(ur5, RESOLUTION, ORIENTATIONS, rng=0, method="dls")
     np.testing.assert_array_equal(numerical.centers, ur5_map.centers)

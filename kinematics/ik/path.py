@@ -171,7 +171,9 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     q0 : array_like, shape (dof,), optional
         The configuration [rad or m] the path starts near.
     method : {"auto", "analytic", "dls", "pinv", "transpose"}, default "auto"
-        ``"auto"``: analytic where the arm has a decomposition, else ``"dls"``; or a method of ``robot.ik``.
+        ``"auto"``: analytic where the arm has a decomposition with no joint held (``fixed`` may hold the
+        redundant ones), else ``"dls"``; or a method of ``robot.ik``. ``"analytic"`` on a redundant arm without
+        ``fixed`` holds its last chain joints at their ``q0`` values and says so in the report.
     tol : float, default 1e-6
         Tolerance [m, rad] on both errors of each pose.
     fixed : dict of str to float, optional
@@ -208,6 +210,10 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     chain, note = None, ""
     if method in ("auto", "analytic"):
         held, values, note = held_values(robot, fid, q_prev, pairs)
+        if method == "auto" and note and not pairs:  # redundant: a joint held at q0 loses the poses that move it
+            held, values, note = (), (), ""
+            method = "dls"
+    if method in ("auto", "analytic"):
         try:
             chain = analytic_chain(robot, fid, held)
             chain.solver(values)

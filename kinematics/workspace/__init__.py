@@ -233,3 +233,6 @@ def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) ->
 from .reachability import BasePlacements as BasePlacements  # noqa: E402  (§3.8.1 by inverse kinematics, on dask)
 from .reachability import ReachabilityMap as ReachabilityMap  # noqa: E402
 from .reachability import reachability_map as reachability_map  # noqa: E402
+
+__all__ = ["DEXTERITY_ANGLE", "REFERENCE_ORIENTATIONS", "BasePlacements", "DexterityMap", "ReachabilityMap",
+           "dexterity_map", "dexterous_workspace", "plot_workspace", "reachability_map", "sample_workspace"]

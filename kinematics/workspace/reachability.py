@@ -13,8 +13,9 @@ attains; every voxel holding one, and its 26 neighbours (so the boundary is not 
 The orientations. A super-Fibonacci spiral (Alexa, CVPR 2022): K unit quaternions whose rotations cover
 SO(3) nearly uniformly, deterministic, the same for every voxel.
 
-The solver. ``robot.ik_batch(..., method="analytic")`` where the arm has an analytic decomposition
-(:mod:`kinematics.ik.analytic`): a query is reached exactly when a branch within the limits exists. Else the
+The solver. ``robot.ik_batch(..., method="analytic")`` where the arm has an analytic decomposition with no
+joint held (:mod:`kinematics.ik.analytic`): a query is reached exactly when a branch within the limits exists.
+Else (a redundant arm such as the Panda, whose analytic solve would hold a joint, or no decomposition) the
 numerical ``robot.ik_batch`` with a bounded budget per query (``max_iter`` steps and ``restarts`` extra
 starts): *a numerical failure does not prove a voxel unreachable*, so numerical maps are lower bounds.
 On the UR5 both can be compared cell by cell (``benchmarks/ik.py`` does; the agreement is quoted there).
@@ -227,7 +228,9 @@ class ReachabilityMap:
         grid of ``spacing`` in x and y, within the arm's reach (the farthest voxel centre plus one
         ``resolution``) of every target, each with ``yaws`` headings about z. A candidate is kept if every
         target, expressed in its frame, falls on a reached (voxel, nearest orientation) cell; the kept ones
-        are ranked by the least reachability among the targets' voxels.
+        are ranked by the least reachability among the targets' voxels. The cells stand for their centres and
+        nearest orientations, so a placement is a candidate to confirm by IK from it (some fail at a coarse
+        ``resolution``; finer maps make more of them exact).
 
         Parameters
         ----------
@@ -497,7 +500,9 @@ def reach_chunk(blob: bytes, frame: str, centers: NDArray[np.float64], orientati
     return success.reshape(m, k)
 
 
-def _analytic_available(robot: Robot, frame: str | None) -> bool:
+def _analytic_held(robot: Robot, frame: str | None) -> tuple[int, ...] | None:
+    """The chain joints an analytic solve of ``frame`` holds (none for a chain of at most six joints), or None
+    where no analytic decomposition is known."""
     from ..ik.analytic import analytic_chain, chain_joints, redundant_hold
 
     fid = robot.frame_id(frame)
@@ -506,8 +511,8 @@ def _analytic_available(robot: Robot, frame: str | None) -> bool:
         chain = analytic_chain(robot, fid, held)
         chain.solver(tuple(0.0 for _ in held))
     except KinematicsError:
-        return False
-    return True
+        return None
+    return held
 
 
 def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int = 50, frame: str | None = None,
@@ -540,7 +545,9 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
         Draws the voxels and the seeds of the numerical restarts: the same ``rng`` (and ``chunk``) gives the
         same map on any engine.
     method : {"auto", "analytic", "dls", "pinv", "transpose"}, default "auto"
-        ``"auto"`` is ``"analytic"`` where the arm has an analytic decomposition, else ``"dls"``.
+        ``"auto"`` is ``"analytic"`` where the arm has an analytic decomposition with no joint held (a chain
+        of at most six joints), else ``"dls"``. ``"analytic"`` on a redundant arm holds its last chain joints
+        at the value within their limits nearest 0, so its map is then a lower bound too.
     chunk : int, default 64
         Voxels per task (``CHUNK_VOXELS``), >= 1, each with all orientations.
     max_iter : int, default 40
@@ -584,9 +591,10 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     fid = robot.frame_id(frame)
     name = robot.model.frames[fid].name
     generator = check_rng(rng)
-    if method == "auto":
-        method = "analytic" if _analytic_available(robot, name) else "dls"
-    elif method == "analytic" and not _analytic_available(robot, name):
+    held = _analytic_held(robot, name) if method in ("auto", "analytic") else None
+    if method == "auto":  # analytic only where it is exact: no chain joint held
+        method = "analytic" if held == () else "dls"
+    elif method == "analytic" and held is None:
         raise KinematicsError(f"{robot.name}: no analytic solution is known for {name!r}; use method='dls'")
     centers = workspace_voxels(robot, resolution, name, generator)
     quats = super_fibonacci(orientations)

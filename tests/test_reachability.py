@@ -5,6 +5,8 @@ References: the analytic solver's verdict per (voxel, orientation) recomputed on
 two-process ``dask.distributed.LocalCluster`` started and stopped here.
 """
 
+import dataclasses
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -63,6 +65,13 @@ def test_each_cell_is_the_analytic_verdict(ur5, ur5_map):
     assert (m.lookup(positions) >= 0).all()
 
 
+def test_auto_is_analytic_only_where_no_joint_is_held():
+    panda = kin.load("panda")  # 7 chain joints: an analytic solve would hold one, so the map would not be exact
+    assert kin.workspace.reachability_map(panda, 0.6, 2, rng=0, scheduler="sync").method == "dls"
+    held = kin.workspace.reachability_map(panda, 0.6, 2, rng=0, scheduler="sync", method="analytic")
+    assert held.method == "analytic"  # asked for: joint 7 held, a lower bound like the numerical map
+
+
 def test_numerical_map_is_a_lower_bound_of_the_analytic_one(ur5, ur5_map):
     numerical = kin.workspace.reachability_map(ur5, RESOLUTION, ORIENTATIONS, rng=0, method="dls")
     np.testing.assert_array_equal(numerical.centers, ur5_map.centers)
@@ -115,6 +124,9 @@ def test_base_placements_find_the_base_the_targets_were_made_from(ur5_map):
         assert (m.lookup(inside[:, :3, 3]) >= 0).all()
     far = m.base_placements(kin.make_transform(p=[0.0, 0.0, 5.0])[None])  # 5 m up: no base reaches it
     assert len(far) == 0
+    empty = dataclasses.replace(m, centers=np.empty((0, 3)), reachability=np.empty(0),
+                                reached=np.empty((0, len(m.orientations)), dtype=bool))
+    assert len(empty) == 0 and len(empty.base_placements(targets)) == 0  # no voxel: no placement
 
 
 def test_slices_plots_and_viewer_colours(ur5_map):

@@ -26,9 +26,9 @@ branches of all targets).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Mapping
+from collections.abc import Callable, Mapping
 from math import inf
-from typing import Any, Protocol, TypeVar, cast
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -39,7 +39,6 @@ from ..validation import check_array, check_choice, check_count, check_rng, chec
 from .analytic import (
     BATCH_THREADS,
     MAX_JOINTS,
-    AnalyticRobot,
     analytic_chain,
     chain_joints,
     check_fixed,
@@ -48,6 +47,7 @@ from .analytic import (
     redundant_hold,
 )
 from .collision import check_collision_free
+from .protocols import IKRobot
 from .result import IKBatchResult
 from .solver import (
     DAMPING,
@@ -73,36 +73,25 @@ single-target solver (its own seed table and restarts): a batched pass costs abo
 for hundreds."""
 STEP_LIMIT = 1e6
 """[rad² or m²] An undamped step longer than this, or not finite, is taken again with damping: J was singular."""
-_T = TypeVar("_T")
-
-
-class ChainLike(Protocol):
-    @property
-    def has_jacobians(self) -> bool: ...
-
-    def poses_and_jacobians(self, Q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
-
-
-class BatchRobot(AnalyticRobot, Protocol):
-    """What the batched solver uses of a :class:`~kinematics.robot.Robot`."""
-
-    @property
-    def joint_names(self) -> list[str]: ...
-
-    def chain_fk(self, frame: str | None = ...) -> ChainLike: ...
-
-    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
-
-    def thread_cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T: ...
-
-    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
 
 
 def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
-    """World-axes rotation vectors (N, 3) of R_target Rᵀ (the log map, angles in [0, π]).
+    """World-axes rotation vectors of ``R_target Rᵀ``: the log map, angles in [0, π].
 
     θ = atan2(‖v‖, (tr E − 1)/2) with v = vee(E − Eᵀ)/2 = sin θ · axis; near a half turn (θ > 3 rad), where v
     loses the axis, the quaternion route (Shepperd's method) is taken instead.
+
+    Parameters
+    ----------
+    R_target : ndarray, shape (N, 3, 3)
+        Target orientations.
+    R : ndarray, shape (N, 3, 3)
+        Current orientations.
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        ``θ · axis`` [rad] of each rotation from ``R`` to ``R_target``, in world axes.
     """
     E = R_target @ R.transpose(0, 2, 1)
     v = np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=1)
@@ -121,9 +110,23 @@ def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDA
 
 
 def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """x (n, m) with A x = b for n symmetric positive definite A (n, m, m), by Cholesky factorisations done
-    entry by entry over all n at once (each step one numpy operation on n numbers: for a few hundred systems
-    of size 6 far cheaper than a LAPACK call per system)."""
+    """Solve n symmetric positive definite systems ``A x = b`` at once, by Cholesky factorisations.
+
+    The factorisations are done entry by entry over all n systems together (each step one numpy operation on
+    n numbers): for a few hundred systems of size 6 far cheaper than a LAPACK call per system.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, m, m)
+        Symmetric positive definite matrices.
+    b : ndarray, shape (n, m)
+        Right-hand sides.
+
+    Returns
+    -------
+    ndarray, shape (n, m)
+        The solutions x.
+    """
     n, m = b.shape
     a = np.ascontiguousarray(A.transpose(1, 2, 0))
     L: list[list[NDArray[np.float64]]] = [[a[0][0]] * m for _ in range(m)]
@@ -160,8 +163,28 @@ SPD_VECTORISED_FROM = 48
 """Systems solved at once from which :func:`spd_solve` beats numpy's (LAPACK per system) solve."""
 
 
-def check_q0_batch(robot: BatchRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
-    """``q0`` as (n, dof): None stays None, one configuration is repeated, (n, dof) is taken as it is."""
+def check_q0_batch(robot: IKRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
+    """The ``q0`` of a batch as one start per target.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    q0 : array_like, shape (dof,) or (n, dof), or None
+        One configuration [rad or m] for every target, one per target, or None.
+    n : int
+        The number of targets.
+
+    Returns
+    -------
+    ndarray, shape (n, dof), or None
+        The starts (a copy); None when ``q0`` is None.
+
+    Raises
+    ------
+    KinematicsError
+        If ``q0`` is not finite or of neither shape.
+    """
     if q0 is None:
         return None
     Q0 = check_array(q0, "q0", (robot.dof,))
@@ -180,7 +203,7 @@ def _lapack_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.
 class _Limits:
     """The robot's limits in user coordinates, with the projection of :mod:`kinematics.ik.solver`."""
 
-    def __init__(self, robot: BatchRobot) -> None:
+    def __init__(self, robot: IKRobot) -> None:
         coordinates = robot.coordinates
         self.lower, self.upper = coordinates.lower.copy(), coordinates.upper.copy()
         angular = np.zeros(robot.dof, dtype=bool)
@@ -207,23 +230,68 @@ class _Limits:
         return np.clip(Q, lo, hi, out=Q)
 
 
-def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+# robot is the self of the method Robot.ik_batch: the docstring documents the parameters after it
+def solve_ik_batch(robot: IKRobot, targets: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                    method: str = "dls", tol: float = 1e-6, max_iter: int | None = None, restarts: int | None = None,
                    respect_limits: bool = True, rng: int | np.random.Generator | None = None, *,
                    orientation_tol: float | None = None, fixed: Mapping[str, float] | None = None,
                    damping: float | None = None, patience: int | None = None,
-                   collision_free: bool = False) -> IKBatchResult:
-    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N ``targets``.
+                   collision_free: bool = False) -> IKBatchResult:  # numpydoc ignore=PR01
+    """Joint coordinates that put ``frame`` (default ``robot.ee_frame``) at each of N targets.
 
-    ``targets``: (N, 4, 4) poses or (N, 3) positions, in the world. ``q0``: None (seed table), one
-    configuration (dof,) for all, or (N, dof). Every keyword means what it means in ``robot.ik``; ``fixed`` =
-    {joint name: value} holds joints (their columns are left out of every step; ``"analytic"``: EAIK's held
-    axes, and a redundant arm without it holds its last chain joints at their ``q0`` values). ``restarts``
-    counts extra random starts for the targets that failed (default :data:`BATCH_RESTARTS`).
-    ``collision_free=True``: a solution in self-collision is solved again, one by one, by ``robot.ik`` with
-    ``collision_free=True`` (the same method), and ``IKBatchResult.in_collision`` reports every returned q.
-    Returns an :class:`IKBatchResult`; an unreachable target gives ``success=False``, never an exception. The
-    algorithm is in the module docstring.
+    Bound as ``robot.ik_batch(targets, frame=None, q0=None, method="dls", tol=1e-6, ...)``: the loop of
+    ``robot.ik`` (chapter §3.9.3, steps 1–5) vectorised over the targets, as the module docstring describes.
+    An unreachable target gives ``success=False`` in its row, never an exception.
+
+    Parameters
+    ----------
+    targets : array_like, shape (N, 4, 4) or (N, 3)
+        Homogeneous transforms (seed Eq. 3.133) of the frame in the world, or positions [m].
+    frame : str, optional
+        The frame solved for; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,) or (N, dof), optional
+        First starts [rad or m]: one for all targets or one per target; None takes the seed table's nearest
+        entry per target.
+    method : {"dls", "pinv", "transpose", "analytic"}, default "dls"
+        As in ``robot.ik``; ``"analytic"`` (poses only) takes, per target, the verified analytic branch nearest
+        its ``q0`` (EAIK's batched call).
+    tol : float, default 1e-6
+        Tolerance [m] on the position error and, unless ``orientation_tol`` is given, [rad] on the
+        orientation error.
+    max_iter : int, optional
+        Steps per start; None is the method's default of ``robot.ik``.
+    restarts : int, optional
+        Extra random starts for the targets whose start failed; None is ``BATCH_RESTARTS`` (20).
+    respect_limits : bool, default True
+        Project every iterate onto the joint limits.
+    rng : int or numpy.random.Generator, optional
+        Draws the random starts.
+    orientation_tol : float, optional
+        Tolerance [rad] on the orientation error; None is ``tol``.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` of joints held (their columns are left out of every step; for ``"analytic"``
+        EAIK's held axes). A redundant arm solved analytically without it holds its last chain joints at their
+        ``q0`` values.
+    damping : float, optional
+        The weight w in the damping λ² = w·½‖e‖² of ``"dls"``; None is the default of ``robot.ik``.
+    patience : int, optional
+        Steps without a 10 % drop of ‖e‖ after which a target's start ends; None is the method's default.
+    collision_free : bool, default False
+        Solve again, one by one with ``robot.ik(..., collision_free=True)`` and the same method, every solution
+        in self-collision; ``IKBatchResult.in_collision`` then reports every returned q.
+
+    Returns
+    -------
+    IKBatchResult
+        ``q`` (N, dof), ``success`` (N,), ``iterations`` (N,), ``position_error`` (N,) [m],
+        ``orientation_error`` (N,) [rad], ``message`` and ``in_collision``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``targets`` is not (N, 4, 4) or (N, 3) finite numbers (``"analytic"`` needs poses), ``frame`` is
+        unknown, ``q0`` has a wrong shape, ``method`` is not one of the choices, a tolerance or count is out of
+        range, or ``fixed`` names an unknown joint.
     """
     collision_free = check_collision_free(collision_free)
     result = _solve_batch(robot, targets, frame, q0, method, tol, max_iter, restarts, respect_limits, rng,
@@ -234,12 +302,12 @@ def solve_ik_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None = No
                            rng, orientation_tol, fixed, damping, patience)
 
 
-def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.float64], frame: str | None,
+def _collision_free(robot: IKRobot, result: IKBatchResult, T: NDArray[np.float64], frame: str | None,
                     q0: ArrayLike | None, method: str, tol: float, max_iter: int | None, respect_limits: bool,
                     rng: int | np.random.Generator | None, orientation_tol: float | None,
                     fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
     """``result`` with its solutions in self-collision solved again by ``robot.ik(..., collision_free=True)``."""
-    colliding = robot.in_collision_batch(result.q)  # type: ignore[attr-defined]  # a Robot has it
+    colliding = robot.in_collision_batch(result.q)
     q, success, iterations = result.q.copy(), result.success.copy(), result.iterations.copy()
     position_error, orientation_error = result.position_error.copy(), result.orientation_error.copy()
     Q0 = check_q0_batch(robot, q0, len(T))
@@ -247,10 +315,10 @@ def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.floa
     for i in retried:
         start = None if Q0 is None else Q0[i]
         if method == "analytic":
-            again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,  # type: ignore[arg-type]
+            again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,
                              collision_free=True)
         else:
-            again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,  # type: ignore[arg-type]
+            again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,
                              rng, orientation_tol=orientation_tol, damping=damping, patience=patience,
                              collision_free=True)
         q[i], success[i] = again.q, again.success and not again.in_collision
@@ -263,7 +331,7 @@ def _collision_free(robot: BatchRobot, result: IKBatchResult, T: NDArray[np.floa
                          in_collision=colliding)
 
 
-def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
+def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
                  tol: float, max_iter: int | None, restarts: int | None, respect_limits: bool,
                  rng: int | np.random.Generator | None, orientation_tol: float | None,
                  fixed: Mapping[str, float] | None, damping: float | None, patience: int | None) -> IKBatchResult:
@@ -295,7 +363,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
     use_limits = bool(respect_limits) and limits.limited
     if Q0 is None:
         pose = T.ndim == 3
-        table = chain(robot, fid).seed_table  # type: ignore[arg-type]  # a Robot is both protocols
+        table = chain(robot, fid).seed_table
         table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, TABLE_STARTS)
         Q = table_seeds[0].copy()
     else:
@@ -308,14 +376,13 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
     free[[u for u, _ in pairs]] = False
     solver = _Descent(robot, robot.model.frames[fid].name, T, method, tol_p, tol_o, damping, patience, max_iter,
                       limits if use_limits else None, free)
-    if restarts and generator is None:
+    if generator is None:
         generator = np.random.default_rng()
-
 
     def restart(targets: NDArray[np.intp], starts: NDArray[np.int64]) -> NDArray[np.float64]:
         """New starts for ``targets`` that have made ``starts`` starts: the seed table's next entries for the
         first TABLE_STARTS (as robot.ik), then random configurations within the limits; held joints kept."""
-        start = robot.coordinates.sample(generator, len(targets))  # type: ignore[attr-defined]  # Coordinates
+        start = robot.coordinates.sample(generator, len(targets))
         if Q0 is None:  # the next entries of the seed table (q0, when given, counts as the table's first)
             for rank in range(1, TABLE_STARTS):
                 use = starts == rank
@@ -326,7 +393,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
 
     if not pairs:
         def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int]:
-            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,  # type: ignore[arg-type]
+            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,
                               generator, orientation_tol=tol_o, damping=damping, patience=patience)
             return result.q, result.success, result.iterations
 
@@ -347,7 +414,7 @@ def _solve_batch(robot: BatchRobot, targets: ArrayLike, frame: str | None, q0: A
 class _Descent:
     """One start for a set of targets: the vectorised loop of steps 5, 2, 1, 3, 4 (see the module docstring)."""
 
-    def __init__(self, robot: BatchRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
+    def __init__(self, robot: IKRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
                  tol_o: float, damping: float, patience: int, max_iter: int, limits: _Limits | None,
                  free: NDArray[np.bool_]) -> None:
         self.robot, self.frame, self.method = robot, frame, method
@@ -393,7 +460,7 @@ class _Descent:
             H, J = self.poses_and_jacobians(Q)
             ep = self.p_target[active] - H[:, :3, 3]
             if self.pose:
-                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]
+                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]  # pose: R_target is set
                 e = np.concatenate([ep, er], axis=1)
                 oe2 = np.einsum("ni,ni->n", er, er)
             else:
@@ -483,10 +550,31 @@ class _Descent:
         return limits.project(new)
 
 
-def analytic_batch(robot: BatchRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
+def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
                    pairs: tuple[tuple[int, float], ...], threads: int = BATCH_THREADS) -> IKBatchResult:
-    """``method="analytic"`` for N poses: per target the verified branch nearest its ``q0`` row (0 without q0);
-    EAIK's batched call runs on ``threads`` threads."""
+    """``method="analytic"`` for N poses: per target, the verified analytic branch nearest its start.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    T : ndarray, shape (N, 4, 4)
+        Target poses of the frame, in the world.
+    fid : int
+        Pinocchio frame index.
+    Q0 : ndarray, shape (N, dof), or None
+        The configuration each branch should be nearest; None is the zero configuration.
+    pairs : tuple of (int, float)
+        Held joints as (user index, value) pairs.
+    threads : int, default BATCH_THREADS
+        Worker threads of EAIK's batched call.
+
+    Returns
+    -------
+    IKBatchResult
+        ``iterations`` 0; ``success`` False (with the start) where no branch reaches the target within the
+        limits.
+    """
     n = len(T)
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)

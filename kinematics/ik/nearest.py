@@ -11,7 +11,6 @@ the same angle of ``q0`` (so a joint with ±2π limits never jumps by a turn), t
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -19,22 +18,37 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_transform
-from .analytic import MAX_JOINTS, AnalyticRobot, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
+from .analytic import MAX_JOINTS, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
 from .collision import collision_free_mask
+from .protocols import IKRobot
 from .result import IKResult
 
 
-class NamedRobot(AnalyticRobot, Protocol):
-    @property
-    def joint_names(self) -> list[str]: ...
-
-    def check_q(self, q: ArrayLike, name: str = ...) -> NDArray[np.float64]: ...
-
-
-def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
+def held_values(robot: IKRobot, fid: int, q0: NDArray[np.float64] | None,
                 pairs: tuple[tuple[int, float], ...]) -> tuple[tuple[int, ...], tuple[float, ...], str]:
-    """The held joints (user indices, sorted) and their values for an analytic solve near ``q0``, and a note
-    naming the joints held because the arm is redundant (empty if none)."""
+    """The joints held in an analytic solve near ``q0``, their values, and a note on the redundant ones.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame solved for.
+    q0 : ndarray, shape (dof,), or None
+        The configuration the solution should be near; None holds the redundant joints at the value within
+        their limits nearest 0.
+    pairs : tuple of (int, float)
+        ``fixed`` as (user index, value) pairs (:func:`~kinematics.ik.analytic.check_fixed`).
+
+    Returns
+    -------
+    held : tuple of int
+        User indices of the held joints, sorted.
+    values : tuple of float
+        Their values [rad or m], in the same order.
+    note : str
+        A note naming the joints held because the arm has more than six joints on the chain (empty if none).
+    """
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)
     lower, upper = robot.coordinates.lower, robot.coordinates.upper
@@ -52,19 +66,63 @@ def held_values(robot: NamedRobot, fid: int, q0: NDArray[np.float64] | None,
 
 
 def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> int:
-    """Index of the row of ``rows`` (k ≥ 1, dof) nearest ``q0`` (0 when None), Euclidean."""
+    """Index of the row nearest ``q0`` (Euclidean in joint space).
+
+    Parameters
+    ----------
+    rows : ndarray, shape (k, dof)
+        Candidate configurations, ``k >= 1``.
+    q0 : ndarray, shape (dof,), or None
+        The reference configuration; None is the zero configuration.
+
+    Returns
+    -------
+    int
+        The index of the nearest row.
+    """
     if len(rows) == 1:
         return 0
     d = rows if q0 is None else rows - q0
     return int(np.argmin(np.einsum("ki,ki->k", d, d)))
 
 
-def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
+def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                 fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False) -> IKResult:
-    """The analytic branch nearest ``q0`` as an :class:`IKResult` (``iterations`` 0); ``success`` False with
-    ``q0`` (or the hold values) when no branch reaches ``target`` within the limits. With ``collision_free``,
-    the nearest branch free of self-collision (``success`` False, ``in_collision`` True, the nearest branch,
-    when every branch collides). See the module docstring."""
+    """The analytic branch nearest ``q0``, as an :class:`~kinematics.IKResult`.
+
+    This is ``robot.ik(target, method="analytic")``; the branches are those of
+    :func:`~kinematics.ik.ik_solutions` (chapter §3.8.2), chosen as the module docstring says.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    target : array_like, shape (4, 4)
+        The frame's pose in the world (a position alone has no analytic solution here).
+    frame : str, optional
+        The frame; None is ``robot.ee_frame``.
+    q0 : array_like, shape (dof,), optional
+        The configuration the solution should be nearest; None is the zero configuration.
+    fixed : dict of str to float, optional
+        ``{joint name: value}`` [rad or m] of chain joints to hold (a redundant arm).
+    tol : float, default 1e-6
+        Tolerance [m, rad] on both errors for ``success``.
+    collision_free : bool, default False
+        Return the nearest branch free of self-collision.
+
+    Returns
+    -------
+    IKResult
+        ``iterations`` 0. When no branch reaches the target within the limits: ``success`` False with ``q0``
+        (or the hold values). With ``collision_free`` and every branch colliding: ``success`` False,
+        ``in_collision`` True and the nearest branch.
+
+    Raises
+    ------
+    KinematicsError
+        If ``target`` is not a 4×4 homogeneous transform, ``frame``, ``q0`` or ``fixed`` is invalid, or the
+        robot has no known analytic decomposition for the frame.
+    """
     fid = robot.frame_id(frame)
     T = np.asarray(target, dtype=float) if not isinstance(target, np.ndarray) else target
     if T.shape != (4, 4):
@@ -77,7 +135,7 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
     rows = chain.solve(T, values, centre=q_start)
     colliding = None
     if collision_free and len(rows):
-        free = collision_free_mask(robot, rows)  # type: ignore[arg-type]  # a Robot is both protocols
+        free = collision_free_mask(robot, rows)
         if free.any():
             rows, colliding = rows[free], False
         else:
@@ -98,8 +156,27 @@ def analytic_ik(robot: NamedRobot, target: ArrayLike, frame: str | None = None, 
     return IKResult(q, success, 0, position_error, orientation_error, message + note, colliding)
 
 
-def pose_errors(robot: AnalyticRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
-    """Position error [m] and rotation angle [rad] of the frame at user ``q`` against ``T``."""
+def pose_errors(robot: IKRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.float64]) -> tuple[float, float]:
+    """Position and orientation errors of the frame at ``q`` against the pose ``T``.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index.
+    q : ndarray, shape (dof,)
+        Joint coordinates [rad or m].
+    T : ndarray, shape (4, 4)
+        The target pose, in the world.
+
+    Returns
+    -------
+    position_error : float
+        ``‖p_T − p(q)‖`` [m].
+    orientation_error : float
+        Angle [rad] of the rotation between the two orientations.
+    """
     H = robot.fk_batch(q[None], robot.model.frames[fid].name)[0]
     dp = T[:3, 3] - H[:3, 3]
     return float(np.sqrt(dp @ dp)), float(np.linalg.norm(pin.log3(T[:3, :3] @ H[:3, :3].T)))

@@ -28,13 +28,14 @@ on Python floats: for a dozen numbers it is cheaper than numpy.
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from math import atan2, cos, inf, sin
-from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
+
+from .protocols import IKRobot
 
 RANK_BINS = 4096
 """Resolution of the lookup from a target's first feature to its rank among the sorted entries."""
@@ -45,51 +46,26 @@ _ToolAxis = tuple[NDArray[np.float64], int]
 """(axis b in the frame's own axes (3,), user index) of a tool-roll joint: see :func:`_tool_axis`."""
 
 
-class JointLike(Protocol):
-    """How a joint appears among a robot's coordinates (:class:`kinematics.robot.coordinates.JointCoordinates`)."""
-
-    @property
-    def kind(self) -> str: ...
-
-    @property
-    def idx_q(self) -> int: ...
-
-    @property
-    def idx_v(self) -> int: ...
-
-    @property
-    def idx_user(self) -> int: ...
-
-    @property
-    def size(self) -> int: ...
-
-
-class SeedCoordinates(Protocol):
-    """What the seed table reads of a robot's coordinates (:class:`kinematics.robot.coordinates.Coordinates`)."""
-
-    @property
-    def joints(self) -> Sequence[JointLike]: ...
-
-
-class SeedRobot(Protocol):
-    """What the seed table uses of a :class:`~kinematics.robot.Robot` (a protocol: the algorithms never import
-    the robot package)."""
-
-    @property
-    def model(self) -> pin.Model: ...
-
-    @property
-    def coordinates(self) -> SeedCoordinates: ...
-
-    def fk_batch(self, Q: ArrayLike, frame: str | None = ...) -> NDArray[np.float64]: ...
-
-    def jacobian_batch(self, Q: ArrayLike, frame: str | None = ..., reference: str = ...) -> NDArray[np.float64]: ...
-
-
 class SeedTable:
-    """Configurations ``Q`` (K, dof) in user coordinates and the normalised poses of frame ``fid``."""
+    """Configurations in user coordinates and the normalised poses of one frame, searchable by target.
 
-    def __init__(self, robot: SeedRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    fid : int
+        Pinocchio frame index of the frame.
+    Q : ndarray, shape (K, dof)
+        The configurations [rad or m].
+    length : float
+        L [m], the weight of orientation against position in the distance.
+    window : int
+        Entries scanned per search.
+    conditioning : float
+        The weight w [m²] of the entries' −w·ln(manipulability) term in the distance.
+    """
+
+    def __init__(self, robot: IKRobot, fid: int, Q: NDArray[np.float64], length: float, window: int,
                  conditioning: float) -> None:
         self.length, self.window = length, window
         H = robot.fk_batch(Q, robot.model.frames[fid].name)
@@ -153,9 +129,22 @@ class SeedTable:
     def seeds(
         self, target: NDArray[np.float64], position: bool = True, rotation: bool = True
     ) -> Iterator[NDArray[np.float64]]:
-        """User configurations of the entries nearest ``target`` (4×4, or a 3-vector position), nearest first.
+        """User configurations of the entries nearest a target, nearest first.
 
-        ``position`` / ``rotation``: whether the target's position / orientation count.
+        Parameters
+        ----------
+        target : ndarray, shape (4, 4) or (3,)
+            A pose in the world, or a position [m].
+        position : bool, default True
+            Whether the target's position counts in the distance.
+        rotation : bool, default True
+            Whether the target's orientation counts (ignored for a position).
+
+        Yields
+        ------
+        ndarray, shape (dof,)
+            The next nearest entry [rad or m], turned by the base and tool symmetries onto the target (a new
+            array each time).
         """
         if target.shape == (4, 4):
             (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = target.tolist()
@@ -210,12 +199,27 @@ class SeedTable:
 
     def nearest(self, targets: NDArray[np.float64], position: bool = True, rotation: bool = True,
                 window: int | None = None, count: int = 1) -> NDArray[np.float64]:
-        """The first ``count`` seeds :meth:`seeds` gives, for N targets at once: user configurations
-        ``(count, N, dof)``, nearest first.
+        """The first ``count`` seeds that :meth:`seeds` gives, for N targets at once.
 
-        ``targets`` (N, 4, 4) poses or (N, 3) positions. The same features, symmetries and distance, vectorised
-        over the targets; each target scans the ``window`` entries (default the table's) nearest it in the
-        first feature.
+        The same features, symmetries and distance, vectorised over the targets.
+
+        Parameters
+        ----------
+        targets : ndarray, shape (N, 4, 4) or (N, 3)
+            Poses in the world, or positions [m].
+        position : bool, default True
+            Whether the targets' positions count.
+        rotation : bool, default True
+            Whether their orientations count (ignored for positions).
+        window : int, optional
+            Entries each target scans, nearest it in the first feature; None is the table's.
+        count : int, default 1
+            Seeds per target.
+
+        Returns
+        -------
+        ndarray, shape (count, N, dof)
+            User configurations [rad or m], nearest first.
         """
         n, dof = len(targets), self._dof
         if targets.ndim == 3:
@@ -280,7 +284,7 @@ class SeedTable:
         return [[cs * x + sn * y, cs * y - sn * x, z] for x, y, z in vectors], azimuth
 
 
-def _log_manipulability(robot: SeedRobot, fid: int, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+def _log_manipulability(robot: IKRobot, fid: int, Q: NDArray[np.float64]) -> NDArray[np.float64]:
     """ln m (K,) at the user configurations ``Q`` (K, dof), m = √det(J Jᵀ) of the frame's Jacobian
     (√det(JᵀJ) with fewer than six joints); at a singularity, a floor of ln 1e-12."""
     J = robot.jacobian_batch(Q, robot.model.frames[fid].name)
@@ -299,7 +303,7 @@ def _normal(b: NDArray[np.float64]) -> NDArray[np.float64]:
     return e / np.linalg.norm(e)
 
 
-def _chain_ends(robot: SeedRobot, fid: int) -> tuple[int, int]:
+def _chain_ends(robot: IKRobot, fid: int) -> tuple[int, int]:
     """Pinocchio indices of the first and the last joint on the way from the root to frame ``fid`` (0, 0 if none)."""
     model = robot.model
     last = first = model.frames[fid].parentJoint
@@ -308,7 +312,7 @@ def _chain_ends(robot: SeedRobot, fid: int) -> tuple[int, int]:
     return first, last
 
 
-def _base_axis(robot: SeedRobot, fid: int) -> _BaseAxis | None:
+def _base_axis(robot: IKRobot, fid: int) -> _BaseAxis | None:
     """(basis [u, v, a] (3, 3), point c (3,), user index) of the first joint on the way to frame ``fid``
     if it is revolute or continuous (its axis a through c is fixed in the world), else None."""
     first, _ = _chain_ends(robot, fid)
@@ -330,7 +334,7 @@ def _base_axis(robot: SeedRobot, fid: int) -> _BaseAxis | None:
     return np.column_stack([u, np.cross(a, u), a]), c, joint.idx_user
 
 
-def _tool_axis(robot: SeedRobot, fid: int, base: _BaseAxis | None) -> _ToolAxis | None:
+def _tool_axis(robot: IKRobot, fid: int, base: _BaseAxis | None) -> _ToolAxis | None:
     """(axis b in the frame's own axes (3,), user index) of the frame's parent joint if it is revolute
     or continuous, is not the base joint, and its axis passes through the frame's origin; else None."""
     first, last = _chain_ends(robot, fid)

@@ -450,13 +450,13 @@ def main(argv=None) -> int:
         batch_rows(args.seed, args.batch_n)
         analytic_rows(args.seed, 1000)
         reach_rows(args.seed, args.reach_queries)
-        if args.baseline:
-            baseline_rows(args.baseline, args.seed, 500)
         print("\ngoals: " + ", ".join(f"{label}: {'met' if met else 'MISSED'}" for label, met in goals))
         failed |= not all(met for _, met in goals)
         if args.only == "scale":
             return 1 if failed else 0
 
+    if args.baseline:
+        baseline_rows(args.baseline, args.seed, 500)
     print(f"{args.n} random reachable targets per robot, joint limits on, verified to {TOL:g} m / {TOL:g} rad")
     if rtb is None:
         print("Robotics Toolbox for Python: not installed (see the commands at the top of this file)")

@@ -235,6 +235,8 @@ def test_ik_analytic_holds_the_redundant_joint_at_q0_and_says_so():
 @pytest.mark.parametrize("target, fixed, match", [
     (np.full((4, 4), np.nan), None, "target"),
     (np.eye(3), None, "target"),
+    ([0.4, 0.1, 0.3], None, r"one 4×4 pose; got shape \(3,\) \(robot.ik takes a position"),
+    (np.tile(np.eye(4), (2, 1, 1)), None, r"one 4×4 pose; got shape \(2, 4, 4\).*ik_batch"),
     (np.eye(4), {"no_such_joint": 0.0}, "fixed must name joints"),
     (np.eye(4), {"shoulder_pan_joint": np.inf}, "fixed"),
     (np.eye(4), [("shoulder_pan_joint", 0.0)], "fixed must be a dict"),

@@ -615,9 +615,14 @@ def ik_solutions(robot: IKRobot, target: ArrayLike, frame: str | None = None,
     """
     fid = robot.frame_id(frame)
     pairs = check_fixed(robot, fixed)
+    try:
+        shape = None if isinstance(target, (str, bytes)) else np.shape(target)
+    except ValueError:  # ragged: check_transform says so
+        shape = None
+    if shape == (3,) or (shape is not None and len(shape) == 3 and shape[1:] == (4, 4)):
+        raise KinematicsError(f"target must be one 4×4 pose; got shape {shape} (robot.ik takes a position, "
+                              "robot.ik_batch many poses)")
     T = check_transform(target, "target")
-    if T.ndim != 2:
-        raise KinematicsError(f"target must be one 4×4 pose; got shape {T.shape} (ik_batch takes many)")
     if verify is not True and verify is not False:
         raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
     collision_free = check_collision_free(collision_free)

@@ -168,6 +168,16 @@ def test_planar_chains_2r_and_3r():
     assert contains(rows, matching[0])
 
 
+def test_a_least_squares_row_that_is_nearly_exact_is_polished_and_kept():
+    ur5 = kin.load("ur5")
+    q = ur5.random_q(2)
+    q[2], q[4] = 0.0, 1e-6  # elbow stretched, wrist nearly singular: EAIK flags a row least squares, exact to ~1e-10
+    T = ur5.fk(q)
+    rows = ur5.ik_solutions(T)  # (EAIK's read-only array once made the polished row fail to be written back)
+    check_rows(ur5, rows, T)
+    assert len(rows) == len(ur5.ik_solutions(T, verify=False)) + 1
+
+
 def test_out_of_reach_gives_no_rows():
     ur5 = kin.load("ur5")
     far = kin.make_transform(p=[2.0, 0.0, 0.3])

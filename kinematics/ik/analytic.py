@@ -35,8 +35,8 @@ equal mod 2π (within :data:`DUPLICATE_TOL`) are kept once. An unreachable targe
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from itertools import pairwise
 from math import dist, hypot, pi, sqrt, tau
+from operator import sub
 from typing import Any
 
 import eigenpy
@@ -65,6 +65,9 @@ BATCH_THREADS = 2
 """Worker threads EAIK's batched call uses (this machine's cores)."""
 _SOLVER_CACHE = 64
 """Solvers kept per chain for distinct values of the held joints."""
+_FEW_ROWS = 64
+"""Below this many configurations, Pinocchio's forward kinematics one by one is cheaper than one batched call
+(whose fixed cost is about that of a hundred single ones)."""
 
 
 def hold_value(lower: float, upper: float) -> float:
@@ -89,8 +92,8 @@ def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: N
                     centre: NDArray[np.float64] | float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Angles moved by whole turns to their representatives within the limits nearest a centre.
 
-    The representative nearest the centre is c + wrap(θ − c); if it lies below the limits, every one inside
-    lies above it and the first turn up that enters is the nearest (likewise from above).
+    The representative nearest the centre is c + wrap(θ − c) (θ itself when |θ − c| <= π); if it lies below the
+    limits, every one inside lies above it and the first turn up that enters is the nearest (likewise from above).
 
     Parameters
     ----------
@@ -110,15 +113,23 @@ def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: N
     inside : ndarray of bool, shape (...)
         Per row, whether every angle could be brought within its limits.
     """
-    w = np.remainder(Q - centre + pi, tau)
-    w += centre - pi
+    w = Q - centre
+    if w.size and np.abs(w).max() <= pi:  # the usual case: every angle within half a turn of the centre is its own
+        w = np.array(Q, dtype=np.float64)
+    else:
+        w += pi
+        np.remainder(w, tau, out=w)
+        w += centre - pi
     fits = (w >= lower) & (w <= upper)
     if fits.all():
         return w, np.asarray(fits.all(axis=-1))
-    below, above = w < lower, w > upper
-    w = np.where(below, w + tau * np.ceil((lower - w) / tau), w)
-    w = np.where(above, w - tau * np.ceil((w - upper) / tau), w)
-    return w, np.all((w >= lower) & (w <= upper), axis=-1)
+    out = ~fits  # only the angles outside are turned
+    x, lo, hi = w[out], np.broadcast_to(lower, w.shape)[out], np.broadcast_to(upper, w.shape)[out]
+    below, above = x < lo, x > hi
+    x = np.where(below, x + tau * np.ceil((lo - x) / tau), x)
+    x = np.where(above, x - tau * np.ceil((x - hi) / tau), x)
+    w[out], fits[out] = x, (x >= lo) & (x <= hi)
+    return w, np.all(fits, axis=-1)
 
 
 def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[np.float64]:
@@ -141,8 +152,8 @@ def distinct(rows: NDArray[np.float64], tol: float = DUPLICATE_TOL) -> NDArray[n
         The distinct rows in their order, ``m <= k`` (``rows`` itself when all are distinct).
     """
     # a quick necessary test first: rows within tol of each other have keys w·row within tol·Σw of each other
-    keys = sorted((rows @ _KEY_WEIGHTS[: rows.shape[1]]).tolist())
-    if all(b - a >= tol * _KEY_SPAN for a, b in pairwise(keys)):
+    keys = sorted(rows.dot(_KEY_WEIGHTS[: rows.shape[1]]).tolist())
+    if len(keys) < 2 or min(map(sub, keys[1:], keys)) >= tol * _KEY_SPAN:
         return rows
     kept: list[list[float]] = []
     keep = []
@@ -398,11 +409,15 @@ class AnalyticChain:
         Q = solution.Q
         if len(Q) == 0:
             return np.empty((0, self.dof))
-        rows, inside = self.assemble(Q, values, centre)
-        least_squares = np.asarray(solution.is_LS, dtype=bool)
+        least_squares = solution.is_LS.tolist()  # a dozen flags: cheaper as Python bools
+        if centre is None and self._full_turns and self._whole and np.abs(Q).max() <= pi:
+            rows, keep = Q, [True] * len(Q)  # the usual case: EAIK's angles are the representatives nearest 0
+        else:
+            rows, inside = self.assemble(Q, values, centre)
+            keep = inside.tolist()
         if not verify:
-            keep = inside & ~least_squares
-            rows = rows if keep.all() else rows[keep]
+            keep = [fits and not ls for fits, ls in zip(keep, least_squares, strict=True)]
+            rows = rows if all(keep) else rows[keep]
             return distinct(rows) if len(rows) > 1 else rows
         if data is None:
             data = self.robot.data
@@ -410,29 +425,32 @@ class AnalyticChain:
         # Pinocchio's SE3.isApprox(M, prec) bounds ‖ΔR‖_F by prec·‖R‖_F = prec·√3 and ‖Δp‖ by prec·‖p‖: with this
         # prec, passing it implies every entry of ΔH within FK_TOL (a failure is checked entry by entry)
         prec = FK_TOL / max(SQRT3, hypot(T[0, 3], T[1, 3], T[2, 3]))
-        if not least_squares.any() and inside.all():  # the usual case: every row exact and within the limits
-            keep = [self._reproduces(row, target, T, prec, data) for row in rows]
+        model, fid, same_q = self.model, self.fid, self.same_q
+        if same_q and all(keep) and True not in least_squares:  # the usual case: every row exact and within the limits
+            keep = []
+            for row in rows:  # by Pinocchio's forward kinematics, one call per row (the cheapest way in Python)
+                forwardKinematics(model, data, row)
+                M = updateFramePlacement(model, data, fid)
+                keep.append(M.isApprox(target, prec) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL)
         else:
-            keep = inside.tolist()
-            for i, ls in enumerate(least_squares.tolist()):
-                if ls:  # polished (then checked again) or dropped
-                    fits, keep[i] = keep[i], False
-                    if fits and self.residual(rows[i], T, data) <= POLISH_BELOW:
-                        polished = self.polish(rows[i], T, data)
-                        if polished is not None:
-                            row, ok = self.assemble(polished[None, self.chain], values, centre)
-                            rows[i], keep[i] = row[0], bool(ok[0])
-                elif keep[i]:
-                    keep[i] = self._reproduces(rows[i], target, T, prec, data)
+            for i, row in enumerate(rows):
+                if not keep[i]:
+                    continue
+                forwardKinematics(model, data, row if same_q else self.robot.coordinates.to_pinocchio(row))
+                M = updateFramePlacement(model, data, fid)
+                if not least_squares[i]:
+                    keep[i] = M.isApprox(target, prec) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL
+                    continue
+                keep[i] = False  # a least-squares row: polished (then checked again) or dropped
+                if float(np.abs(M.homogeneous - T).max()) <= POLISH_BELOW:
+                    polished = self.polish(row, T, data)
+                    if polished is not None:
+                        new, ok = self.assemble(polished[None, self.chain], values, centre)
+                        if not rows.flags.writeable:  # EAIK's own array (the usual case above) is read-only
+                            rows = rows.copy()
+                        rows[i], keep[i] = new[0], bool(ok[0])
         rows = rows if all(keep) else rows[keep]
         return distinct(rows) if len(rows) > 1 else rows
-
-    def _reproduces(self, q: NDArray[np.float64], target: pin.SE3, T: NDArray[np.float64], prec: float,
-                    data: pin.Data) -> bool:
-        """Whether the frame's pose at user ``q`` is ``T`` to FK_TOL in every entry (Pinocchio forward kinematics)."""
-        forwardKinematics(self.model, data, q if self.same_q else self.robot.coordinates.to_pinocchio(q))
-        M = updateFramePlacement(self.model, data, self.fid)
-        return bool(M.isApprox(target, prec)) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL
 
     def assemble(self, Q: NDArray[np.float64], values: tuple[float, ...], centre: NDArray[np.float64] | None
                  ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
@@ -461,7 +479,7 @@ class AnalyticChain:
         if centre is None and self._full_turns and np.abs(Q).max() <= pi:
             inside = np.ones(len(Q), dtype=bool)  # EAIK's angles are already the representatives nearest 0
         else:
-            c = 0.0 if centre is None else centre[..., self.chain]
+            c = 0.0 if centre is None else centre if self._whole else centre[..., self.chain]
             Q, inside = representatives(Q, self.chain_lower, self.chain_upper, c)
         if self._whole:
             return Q, inside
@@ -477,8 +495,8 @@ class AnalyticChain:
         """For N poses, the verified branch nearest each target's centre.
 
         Vectorised over all branches of all targets: EAIK's batched call, then the branch nearest the centre
-        per target is verified by forward kinematics (the next nearest where it fails, which does not happen
-        unless EAIK errs).
+        per target is verified by one batched forward kinematics; where it fails (one of EAIK's least-squares
+        rows), the next nearest by a second, and so on.
 
         Parameters
         ----------
@@ -501,7 +519,8 @@ class AnalyticChain:
             The frame's pose at each ``q``.
         """
         n = len(T)
-        branches = [solution.Q for solution in self.solver(values).calculate_IK_batched(list(T), threads)]
+        # EAIK takes the (N, 4, 4) array as it is (a list of its rows costs a view each)
+        branches = [solution.Q for solution in self.solver(values).calculate_IK_batched(T, threads)]
         counts = np.fromiter(map(len, branches), dtype=np.intp, count=n)
         out, found = centre.copy(), np.zeros(n, dtype=bool)
         total = int(counts.sum())
@@ -509,36 +528,53 @@ class AnalyticChain:
             return out, found, self.robot.fk_batch(out, self.frame)
         Q = np.concatenate([b for b in branches if len(b)])
         owner = np.repeat(np.arange(n), counts)
-        rows, inside = self.assemble(Q, values, centre[owner])
-        D = rows - centre[owner]
-        distance = np.where(inside, np.einsum("ki,ki->k", D, D), np.inf)
-        first = np.concatenate([[0], np.cumsum(counts)[:-1]])[counts > 0]  # each target's first row
+        start = np.cumsum(counts) - counts  # each target's first row in Q
+        C = centre[owner]
+        rows, inside = self.assemble(Q, values, C)
+        D = rows - C
+        # padded (N, most branches): target i's row j at [i, j]; inf where it has fewer rows or one is outside
+        distance = np.full((n, int(counts.max())), np.inf)
+        slot = np.arange(total) - start[owner]
+        distance[owner, slot] = np.where(inside, np.einsum("ki,ki->k", D, D), np.inf)
         H_out = np.empty((n, 4, 4))
-        pending = np.ones(n, dtype=bool)
-        pending[counts == 0] = False
-        for _ in range(int(counts.max())):  # the nearest row of each target, verified; rarely more than once
-            best_distance = np.minimum.reduceat(distance, first)
-            targets = owner[first]
-            candidates = (distance == best_distance[np.searchsorted(targets, owner)]) & np.isfinite(distance)
-            index = np.flatnonzero(candidates)
-            index = index[np.unique(owner[index], return_index=True)[1]]  # one per target
-            index = index[pending[owner[index]]]
-            if len(index) == 0:
-                break
-            H = self.robot.fk_batch(rows[index], self.frame)
-            good = np.abs(H - T[owner[index]]).reshape(len(index), 16).max(axis=1) <= FK_TOL
-            done = owner[index[good]]
+        pending = np.arange(n)  # the targets without a verified row
+        while len(pending):  # the nearest row of each, by one batched FK; a pass more per least-squares row nearer
+            best = distance[pending].argmin(axis=1)
+            left = np.isfinite(distance[pending, best])
+            pending, best = pending[left], best[left]
+            index = start[pending] + best
+            H = self.poses(rows[index])
+            good = np.abs(H - T[pending]).reshape(len(pending), 16).max(axis=1) <= FK_TOL
+            done = pending[good]
             out[done], found[done], H_out[done] = rows[index[good]], True, H[good]
-            pending[done] = False
-            distance[index[good]] = np.inf
-            distance[index[~good]] = np.inf  # a failed row is never chosen again
-            distance[pending[owner] == 0] = np.inf
-            if not pending.any():
-                break
-        rest = ~found
-        if rest.any():
-            H_out[rest] = self.robot.fk_batch(out[rest], self.frame)
+            distance[pending[~good], best[~good]] = np.inf  # a failed row (EAIK's least squares) is not chosen again
+            pending = pending[~good]
+        missing = ~found
+        if missing.any():
+            H_out[missing] = self.poses(out[missing])
         return out, found, H_out
+
+    def poses(self, Q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The frame's poses at many configurations: batched (``robot.chain_fk``), or one by one for a few.
+
+        Parameters
+        ----------
+        Q : ndarray, shape (N, dof)
+            Joint coordinates [rad or m].
+
+        Returns
+        -------
+        ndarray, shape (N, 4, 4)
+            The poses, in the world.
+        """
+        if len(Q) >= _FEW_ROWS:
+            return self.robot.chain_fk(self.frame)(Q)
+        H = np.empty((len(Q), 4, 4))
+        data = self.robot.data
+        for i, q in enumerate(Q):
+            forwardKinematics(self.model, data, q if self.same_q else self.robot.coordinates.to_pinocchio(q))
+            H[i] = updateFramePlacement(self.model, data, self.fid).homogeneous
+        return H
 
 
 class _Polisher:
@@ -626,8 +662,8 @@ def ik_solutions(robot: IKRobot, target: ArrayLike, frame: str | None = None,
     if verify is not True and verify is not False:
         raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
     collision_free = check_collision_free(collision_free)
-    chain = analytic_chain(robot, fid, tuple(u for u, _ in pairs))
-    rows = chain.solve(T, tuple(v for _, v in pairs), verify=verify)
+    held, values = (tuple(u for u, _ in pairs), tuple(v for _, v in pairs)) if pairs else ((), ())
+    rows = analytic_chain(robot, fid, held).solve(T, values, verify=verify)
     return drop_colliding(robot, rows) if collision_free and len(rows) else rows
 
 

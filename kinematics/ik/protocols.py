@@ -60,6 +60,8 @@ class IKCoordinates(Protocol):
 class IKChain(Protocol):
     """The batched forward kinematics of one frame's chain (``robot.chain_fk(frame)``)."""
 
+    def __call__(self, Q: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
     @property
     def has_jacobians(self) -> bool: ...
 

@@ -67,7 +67,7 @@ _SOLVER_CACHE = 64
 """Solvers kept per chain for distinct values of the held joints."""
 _FEW_ROWS = 64
 """Below this many configurations, Pinocchio's forward kinematics one by one is cheaper than one batched call
-(whose fixed cost is about that of a hundred single ones)."""
+(``robot.chain_fk``, whose fixed cost of ~0.1 ms is that of some seventy single ones)."""
 
 
 def hold_value(lower: float, upper: float) -> float:

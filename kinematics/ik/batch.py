@@ -592,12 +592,15 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
     for k, u in enumerate(held_all):
         values[:, k] = fixed_values[u] if u in fixed_values else (
             centre[:, u] if Q0 is not None else hold_value(lower[u], upper[u]))
-    q, success, H = centre.copy(), np.zeros(n, dtype=bool), np.empty((n, 4, 4))
-    groups = np.unique(values, axis=0, return_inverse=True)[1].reshape(-1) if len(held_all) else np.zeros(n, int)
-    for g in np.unique(groups):
-        members = np.flatnonzero(groups == g)
-        key = tuple(float(v) for v in values[members[0]])
-        q[members], success[members], H[members] = chain_.solve_batch(T[members], key, centre[members], threads)
+    if not held_all:  # one solver for the whole batch
+        q, success, H = chain_.solve_batch(T, (), centre, threads)
+    else:  # one per set of values of the held joints
+        q, success, H = centre.copy(), np.zeros(n, dtype=bool), np.empty((n, 4, 4))
+        groups = np.unique(values, axis=0, return_inverse=True)[1].reshape(-1)
+        for g in np.unique(groups):
+            members = np.flatnonzero(groups == g)
+            key = tuple(float(v) for v in values[members[0]])
+            q[members], success[members], H[members] = chain_.solve_batch(T[members], key, centre[members], threads)
     position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     message = f"{int(success.sum())} of {n} targets solved (analytic){note}"

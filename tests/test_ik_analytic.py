@@ -176,6 +176,8 @@ def test_a_least_squares_row_that_is_nearly_exact_is_polished_and_kept():
     rows = ur5.ik_solutions(T)  # (EAIK's read-only array once made the polished row fail to be written back)
     check_rows(ur5, rows, T)
     assert len(rows) == len(ur5.ik_solutions(T, verify=False)) + 1
+    usual = ur5.fk(ur5.random_q(3))  # every row exact and inside: the fast path
+    assert all(r.flags.writeable for r in (rows, ur5.ik_solutions(usual), ur5.ik_solutions(usual, verify=False)))
 
 
 def test_out_of_reach_gives_no_rows():

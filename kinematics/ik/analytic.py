@@ -411,7 +411,8 @@ class AnalyticChain:
             return np.empty((0, self.dof))
         least_squares = solution.is_LS.tolist()  # a dozen flags: cheaper as Python bools
         if centre is None and self._full_turns and self._whole and np.abs(Q).max() <= pi:
-            rows, keep = Q, [True] * len(Q)  # the usual case: EAIK's angles are the representatives nearest 0
+            rows, keep = Q.copy(), [True] * len(Q)  # the usual case: EAIK's angles are the representatives nearest 0
+            # (a copy: EAIK's own array is read-only, and the rows are the caller's)
         else:
             rows, inside = self.assemble(Q, values, centre)
             keep = inside.tolist()
@@ -446,8 +447,6 @@ class AnalyticChain:
                     polished = self.polish(row, T, data)
                     if polished is not None:
                         new, ok = self.assemble(polished[None, self.chain], values, centre)
-                        if not rows.flags.writeable:  # EAIK's own array (the usual case above) is read-only
-                            rows = rows.copy()
                         rows[i], keep[i] = new[0], bool(ok[0])
         rows = rows if all(keep) else rows[keep]
         return distinct(rows) if len(rows) > 1 else rows

@@ -211,16 +211,15 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     if method in ("auto", "analytic"):
         held, values, note = held_values(robot, fid, q_prev, pairs)
         if method == "auto" and note and not pairs:  # redundant: a joint held at q0 loses the poses that move it
-            held, values, note = (), (), ""
-            method = "dls"
-    if method in ("auto", "analytic"):
-        try:
-            chain = analytic_chain(robot, fid, held)
-            chain.solver(values)
-        except KinematicsError:
-            if method == "analytic":
-                raise
-            chain, note = None, ""
+            note = ""
+        else:
+            try:
+                chain = analytic_chain(robot, fid, held)
+                chain.solver(values)
+            except KinematicsError:
+                if method == "analytic":
+                    raise
+                chain, note = None, ""
     elif pairs:
         raise KinematicsError("fixed applies to the analytic method of ik_path")
     used = "analytic" if chain is not None else ("dls" if method == "auto" else method)

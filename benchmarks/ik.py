@@ -62,7 +62,8 @@ RTB is installed only in the benchmark's own virtual environment, never as a dep
     /tmp/rtb-venv/bin/python benchmarks/ik.py --n 200 --robot ur5
 
 Without RTB (e.g. ``/work/venv/bin/python benchmarks/ik.py``) RTB's rows read "not installed".
-``--only scale`` runs the issue-13 comparisons alone, ``--only single`` the single-target ones.
+``--only scale`` runs the issue-13 comparisons alone (``--only batch`` and ``--only analytic`` a part of them),
+``--only single`` the single-target ones.
 Exits 1 if our verified success rate is below 99.5 %, if the analytic batch is not
 ``ANALYTIC_SPEEDUP`` times faster per target than our median, or, with RTB present, if our
 median time exceeds that of RTB's defaults.
@@ -440,19 +441,23 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of the target draws")
     parser.add_argument("--robot", choices=[name for name, _ in ROBOTS], action="append",
                         help="only this robot (repeatable; default: all)")
-    parser.add_argument("--only", choices=["single", "scale"], help="only the single-target or the at-scale rows")
+    parser.add_argument("--only", choices=["single", "scale", "batch", "analytic"],
+                        help="only the single-target rows, the at-scale rows, or of these the ik_batch or analytic ones")
     parser.add_argument("--batch-n", type=int, default=BATCH_N, help=f"targets of the batch rows (default {BATCH_N})")
     parser.add_argument("--reach-queries", type=int, default=1_000_000, help="least IK queries of the large map")
     parser.add_argument("--baseline", help="a checkout whose robot.ik is timed against ours (e.g. /work/main)")
     args = parser.parse_args(argv)
     failed = False
     if args.only != "single":
-        batch_rows(args.seed, args.batch_n)
-        analytic_rows(args.seed, 1000)
-        reach_rows(args.seed, args.reach_queries)
+        if args.only in (None, "scale", "batch"):
+            batch_rows(args.seed, args.batch_n)
+        if args.only in (None, "scale", "analytic"):
+            analytic_rows(args.seed, 1000)
+        if args.only in (None, "scale"):
+            reach_rows(args.seed, args.reach_queries)
         print("\ngoals: " + ", ".join(f"{label}: {'met' if met else 'MISSED'}" for label, met in goals))
         failed |= not all(met for _, met in goals)
-        if args.only == "scale":
+        if args.only is not None:
             return 1 if failed else 0
 
     if args.baseline:

@@ -272,6 +272,25 @@ def test_seed_table_turns_the_first_and_last_joints_exactly(ur5, panda, kinova):
             np.testing.assert_allclose(robot.fk(seed), robot.fk(q), atol=1e-12)
 
 
+def test_batched_seed_search_gives_the_single_searches_seeds(ur5, panda):
+    """SeedTable.nearest (blocks of targets scored in one product) yields what seeds() yields, target by target."""
+    from kinematics.ik.solver import chain
+
+    for robot in (ur5, panda):
+        table = chain(robot, robot.frame_id()).seed_table
+        T = robot.fk_batch(robot.random_q_batch(150, 31))
+        T[:5] = robot.fk_batch(table.Q[[0, 1, -2, -1, 100]])  # targets at the table's ends: windows clipped
+        nearest = table.nearest(T, count=3)
+        positions = table.nearest(T[:, :3, 3], True, False, count=2)
+        for k in range(len(T)):
+            seeds = table.seeds(T[k])
+            for rank in range(3):
+                np.testing.assert_allclose(nearest[rank, k], next(seeds), atol=1e-12)
+            seeds = table.seeds(T[k, :3, 3])
+            for rank in range(2):
+                np.testing.assert_allclose(positions[rank, k], next(seeds), atol=1e-12)
+
+
 def test_seed_table_prefers_well_conditioned_entries(ur5):
     """With the manipulability term, a near-singular entry loses to a nearby better-conditioned one."""
     from kinematics.ik.seeds import SeedTable, _log_manipulability

@@ -5,6 +5,8 @@ angle, independent of the batched code; the joint limits; the single-target solv
 LAPACK solve for the vectorised Cholesky; counts of the batched passes (vectorisation, without timing).
 """
 
+import sys
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -161,6 +163,39 @@ def test_ik_batch_is_vectorised_a_few_dozen_batched_passes_for_2000_targets(ur5,
     assert len(singles) <= 2000 // batch.HANDOFF_FRACTION  # only the stragglers go one by one
 
 
+def test_racing_lanes_draw_one_start_per_target_from_its_budget():
+    active = np.array([0, 1, 1, 2, 3])  # target 1 races two lanes
+    starts_left = np.array([2, 1, 0, 5])
+    lanes = batch._Descent.draw(np.array([0, 1, 2, 3, 4]), active, starts_left)
+    np.testing.assert_array_equal(lanes, [0, 1, 4])  # target 2 has no start left; target 1 gets one, not two
+    np.testing.assert_array_equal(starts_left, [1, 0, 0, 4])
+
+
+def test_ik_batch_races_the_slow_targets(ur5, monkeypatch):
+    """Slow targets get more lanes (and none without racing); the answers stay honest either way."""
+    lanes, racing = [], []
+    original = batch._Descent.poses_and_jacobians
+
+    def watched(self, Q):
+        caller = sys._getframe(1).f_locals
+        lanes.append(len(Q))
+        racing.append(len(caller["active"]) - len(np.unique(caller["active"])))
+        return original(self, Q)
+
+    monkeypatch.setattr(batch._Descent, "poses_and_jacobians", watched)
+    targets = ur5.fk_batch(ur5.random_q_batch(1000, 41))
+    result = ur5.ik_batch(targets, rng=3)
+    assert max(racing) > 0 and lanes[0] == 1000  # one lane per target, then some targets on several
+    assert_honest(ur5, result, targets)
+    assert result.success.mean() >= 0.995
+    racing.clear()
+    monkeypatch.setattr(batch, "RACE_AFTER", 10**9)
+    alone = ur5.ik_batch(targets, rng=3)
+    assert max(racing) == 0
+    assert_honest(ur5, alone, targets)
+    assert alone.success.mean() >= 0.995
+
+
 def test_vectorised_cholesky_and_rotation_error_against_references():
     rng = np.random.default_rng(23)
     J = rng.normal(size=(200, 6, 7))
@@ -169,9 +204,11 @@ def test_vectorised_cholesky_and_rotation_error_against_references():
     np.testing.assert_allclose(spd_solve(A, b), np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
     R1 = Rotation.random(300, random_state=1).as_matrix()
     R2 = Rotation.random(300, random_state=2).as_matrix()
-    near_pi = Rotation.from_rotvec([[np.pi - 1e-9, 0, 0], [0, 3.1, 0], [1e-12, 0, 0]]).as_matrix()
+    # either side of the switch to the quaternion route (HALF_TURN_SINE = 1e-5), a half turn, and near zero
+    near_pi = Rotation.from_rotvec([[np.pi - 1e-9, 0, 0], [0, 3.1, 0], [1e-12, 0, 0], [0, 0, np.pi - 2e-5],
+                                    [0, np.pi - 5e-6, 0], [np.pi, 0, 0], [0, 0, 0]]).as_matrix()
     R1 = np.concatenate([R1, near_pi])
-    R2 = np.concatenate([R2, np.repeat(np.eye(3)[None], 3, axis=0)])
+    R2 = np.concatenate([R2, np.repeat(np.eye(3)[None], len(near_pi), axis=0)])
     reference = Rotation.from_matrix(R1 @ R2.transpose(0, 2, 1)).as_rotvec()
     ours = rotation_error(R1, R2)
     angle = np.linalg.norm(reference, axis=1)

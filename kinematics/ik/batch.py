@@ -13,10 +13,12 @@ e = [p_G − p, log(R_G Rᵀ)] of every target, and one batched increment:
 Each target carries its own state: a target leaves the batch as soon as both errors are within ``tol``
 (a per-target convergence mask), and a start that stalls (‖e‖ not down by 10 % within ``patience`` steps) or
 runs out of ``max_iter`` steps ends for that target alone. Only the targets whose start failed are started
-again — from random configurations drawn from ``rng`` — up to ``restarts`` times. Limits are kept as in
-``robot.ik``: each iterate is projected onto them (whole turns for a revolute angle where they suffice, else
-clamping), and joints at a stop that the step pushes further out are held there while the step is solved
-again without them. The first start is ``q0`` (one configuration for all, or one per target), or, without
+again — from the seed table's next entries, then from random configurations drawn from ``rng`` — up to
+``restarts`` times; a target still far after a few steps races further starts on extra lanes, since a pass
+costs about as much for a few lanes as for hundreds (the last targets would otherwise keep many passes going).
+Limits are kept as in ``robot.ik``: each iterate is projected onto them (whole turns for a revolute angle where
+they suffice, else clamping), and joints at a stop that the step pushes further out are held there while the
+step is solved again without them. The first start is ``q0`` (one configuration for all, or one per target), or, without
 it, the nearest entry of the robot's seed table (:meth:`~kinematics.ik.seeds.SeedTable.nearest`).
 
 ``method="analytic"`` takes every target to the analytic solver (:mod:`kinematics.ik.analytic`: EAIK's batched
@@ -56,21 +58,28 @@ from .solver import (
     MIN_DAMPING,
     PATIENCE,
     PROGRESS,
-    TABLE_STARTS,
     chain,
     solve_ik,
 )
 
 METHODS = ("dls", "pinv", "transpose", "analytic")
-BATCH_RESTARTS = 20
-"""Default extra starts for the targets whose start failed."""
+BATCH_RESTARTS = 40
+"""Default extra starts per target (a target's racing lanes share them)."""
 BATCH_SEED_WINDOW = 256
 """Seed-table entries each target scans for its first start (the single-target solver scans more)."""
+BATCH_TABLE_STARTS = 4
+"""Starts from the seed table's nearest entries before random ones (robot.ik takes two)."""
 HANDOFF_LANES = 16
 HANDOFF_FRACTION = 50
 """When no more than max(HANDOFF_LANES, N / HANDOFF_FRACTION) lanes are left, they are finished one by one by the
 single-target solver (its own seed table and restarts): a batched pass costs about as much for a few lanes as
 for hundreds."""
+RACE_AFTER = 5
+RACE_LANES = 512
+RACE_MAX = 8
+"""A target whose lanes have not converged after RACE_AFTER steps races another lane from its next start, pass
+by pass, up to max(2, RACE_LANES / targets left) lanes (at most RACE_MAX): a pass costs about as much for a few
+lanes as for hundreds, so the last targets try several starts at once rather than one after another."""
 STEP_LIMIT = 1e6
 """[rad² or m²] An undamped step longer than this, or not finite, is taken again with damping: J was singular."""
 
@@ -78,8 +87,9 @@ STEP_LIMIT = 1e6
 def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
     """World-axes rotation vectors of ``R_target Rᵀ``: the log map, angles in [0, π].
 
-    θ = atan2(‖v‖, (tr E − 1)/2) with v = vee(E − Eᵀ)/2 = sin θ · axis; near a half turn (θ > 3 rad), where v
-    loses the axis, the quaternion route (Shepperd's method) is taken instead.
+    θ = atan2(‖v‖, (tr E − 1)/2) with v = vee(E − Eᵀ)/2 = sin θ · axis, and the rotation vector θ v/‖v‖. Its
+    absolute error is about ε θ/sin θ, so only within HALF_TURN_SINE of a half turn, where v loses the axis, is
+    the quaternion route (Shepperd's method) taken instead.
 
     Parameters
     ----------
@@ -94,19 +104,24 @@ def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDA
         ``θ · axis`` [rad] of each rotation from ``R`` to ``R_target``, in world axes.
     """
     E = R_target @ R.transpose(0, 2, 1)
-    v = np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=1)
-    v *= 0.5
-    s = np.sqrt(np.einsum("ni,ni->n", v, v))
-    c = 0.5 * (E[:, 0, 0] + E[:, 1, 1] + E[:, 2, 2] - 1.0)
+    flat = E.reshape(len(E), 9)
+    v = flat[:, _VEE_PLUS] - flat[:, _VEE_MINUS]  # 2 sin θ · axis
+    s = np.sqrt(np.einsum("ni,ni->n", v, v))  # 2 sin θ
+    c = np.trace(E, axis1=1, axis2=2) - 1.0  # 2 cos θ
     theta = np.arctan2(s, c)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(s > 1e-300, theta / s, 1.0)  # θ / sin θ → 1 at θ = 0
-    out = v * scale[:, None]
-    far = theta > 3.0
+    out = v * (theta / np.maximum(s, 1e-300))[:, None]  # v = 0 at θ = 0 (and at θ = π, taken below)
+    far = (s < 2.0 * HALF_TURN_SINE) & (c < 0.0)
     if far.any():
         axis, angle = unit_quat_to_axis_angle(rotation_to_quat(E[far]))
         out[far] = axis * angle[:, None]
     return out
+
+
+_VEE_PLUS, _VEE_MINUS = [7, 2, 3], [5, 6, 1]
+"""Flat indices of E[2, 1], E[0, 2], E[1, 0] and of E[1, 2], E[2, 0], E[0, 1]: vee(E − Eᵀ)."""
+HALF_TURN_SINE = 1e-5
+"""sin θ below which (with cos θ < 0) :func:`rotation_error` takes the quaternion route: the rotation vector from
+v = vee(E − Eᵀ)/2 is then still within about 3e-11 rad of the true one."""
 
 
 def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -159,7 +174,7 @@ def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.floa
     return out.T
 
 
-SPD_VECTORISED_FROM = 48
+SPD_VECTORISED_FROM = 384
 """Systems solved at once from which :func:`spd_solve` beats numpy's (LAPACK per system) solve."""
 
 
@@ -214,6 +229,7 @@ class _Limits:
         self.limited = bool(np.isfinite(self.lower).any() or np.isfinite(self.upper).any())
         self.stops = ~(angular & (self.upper - self.lower >= 2 * np.pi)) & (np.isfinite(self.lower) |
                                                                               np.isfinite(self.upper))
+        self.has_stops = bool(self.stops.any())
 
     def project(self, Q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Into the limits: whole turns for revolute angles where they suffice, else clamping (in place)."""
@@ -261,7 +277,7 @@ def solve_ik_batch(robot: IKRobot, targets: ArrayLike, frame: str | None = None,
     max_iter : int, optional
         Steps per start; None is the method's default of ``robot.ik``.
     restarts : int, optional
-        Extra random starts for the targets whose start failed; None is ``BATCH_RESTARTS`` (20).
+        Extra starts per target after its first; None is ``BATCH_RESTARTS`` (40).
     respect_limits : bool, default True
         Project every iterate onto the joint limits.
     rng : int or numpy.random.Generator, optional
@@ -364,7 +380,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if Q0 is None:
         pose = T.ndim == 3
         table = chain(robot, fid).seed_table
-        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, TABLE_STARTS)
+        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, BATCH_TABLE_STARTS)
         Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()
@@ -381,10 +397,10 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
 
     def restart(targets: NDArray[np.intp], starts: NDArray[np.int64]) -> NDArray[np.float64]:
         """New starts for ``targets`` that have made ``starts`` starts: the seed table's next entries for the
-        first TABLE_STARTS (as robot.ik), then random configurations within the limits; held joints kept."""
+        first BATCH_TABLE_STARTS, then random configurations within the limits; held joints kept."""
         start = robot.coordinates.sample(generator, len(targets))
         if Q0 is None:  # the next entries of the seed table (q0, when given, counts as the table's first)
-            for rank in range(1, TABLE_STARTS):
+            for rank in range(1, BATCH_TABLE_STARTS):
                 use = starts == rank
                 start[use] = table_seeds[rank, targets[use]]
         for u, v in pairs:
@@ -436,21 +452,24 @@ class _Descent:
     def run(self, Q: NDArray[np.float64], restarts: int,
             restart: Callable[[NDArray[np.intp], NDArray[np.int64]], NDArray[np.float64]]
             ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
-        """Descend from ``Q`` (N, dof), one lane per target: a lane whose start stalls or runs out of steps starts
-        again from ``restart(targets, starts made)`` (at most ``restarts`` times) while the others go on; a lane
-        leaves when it converges or has no start left. Returns the converged (else the best) q, converged, and
-        the steps in all."""
+        """Descend from ``Q`` (N, dof), one lane per target to begin with: a lane whose start stalls or runs out of
+        steps starts again from ``restart(targets, starts made)`` while the others go on, and a target whose lane
+        is still far after RACE_AFTER steps races a second lane from its next start; each target has at most
+        ``restarts`` starts after its first. A target leaves when one of its lanes converges or it has no lane
+        left. Returns the converged (else the best) q, converged, and the steps in all."""
         n = len(Q)
         Q = Q.copy()
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
         fail_e2 = np.full(n, inf)  # ‖e‖² of the best failed start's end, per target
-        best, stalled = np.full(n, inf), np.zeros(n, dtype=np.int64)
-        start_steps, starts_left = np.zeros(n, dtype=np.int64), np.full(n, restarts, dtype=np.int64)
-        active = np.arange(n)  # the targets still descending, one lane each
+        starts_left = np.full(n, restarts, dtype=np.int64)
+        active = np.arange(n)  # per lane: its target (a racing target has two lanes)
+        best, stalled, start_steps = np.full(n, inf), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
         while len(active):
             if self.handoff is not None and len(active) <= max(HANDOFF_LANES, n // HANDOFF_FRACTION) \
                     and len(active) < n:  # a few stragglers: one by one is cheaper than a pass each
-                for target, lane_q, left in zip(active.tolist(), Q, starts_left[active].tolist(), strict=True):
+                targets, first_lanes = np.unique(active, return_index=True)
+                for target, lane_q, left in zip(targets.tolist(), Q[first_lanes], starts_left[targets].tolist(),
+                                                strict=True):
                     q, converged_one, taken = self.handoff(target, lane_q, left)
                     steps[target] += taken
                     if converged_one or not np.isfinite(fail_e2[target]):
@@ -472,29 +491,30 @@ class _Descent:
             best = np.where(better, e2, best)
             stalled = np.where(better, 0, stalled + 1)
             failed = ~converged & ((stalled > self.patience) | (start_steps >= self.max_iter))
-            if failed.any():  # keep the best failed end; restart the lanes that have starts left
+            if failed.any():  # keep the best failed end; restart the lanes whose targets have starts left
                 lanes = np.flatnonzero(failed)
                 targets = active[lanes]
                 closer = e2[lanes] < fail_e2[targets]
                 out_q[targets[closer]], fail_e2[targets[closer]] = Q[lanes[closer]], e2[lanes[closer]]
-                again = lanes[starts_left[targets] > 0]
+                again = self.draw(lanes, active, starts_left)
                 if len(again):
-                    Q[again] = restart(active[again], restarts + 1 - starts_left[active[again]])
-                    starts_left[active[again]] -= 1
+                    Q[again] = restart(active[again], restarts - starts_left[active[again]])
                     best[again], stalled[again], start_steps[again] = inf, 0, -1
                     failed[again] = False
                     e[again] = 0.0  # no step this pass: the new start is evaluated at the next one
             done = converged | failed
-            if done.any():
+            if converged.any():  # a target's other lane leaves with it
                 finished = active[converged]
                 out_q[finished], ok[finished] = Q[converged], True
+                done |= ok[active]
+            if done.any():
                 keep = ~done
                 active, Q, J, e, e2 = active[keep], Q[keep], J[keep], e[keep], e2[keep]
                 best, stalled, start_steps = best[keep], stalled[keep], start_steps[keep]
                 if len(active) == 0:
                     break
             start_steps += 1
-            steps[active] += start_steps > 0
+            np.add.at(steps, active, start_steps > 0)
             if not self.free.all():
                 J = J * self.free
             dq = self.increment(J, e, e2)
@@ -502,7 +522,28 @@ class _Descent:
             if self.limits is not None:
                 new = self.onto_limits(Q, new, dq, J, e, e2)
             Q = new
+            slow = np.flatnonzero(start_steps >= RACE_AFTER)  # still far after RACE_AFTER steps: race a new start
+            if len(slow):
+                lanes_of = np.bincount(active, minlength=n)
+                racing = min(RACE_MAX, max(2, RACE_LANES // int(np.count_nonzero(lanes_of))))
+                racers = self.draw(slow[lanes_of[active[slow]] < racing], active, starts_left)
+                if len(racers):
+                    targets = active[racers]
+                    active = np.concatenate([active, targets])
+                    Q = np.concatenate([Q, restart(targets, restarts - starts_left[targets])])
+                    best = np.concatenate([best, np.full(len(targets), inf)])
+                    stalled = np.concatenate([stalled, np.zeros(len(targets), dtype=np.int64)])
+                    start_steps = np.concatenate([start_steps, np.zeros(len(targets), dtype=np.int64)])
         return out_q, ok, steps
+
+    @staticmethod
+    def draw(lanes: NDArray[np.intp], active: NDArray[np.intp], starts_left: NDArray[np.int64]) -> NDArray[np.intp]:
+        """The ``lanes`` whose targets have a start left (one lane per target), those starts taken."""
+        lanes = lanes[starts_left[active[lanes]] > 0]
+        _, first = np.unique(active[lanes], return_index=True)  # two lanes of one target failing together
+        lanes = lanes[first]
+        starts_left[active[lanes]] -= 1
+        return lanes
 
     def increment(self, J: NDArray[np.float64], e: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
         """Δq (n, dof) for every target (step 3 of the chapter), by ``method``."""
@@ -529,10 +570,10 @@ class _Descent:
         solve = spd_solve if len(J) >= SPD_VECTORISED_FROM else _lapack_solve
         if rows <= cols:  # Jᵀ (J Jᵀ + λI)⁻¹ e
             A = J @ Jt
-            A[:, range(rows), range(rows)] += lam[:, None]
+            A.reshape(len(A), -1)[:, ::rows + 1] += lam[:, None]  # the diagonals
             return np.einsum("nji,nj->ni", J, solve(A, e))
         A = Jt @ J  # (JᵀJ + λI)⁻¹ Jᵀ e
-        A[:, range(cols), range(cols)] += lam[:, None]
+        A.reshape(len(A), -1)[:, ::cols + 1] += lam[:, None]
         return solve(A, np.einsum("nji,nj->ni", J, e))
 
     def onto_limits(self, Q: NDArray[np.float64], new: NDArray[np.float64], dq: NDArray[np.float64],
@@ -541,12 +582,13 @@ class _Descent:
         again without them; what still leaves the limits is projected back."""
         limits = self.limits
         assert limits is not None  # called only with limits
-        lo, hi = limits.lower, limits.upper
-        held = limits.stops & (((lo >= Q) & (dq < 0.0)) | ((hi <= Q) & (dq > 0.0)))
-        again = held.any(axis=1)
-        if again.any():
-            Jh = J[again] * ~held[again][:, None, :]
-            new[again] = Q[again] + self.increment(Jh, e[again], e2[again])
+        if limits.has_stops:
+            lo, hi = limits.lower, limits.upper
+            held = limits.stops & (((lo >= Q) & (dq < 0.0)) | ((hi <= Q) & (dq > 0.0)))
+            again = held.any(axis=1)
+            if again.any():
+                Jh = J[again] * ~held[again][:, None, :]
+                new[again] = Q[again] + self.increment(Jh, e[again], e2[again])
         return limits.project(new)
 
 

@@ -33,12 +33,17 @@ from math import atan2, cos, inf, sin
 
 import numpy as np
 import pinocchio as pin
+from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 
 from .protocols import IKRobot
 
 RANK_BINS = 4096
 """Resolution of the lookup from a target's first feature to its rank among the sorted entries."""
+NEAREST_BLOCK = 128
+NEAREST_SPREAD = 2
+""":meth:`SeedTable.nearest` scores up to NEAREST_BLOCK targets together in one matrix product, if their windows
+start within NEAREST_SPREAD windows of each other."""
 
 _BaseAxis = tuple[NDArray[np.float64], NDArray[np.float64], int]
 """(basis [u, v, a] (3, 3), point c (3,), user index) of a base joint: see :func:`_base_axis`."""
@@ -252,16 +257,24 @@ class SeedTable:
         count = min(count, window)
         best = np.empty((count, n), dtype=np.intp)
         f32 = f.astype(np.float32)
-        block = max(1, 131072 // max(window * scorer.shape[1], 1))  # the gathered rows (float32) stay in cache
-        for lo in range(0, n, block):
-            part = slice(lo, lo + block)
-            index = starts[part, None] + np.arange(window)
-            distances = (scorer[index] @ f32[part, :, None])[..., 0]
-            if count == 1:
-                best[0, part] = starts[part] + distances.argmin(axis=1)
-            else:
-                picks = np.argpartition(distances, list(range(count)), axis=1)[:, :count]
-                best[:, part] = (starts[part, None] + picks).T
+        # targets sorted by window; a block of them whose windows overlap is scored against the union of their
+        # windows in one matrix product, then each target's own window is cut out of its row
+        order = np.argsort(starts, kind="stable")
+        sorted_starts = starts[order]
+        lo = 0
+        while lo < n:
+            hi = min(int(np.searchsorted(sorted_starts, sorted_starts[lo] + NEAREST_SPREAD * window, "right")),
+                     lo + NEAREST_BLOCK)
+            members, first = order[lo:hi], int(sorted_starts[lo])
+            offset = sorted_starts[lo:hi] - first
+            union = f32[members] @ scorer[first:int(sorted_starts[hi - 1]) + window].T
+            lanes = np.arange(hi - lo)
+            distances = sliding_window_view(union, window, axis=1)[lanes, offset]  # (targets, window), a copy
+            for rank in range(count):  # the nearest, then the next nearest, ...
+                k = distances.argmin(axis=1)
+                best[rank, members] = sorted_starts[lo:hi] + k
+                distances[lanes, k] = inf
+            lo = hi
         rows = self._rows[best]  # (count, n, row)
         Q = rows[..., :dof].copy()
         if self.base is not None:

@@ -380,7 +380,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if Q0 is None:
         pose = T.ndim == 3
         table = chain(robot, fid).seed_table
-        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, BATCH_TABLE_STARTS)
+        table_seeds = table.nearest(T, True, pose, None, BATCH_TABLE_STARTS)
         Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()

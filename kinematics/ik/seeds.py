@@ -40,8 +40,8 @@ from .protocols import IKRobot
 
 RANK_BINS = 4096
 """Resolution of the lookup from a target's first feature to its rank among the sorted entries."""
-NEAREST_BLOCK = 128
-NEAREST_SPREAD = 2
+NEAREST_BLOCK = 32
+NEAREST_SPREAD = 1
 """:meth:`SeedTable.nearest` scores up to NEAREST_BLOCK targets together in one matrix product, if their windows
 start within NEAREST_SPREAD windows of each other."""
 

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 
 import kinematics as kin
 from kinematics.ik import batch
-from kinematics.ik.batch import rotation_error, spd_solve
+from kinematics.ik.batch import rotation_error, rotation_error_lanes, spd_solve_lanes
 
 TOL = 1e-6
 
@@ -201,7 +201,8 @@ def test_vectorised_cholesky_and_rotation_error_against_references():
     J = rng.normal(size=(200, 6, 7))
     A = J @ J.transpose(0, 2, 1) + 1e-3 * np.eye(6)
     b = rng.normal(size=(200, 6))
-    np.testing.assert_allclose(spd_solve(A, b), np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
+    lanes = spd_solve_lanes(A.transpose(1, 2, 0), b.T).T
+    np.testing.assert_allclose(lanes, np.linalg.solve(A, b[..., None])[..., 0], rtol=1e-8, atol=1e-10)
     R1 = Rotation.random(300, random_state=1).as_matrix()
     R2 = Rotation.random(300, random_state=2).as_matrix()
     # either side of the switch to the quaternion route (HALF_TURN_SINE = 1e-5), a half turn, and near zero
@@ -211,6 +212,8 @@ def test_vectorised_cholesky_and_rotation_error_against_references():
     R2 = np.concatenate([R2, np.repeat(np.eye(3)[None], len(near_pi), axis=0)])
     reference = Rotation.from_matrix(R1 @ R2.transpose(0, 2, 1)).as_rotvec()
     ours = rotation_error(R1, R2)
+    lanes = [np.ascontiguousarray(R.transpose(1, 2, 0)) for R in (R1, R2)]
+    np.testing.assert_allclose(rotation_error_lanes(*lanes).T, ours, atol=1e-13)
     angle = np.linalg.norm(reference, axis=1)
     np.testing.assert_allclose(np.linalg.norm(ours, axis=1), angle, atol=1e-9)
     away = angle < np.pi - 1e-6  # at a half turn ±axis are the same rotation

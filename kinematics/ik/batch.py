@@ -2,7 +2,7 @@
 
 The numerical method is the loop of :mod:`kinematics.ik.solver` (chapter §3.9.3, steps 1–5) run on all
 targets together: one batched forward-kinematics-and-Jacobian pass per iteration
-(:meth:`~kinematics.robot.chain_fk.ChainFK.poses_and_jacobians`, Eq. 3.216), the world-axes error
+(:meth:`~kinematics.robot.chain_fk.ChainFK.lanes`, Eq. 3.216), the world-axes error
 e = [p_G − p, log(R_G Rᵀ)] of every target, and one batched increment:
 
 * ``"dls"`` — damped least squares Δq = Jᵀ(JJᵀ + λI)⁻¹e (or (JᵀJ + λI)⁻¹Jᵀe with fewer joints than task
@@ -103,47 +103,63 @@ def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDA
     ndarray, shape (N, 3)
         ``θ · axis`` [rad] of each rotation from ``R`` to ``R_target``, in world axes.
     """
-    E = R_target @ R.transpose(0, 2, 1)
-    flat = E.reshape(len(E), 9)
-    v = flat[:, _VEE_PLUS] - flat[:, _VEE_MINUS]  # 2 sin θ · axis
-    s = np.sqrt(np.einsum("ni,ni->n", v, v))  # 2 sin θ
-    c = np.trace(E, axis1=1, axis2=2) - 1.0  # 2 cos θ
+    lanes = [np.ascontiguousarray(M.transpose(1, 2, 0)) for M in (R_target, R)]  # einsum is slow on strided lanes
+    return rotation_error_lanes(*lanes).T
+
+
+def rotation_error_lanes(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`rotation_error` with the rotations on the last axis.
+
+    Parameters
+    ----------
+    R_target : ndarray, shape (3, 3, N)
+        Target orientations, C-contiguous (einsum is slow on strided ones).
+    R : ndarray, shape (3, 3, N)
+        Current orientations.
+
+    Returns
+    -------
+    ndarray, shape (3, N)
+        ``θ · axis`` [rad] of each rotation from ``R`` to ``R_target``, in world axes.
+    """
+    E = np.einsum("ikn,jkn->ijn", R_target, R)
+    v = np.stack([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])  # 2 sin θ · axis
+    s = np.sqrt(np.einsum("in,in->n", v, v))  # 2 sin θ
+    c = E[0, 0] + E[1, 1] + E[2, 2] - 1.0  # 2 cos θ
     theta = np.arctan2(s, c)
-    out = v * (theta / np.maximum(s, 1e-300))[:, None]  # v = 0 at θ = 0 (and at θ = π, taken below)
+    out = v * (theta / np.maximum(s, 1e-300))  # v = 0 at θ = 0 (and at θ = π, taken below)
     far = (s < 2.0 * HALF_TURN_SINE) & (c < 0.0)
     if far.any():
-        axis, angle = unit_quat_to_axis_angle(rotation_to_quat(E[far]))
-        out[far] = axis * angle[:, None]
+        axis, angle = unit_quat_to_axis_angle(rotation_to_quat(E[:, :, far].transpose(2, 0, 1)))
+        out[:, far] = (axis * angle[:, None]).T
     return out
 
 
-_VEE_PLUS, _VEE_MINUS = [7, 2, 3], [5, 6, 1]
-"""Flat indices of E[2, 1], E[0, 2], E[1, 0] and of E[1, 2], E[2, 0], E[0, 1]: vee(E − Eᵀ)."""
 HALF_TURN_SINE = 1e-5
 """sin θ below which (with cos θ < 0) :func:`rotation_error` takes the quaternion route: the rotation vector from
 v = vee(E − Eᵀ)/2 is then still within about 3e-11 rad of the true one."""
 
 
-def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+def spd_solve_lanes(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     """Solve n symmetric positive definite systems ``A x = b`` at once, by Cholesky factorisations.
 
-    The factorisations are done entry by entry over all n systems together (each step one numpy operation on
-    n numbers): for a few hundred systems of size 6 far cheaper than a LAPACK call per system.
+    The systems lie on the last axis. The factorisations are done entry by entry over all n systems together
+    (each step one numpy operation on n numbers): for a few hundred systems of size 6 far cheaper than a LAPACK
+    call per system.
 
     Parameters
     ----------
-    A : ndarray, shape (n, m, m)
-        Symmetric positive definite matrices.
-    b : ndarray, shape (n, m)
+    a : ndarray, shape (m, m, n)
+        Symmetric positive definite matrices (their lower triangles are read).
+    b : ndarray, shape (m, n)
         Right-hand sides.
 
     Returns
     -------
-    ndarray, shape (n, m)
+    ndarray, shape (m, n)
         The solutions x.
     """
-    n, m = b.shape
-    a = np.ascontiguousarray(A.transpose(1, 2, 0))
+    m, n = b.shape
     L: list[list[NDArray[np.float64]]] = [[a[0][0]] * m for _ in range(m)]
     inv: list[NDArray[np.float64]] = []
     for j in range(m):
@@ -152,16 +168,14 @@ def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.floa
             d -= L[j][k] * L[j][k]
         inv_d = 1.0 / np.sqrt(np.maximum(d, 1e-300))
         inv.append(inv_d)
-        L[j][j] = 1.0 / inv_d
         for i in range(j + 1, m):
             x = a[i][j].copy()
             for k in range(j):
                 x -= L[i][k] * L[j][k]
             L[i][j] = x * inv_d
-    bt = b.T
     y: list[NDArray[np.float64]] = []
     for i in range(m):
-        x = bt[i].copy()
+        x = b[i].copy()
         for k in range(i):
             x -= L[i][k] * y[k]
         y.append(x * inv[i])
@@ -171,11 +185,11 @@ def spd_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.floa
         for k in range(i + 1, m):
             x = x - L[k][i] * out[k]
         out[i] = x * inv[i]
-    return out.T
+    return out
 
 
 SPD_VECTORISED_FROM = 384
-"""Systems solved at once from which :func:`spd_solve` beats numpy's (LAPACK per system) solve."""
+"""Systems solved at once from which :func:`spd_solve_lanes` beats numpy's (LAPACK per system) solve."""
 
 
 def check_q0_batch(robot: IKRobot, q0: ArrayLike | None, n: int) -> NDArray[np.float64] | None:
@@ -211,8 +225,9 @@ def check_q0_batch(robot: IKRobot, q0: ArrayLike | None, n: int) -> NDArray[np.f
     return Q0.copy()
 
 
-def _lapack_solve(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    return cast("NDArray[np.float64]", np.linalg.solve(A, b[:, :, None])[:, :, 0])
+def _lapack_solve_lanes(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`spd_solve_lanes` by numpy's solve (LAPACK, one system at a time): cheaper for a few systems."""
+    return cast("NDArray[np.float64]", np.linalg.solve(a.transpose(2, 0, 1), b.T[:, :, None])[:, :, 0].T)
 
 
 class _Limits:
@@ -428,15 +443,18 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
 
 
 class _Descent:
-    """One start for a set of targets: the vectorised loop of steps 5, 2, 1, 3, 4 (see the module docstring)."""
+    """One start for a set of targets: the vectorised loop of steps 5, 2, 1, 3, 4 (see the module docstring).
+
+    The arithmetic keeps the lanes on the last axis (positions (3, n), Jacobians (6, dof, n), errors (6, n)), so
+    that each small-matrix product is a handful of numpy operations over all lanes; ``Q`` stays (n, dof)."""
 
     def __init__(self, robot: IKRobot, frame: str, T: NDArray[np.float64], method: str, tol_p: float,
                  tol_o: float, damping: float, patience: int, max_iter: int, limits: _Limits | None,
                  free: NDArray[np.bool_]) -> None:
         self.robot, self.frame, self.method = robot, frame, method
         self.pose = T.ndim == 3
-        self.p_target = T[:, :3, 3] if self.pose else T
-        self.R_target = T[:, :3, :3] if self.pose else None
+        self.p_target = np.ascontiguousarray((T[:, :3, 3] if self.pose else T).T)
+        self.R_target = np.ascontiguousarray(T[:, :3, :3].transpose(1, 2, 0)) if self.pose else None
         self.tol_p, self.tol_o, self.damping, self.patience, self.max_iter = tol_p, tol_o, damping, patience, max_iter
         self.limits, self.free = limits, free
         self.gauss_newton = GAUSS_NEWTON_BELOW[method]
@@ -444,17 +462,20 @@ class _Descent:
         self.fk = fk if fk.has_jacobians else None
         self.handoff: Callable[[int, NDArray[np.float64], int], tuple[NDArray[np.float64], bool, int]] | None = None
 
-    def poses_and_jacobians(self, Q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def poses_and_jacobians(self, Q: NDArray[np.float64]
+                            ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Positions (3, n), rotations (3, 3, n) and world-axes Jacobians (6, dof, n) of the frame at ``Q``."""
         if self.fk is not None:
-            return self.fk.poses_and_jacobians(Q)
-        return self.robot.fk_batch(Q, self.frame), self.robot.jacobian_batch(Q, self.frame)
+            return self.fk.lanes(Q)
+        H, J = self.robot.fk_batch(Q, self.frame), self.robot.jacobian_batch(Q, self.frame)
+        return H[:, :3, 3].T, H[:, :3, :3].transpose(1, 2, 0), J.transpose(1, 2, 0)
 
     def run(self, Q: NDArray[np.float64], restarts: int,
             restart: Callable[[NDArray[np.intp], NDArray[np.int64]], NDArray[np.float64]]
             ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
         """Descend from ``Q`` (N, dof), one lane per target to begin with: a lane whose start stalls or runs out of
-        steps starts again from ``restart(targets, starts made)`` while the others go on, and a target whose lane
-        is still far after RACE_AFTER steps races a second lane from its next start; each target has at most
+        steps starts again from ``restart(targets, starts made)`` while the others go on, and a target whose lanes
+        are still far after RACE_AFTER steps races more lanes from its next starts; each target has at most
         ``restarts`` starts after its first. A target leaves when one of its lanes converges or it has no lane
         left. Returns the converged (else the best) q, converged, and the steps in all."""
         n = len(Q)
@@ -462,8 +483,9 @@ class _Descent:
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
         fail_e2 = np.full(n, inf)  # ‖e‖² of the best failed start's end, per target
         starts_left = np.full(n, restarts, dtype=np.int64)
-        active = np.arange(n)  # per lane: its target (a racing target has two lanes)
+        active = np.arange(n)  # per lane: its target (a racing target has several lanes)
         best, stalled, start_steps = np.full(n, inf), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
+        held_out = None if self.free.all() else self.free[None, :, None]
         while len(active):
             if self.handoff is not None and len(active) <= max(HANDOFF_LANES, n // HANDOFF_FRACTION) \
                     and len(active) < n:  # a few stragglers: one by one is cheaper than a pass each
@@ -476,15 +498,15 @@ class _Descent:
                         out_q[target] = q
                     ok[target] = converged_one
                 break
-            H, J = self.poses_and_jacobians(Q)
-            ep = self.p_target[active] - H[:, :3, 3]
-            if self.pose:
-                er = rotation_error(self.R_target[active], H[:, :3, :3])  # type: ignore[index]  # pose: R_target is set
-                e = np.concatenate([ep, er], axis=1)
-                oe2 = np.einsum("ni,ni->n", er, er)
+            p, R, J = self.poses_and_jacobians(Q)
+            ep = self.p_target.take(active, axis=1) - p
+            pe2 = np.einsum("in,in->n", ep, ep)
+            if self.R_target is not None:
+                er = rotation_error_lanes(self.R_target.take(active, axis=2), R)
+                e = np.concatenate([ep, er])
+                oe2 = np.einsum("in,in->n", er, er)
             else:
-                e, J, oe2 = ep, J[:, :3], np.zeros(len(active))
-            pe2 = np.einsum("ni,ni->n", ep, ep)
+                e, J, oe2 = ep, J[:3], np.zeros(len(active))
             e2 = pe2 + oe2
             converged = (pe2 <= self.tol_p ** 2) & (oe2 <= self.tol_o ** 2)
             better = e2 < PROGRESS * best
@@ -501,22 +523,24 @@ class _Descent:
                     Q[again] = restart(active[again], restarts - starts_left[active[again]])
                     best[again], stalled[again], start_steps[again] = inf, 0, -1
                     failed[again] = False
-                    e[again] = 0.0  # no step this pass: the new start is evaluated at the next one
+                    e[:, again] = 0.0  # no step this pass: the new start is evaluated at the next one
             done = converged | failed
-            if converged.any():  # a target's other lane leaves with it
+            if converged.any():  # a target's other lanes leave with it
                 finished = active[converged]
                 out_q[finished], ok[finished] = Q[converged], True
                 done |= ok[active]
             if done.any():
                 keep = ~done
-                active, Q, J, e, e2 = active[keep], Q[keep], J[keep], e[keep], e2[keep]
+                # compress keeps the lanes axis last in memory (fancy indexing would move it first)
+                active, Q, e2 = active[keep], Q[keep], e2[keep]
+                J, e = J.compress(keep, axis=2), e.compress(keep, axis=1)
                 best, stalled, start_steps = best[keep], stalled[keep], start_steps[keep]
                 if len(active) == 0:
                     break
             start_steps += 1
             np.add.at(steps, active, start_steps > 0)
-            if not self.free.all():
-                J = J * self.free
+            if held_out is not None:
+                J = J * held_out
             dq = self.increment(J, e, e2)
             new = Q + dq
             if self.limits is not None:
@@ -546,35 +570,35 @@ class _Descent:
         return lanes
 
     def increment(self, J: NDArray[np.float64], e: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Δq (n, dof) for every target (step 3 of the chapter), by ``method``."""
-        rows, cols = J.shape[1], J.shape[2]
+        """Δq (n, dof) for every lane (step 3 of the chapter), by ``method``, from J (rows, dof, n) and e (rows, n)."""
+        rows, cols = J.shape[0], J.shape[1]
         if self.method == "transpose":
-            g = np.einsum("nij,ni->nj", J, e)
-            Jg = np.einsum("nij,nj->ni", J, g)
-            Jg2 = np.einsum("ni,ni->n", Jg, Jg)
-            alpha = np.where(Jg2 > 0.0, np.einsum("ni,ni->n", e, Jg) / np.where(Jg2 > 0.0, Jg2, 1.0), 1.0)
-            return g * alpha[:, None]
+            g = np.einsum("ikn,in->kn", J, e)
+            Jg = np.einsum("ikn,kn->in", J, g)
+            Jg2 = np.einsum("in,in->n", Jg, Jg)
+            alpha = np.where(Jg2 > 0.0, np.einsum("in,in->n", e, Jg) / np.where(Jg2 > 0.0, Jg2, 1.0), 1.0)
+            return (g * alpha).T
         if self.method == "pinv":
-            return (np.linalg.pinv(J, rcond=1e-6) @ e[:, :, None])[:, :, 0]
+            return (np.linalg.pinv(J.transpose(2, 0, 1), rcond=1e-6) @ e.T[:, :, None])[:, :, 0]
         lam = np.where(e2 < self.gauss_newton, MIN_DAMPING, self.damping * 0.5 * e2 + MIN_DAMPING)
         dq = self._damped(J, e, lam, rows, cols)
         bad = ~(np.einsum("ni,ni->n", dq, dq) < STEP_LIMIT)
         if bad.any():  # a (nearly) singular J with negligible damping: damp it
-            dq[bad] = self._damped(J[bad], e[bad], np.maximum(lam[bad], 1e-4), rows, cols)
+            dq[bad] = self._damped(J.compress(bad, axis=2), e.compress(bad, axis=1), np.maximum(lam[bad], 1e-4), rows,
+                                   cols)
         return dq
 
     @staticmethod
     def _damped(J: NDArray[np.float64], e: NDArray[np.float64], lam: NDArray[np.float64], rows: int,
                 cols: int) -> NDArray[np.float64]:
-        Jt = J.transpose(0, 2, 1)
-        solve = spd_solve if len(J) >= SPD_VECTORISED_FROM else _lapack_solve
+        solve = spd_solve_lanes if J.shape[2] >= SPD_VECTORISED_FROM else _lapack_solve_lanes
         if rows <= cols:  # Jᵀ (J Jᵀ + λI)⁻¹ e
-            A = J @ Jt
-            A.reshape(len(A), -1)[:, ::rows + 1] += lam[:, None]  # the diagonals
-            return np.einsum("nji,nj->ni", J, solve(A, e))
-        A = Jt @ J  # (JᵀJ + λI)⁻¹ Jᵀ e
-        A.reshape(len(A), -1)[:, ::cols + 1] += lam[:, None]
-        return solve(A, np.einsum("nji,nj->ni", J, e))
+            A = np.einsum("ikn,jkn->ijn", J, J)
+            A[range(rows), range(rows)] += lam
+            return np.einsum("ikn,in->nk", J, solve(A, e))
+        A = np.einsum("kin,kjn->ijn", J, J)  # (JᵀJ + λI)⁻¹ Jᵀ e
+        A[range(cols), range(cols)] += lam
+        return solve(A, np.einsum("kin,kn->in", J, e)).T
 
     def onto_limits(self, Q: NDArray[np.float64], new: NDArray[np.float64], dq: NDArray[np.float64],
                     J: NDArray[np.float64], e: NDArray[np.float64], e2: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -587,8 +611,8 @@ class _Descent:
             held = limits.stops & (((lo >= Q) & (dq < 0.0)) | ((hi <= Q) & (dq > 0.0)))
             again = held.any(axis=1)
             if again.any():
-                Jh = J[again] * ~held[again][:, None, :]
-                new[again] = Q[again] + self.increment(Jh, e[again], e2[again])
+                Jh = J.compress(again, axis=2) * ~held[again].T[None]
+                new[again] = Q[again] + self.increment(Jh, e.compress(again, axis=1), e2[again])
         return limits.project(new)
 
 

@@ -106,34 +106,59 @@ class ChainFK:
 
     def poses_and_jacobians(self, Q: NDArray[np.float64],
                             chunk: int = CHUNK) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """The frame's poses ``(N, 4, 4)`` and world-axes geometric Jacobians ``(N, 6, dof)`` in one pass: a
-        joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per
-        unit rate (Eq. 3.216); a slide along a moves it at a. Chains with a free-flying joint are not
-        covered (see :attr:`has_jacobians`)."""
-        J = np.zeros((6, Q.shape[1], len(Q)))  # rows, columns, configurations: contiguous writes
+        """The frame's poses ``(N, 4, 4)`` and world-axes geometric Jacobians ``(N, 6, dof)`` in one pass (see
+        :meth:`lanes`)."""
+        p, R, J = self.lanes(Q, chunk)
         H = np.empty((len(Q), 4, 4))
+        H[:, :3, :3] = R.transpose(2, 0, 1)
+        H[:, :3, 3] = p.T
+        H[:, 3] = (0.0, 0.0, 0.0, 1.0)
+        return H, np.ascontiguousarray(J.transpose(2, 0, 1))
+
+    def lanes(self, Q: NDArray[np.float64],
+              chunk: int = CHUNK) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """The frame's positions ``(3, N)``, rotations ``(3, 3, N)`` and world-axes geometric Jacobians
+        ``(6, dof, N)``, the configurations on the last axis (the layout of the batched solvers' arithmetic).
+
+        A joint with unit axis a through o moves the frame's origin p at a × (p − o) and turns it at a per unit
+        rate (Eq. 3.216); a slide along a moves it at a. Chains with a free-flying joint are not covered (see
+        :attr:`has_jacobians`).
+        """
+        n = len(Q)
+        p, R, J = np.empty((3, n)), np.empty((3, 3, n)), np.zeros((6, Q.shape[1], n))
         columns: list[_Column]
-        for start in range(0, len(Q), chunk):
+        for start in range(0, n, chunk):
             part = slice(start, start + chunk)
             columns = []
-            self._fill(Q[part], H[part], columns)
-            p = H[part, :3, 3].T
-            for index, a, origin in columns:
-                if origin is None:
+            S, origin = self._chain(Q[part], columns)
+            for j in range(3):
+                R[:, j, part] = _combine(S, self._R_end[:, j])
+            p[:, part] = end = origin + _combine(S, self._p_end)
+            for index, a, o in columns:
+                if o is None:
                     J[:3, index, part] = a
                     continue
-                r = p - origin
+                r = end - o
                 J[0, index, part] = a[1] * r[2] - a[2] * r[1]
                 J[1, index, part] = a[2] * r[0] - a[0] * r[2]
                 J[2, index, part] = a[0] * r[1] - a[1] * r[0]
                 J[3:, index, part] = a
-        return H, np.ascontiguousarray(J.transpose(2, 0, 1))
+        return p, R, J
 
-    def _fill(self, Q: NDArray[np.float64], H: NDArray[np.float64], columns: list[_Column] | None = None) -> None:
-        """Poses of the frame into ``H``; with ``columns``, also each coordinate's (index, world axis,
-        origin of the turn or None for a slide), for :meth:`jacobians`."""
-        # S and p are kept as columns of shape (3, n): S[:, j] over all n configurations
-        # (shape (3, 1) while still constant, so numpy broadcasting does the rest)
+    def _fill(self, Q: NDArray[np.float64], H: NDArray[np.float64]) -> None:
+        """Poses of the frame into ``H``."""
+        S, p = self._chain(Q)
+        for j in range(3):
+            H[:, :3, j] = _combine(S, self._R_end[:, j]).T
+        H[:, :3, 3] = (p + _combine(S, self._p_end)).T
+        H[:, 3, :3] = 0.0
+        H[:, 3, 3] = 1.0
+
+    def _chain(self, Q: NDArray[np.float64], columns: list[_Column] | None = None
+               ) -> tuple[list[NDArray[np.float64]], NDArray[np.float64]]:
+        """The columns of S and the origin p of the last joint's frame, each ``(3, n)`` (``(3, 1)`` while still
+        constant, so numpy broadcasting does the rest); with ``columns``, also each coordinate's (index, world
+        axis, origin of the turn or None for a slide), for the Jacobians."""
         S = [np.eye(3)[:, j:j + 1] for j in range(3)]
         p = np.zeros((3, 1))
         for step in self._steps:
@@ -163,11 +188,7 @@ class ChainFK:
                 columns.append((index, S[2], p))
             c, s = np.cos(q), np.sin(q)
             S = [c * S[0] + s * S[1], c * S[1] - s * S[0], S[2]]
-        for j in range(3):
-            H[:, :3, j] = _combine(S, self._R_end[:, j]).T
-        H[:, :3, 3] = (p + _combine(S, self._p_end)).T
-        H[:, 3, :3] = 0.0
-        H[:, 3, 3] = 1.0
+        return S, p
 
 
 def _combine(columns: list[NDArray[np.float64]], weights: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -33,7 +33,7 @@ from math import atan2, cos, inf, sin
 
 import numpy as np
 import pinocchio as pin
-from numpy.lib.stride_tricks import sliding_window_view
+from numpy.lib.stride_tricks import as_strided
 from numpy.typing import NDArray
 
 from .protocols import IKRobot
@@ -269,7 +269,9 @@ class SeedTable:
             offset = sorted_starts[lo:hi] - first
             union = f32[members] @ scorer[first:int(sorted_starts[hi - 1]) + window].T
             lanes = np.arange(hi - lo)
-            distances = sliding_window_view(union, window, axis=1)[lanes, offset]  # (targets, window), a copy
+            rows, step = union.strides
+            windows = as_strided(union, (hi - lo, union.shape[1] - window + 1, window), (rows, step, step))
+            distances = windows[lanes, offset]  # (targets, window), a copy
             for rank in range(count):  # the nearest, then the next nearest, ...
                 k = distances.argmin(axis=1)
                 best[rank, members] = sorted_starts[lo:hi] + k

@@ -78,9 +78,8 @@ class ChainFK:
                 kind = "prismatic" if joint.kind == "prismatic" else "revolute"
                 A = _frame_to_z(S[:3, 0] if kind == "prismatic" else S[3:, 0])
             placement = model.jointPlacements[j]
-            steps.append(
-                _Step(kind, joint.idx_user, A_prev.T @ placement.rotation @ A, A_prev.T @ placement.translation)
-            )
+            steps.append(_Step(kind, joint.idx_user, _snap(A_prev.T @ placement.rotation @ A),
+                               _snap(A_prev.T @ placement.translation)))
             A_prev = A
         self._steps = tuple(steps)
         self._R_end = A_prev.T @ frame.placement.rotation
@@ -135,7 +134,7 @@ class ChainFK:
                 R[:, j, part] = _combine(S, self._R_end[:, j])
             p[:, part] = end = origin + _combine(S, self._p_end)
             for index, a, o in columns:
-                if o is None:
+                if o is None:  # a slide moves the origin along its axis
                     J[:3, index, part] = a
                     continue
                 r = end - o
@@ -189,6 +188,21 @@ class ChainFK:
             c, s = np.cos(q), np.sin(q)
             S = [c * S[0] + s * S[1], c * S[1] - s * S[0], S[2]]
         return S, p
+
+
+def _snap(M: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``M`` with entries within SNAP of 0 or ±1 set to them: the rounding of a quarter turn (cos(π/2) = 6e-17)
+    would otherwise cost a multiplication per entry in :func:`_combine`."""
+    M = M.copy()
+    M[np.abs(M) < SNAP] = 0.0
+    unit = np.abs(np.abs(M) - 1.0) < SNAP
+    M[unit] = np.sign(M[unit])
+    return M
+
+
+SNAP = 1e-15
+"""Entries of a joint's constant factors within this of 0 or ±1 are taken as exactly that (a change of the
+frame's pose below 1e-15 m or rad per joint)."""
 
 
 def _combine(columns: list[NDArray[np.float64]], weights: NDArray[np.float64]) -> NDArray[np.float64]:

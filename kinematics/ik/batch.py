@@ -65,8 +65,8 @@ from .solver import (
 METHODS = ("dls", "pinv", "transpose", "analytic")
 BATCH_RESTARTS = 40
 """Default extra starts per target (a target's racing lanes share them)."""
-BATCH_SEED_WINDOW = 256
-"""Seed-table entries each target scans for its first start (the single-target solver scans more)."""
+BATCH_SEED_WINDOW = 1000
+"""Seed-table entries each target scans for its first start (as many as the single-target solver)."""
 BATCH_TABLE_STARTS = 4
 """Starts from the seed table's nearest entries before random ones (robot.ik takes two)."""
 HANDOFF_LANES = 16
@@ -188,7 +188,7 @@ def spd_solve_lanes(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[n
     return out
 
 
-SPD_VECTORISED_FROM = 384
+SPD_VECTORISED_FROM = 256
 """Systems solved at once from which :func:`spd_solve_lanes` beats numpy's (LAPACK per system) solve."""
 
 
@@ -395,7 +395,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if Q0 is None:
         pose = T.ndim == 3
         table = chain(robot, fid).seed_table
-        table_seeds = table.nearest(T, True, pose, None, BATCH_TABLE_STARTS)
+        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, BATCH_TABLE_STARTS)
         Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()
@@ -423,20 +423,14 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
         return limits.project(start) if use_limits else start
 
     if not pairs:
-        def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int]:
+        def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int, float,
+                                                                             float]:
             result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,
                               generator, orientation_tol=tol_o, damping=damping, patience=patience)
-            return result.q, result.success, result.iterations
+            return result.q, result.success, result.iterations, result.position_error, result.orientation_error
 
         solver.handoff = handoff
-    best_q, success, iterations = solver.run(Q, restarts, restart)
-    H = robot.fk_batch(best_q, robot.model.frames[fid].name)
-    position_error = np.linalg.norm((T[:, :3, 3] if T.ndim == 3 else T) - H[:, :3, 3], axis=1)
-    if T.ndim == 3:
-        orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
-    else:
-        orientation_error = np.zeros(n)
-    success &= (position_error <= tol_p) & (orientation_error <= tol_o)
+    best_q, success, iterations, position_error, orientation_error = solver.run(Q, restarts, restart)
     found = int(success.sum())
     message = f"{found} of {n} targets solved ({method}, tol {tol_p:g}); {int(iterations.sum())} iterations in all"
     return IKBatchResult(best_q, success, iterations, position_error, orientation_error, message)
@@ -460,7 +454,8 @@ class _Descent:
         self.gauss_newton = GAUSS_NEWTON_BELOW[method]
         fk = robot.chain_fk(frame)
         self.fk = fk if fk.has_jacobians else None
-        self.handoff: Callable[[int, NDArray[np.float64], int], tuple[NDArray[np.float64], bool, int]] | None = None
+        self.handoff: Callable[[int, NDArray[np.float64], int],
+                               tuple[NDArray[np.float64], bool, int, float, float]] | None = None
 
     def poses_and_jacobians(self, Q: NDArray[np.float64]
                             ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -472,16 +467,19 @@ class _Descent:
 
     def run(self, Q: NDArray[np.float64], restarts: int,
             restart: Callable[[NDArray[np.intp], NDArray[np.int64]], NDArray[np.float64]]
-            ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64]]:
+            ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int64], NDArray[np.float64],
+                       NDArray[np.float64]]:
         """Descend from ``Q`` (N, dof), one lane per target to begin with: a lane whose start stalls or runs out of
         steps starts again from ``restart(targets, starts made)`` while the others go on, and a target whose lanes
         are still far after RACE_AFTER steps races more lanes from its next starts; each target has at most
         ``restarts`` starts after its first. A target leaves when one of its lanes converges or it has no lane
-        left. Returns the converged (else the best) q, converged, and the steps in all."""
+        left. Returns the converged (else the best) q, converged, the steps in all, and the position [m] and
+        orientation [rad] errors of the q returned (measured where it was reached: no final pass)."""
         n = len(Q)
         Q = Q.copy()
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
         fail_e2 = np.full(n, inf)  # ‖e‖² of the best failed start's end, per target
+        errors2 = np.full((2, n), inf)  # ‖e_p‖², ‖e_o‖² of out_q, per target
         starts_left = np.full(n, restarts, dtype=np.int64)
         active = np.arange(n)  # per lane: its target (a racing target has several lanes)
         best, stalled, start_steps = np.full(n, inf), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
@@ -492,10 +490,10 @@ class _Descent:
                 targets, first_lanes = np.unique(active, return_index=True)
                 for target, lane_q, left in zip(targets.tolist(), Q[first_lanes], starts_left[targets].tolist(),
                                                 strict=True):
-                    q, converged_one, taken = self.handoff(target, lane_q, left)
+                    q, converged_one, taken, position, orientation = self.handoff(target, lane_q, left)
                     steps[target] += taken
                     if converged_one or not np.isfinite(fail_e2[target]):
-                        out_q[target] = q
+                        out_q[target], errors2[:, target] = q, (position ** 2, orientation ** 2)
                     ok[target] = converged_one
                 break
             p, R, J = self.poses_and_jacobians(Q)
@@ -518,6 +516,7 @@ class _Descent:
                 targets = active[lanes]
                 closer = e2[lanes] < fail_e2[targets]
                 out_q[targets[closer]], fail_e2[targets[closer]] = Q[lanes[closer]], e2[lanes[closer]]
+                errors2[:, targets[closer]] = pe2[lanes[closer]], oe2[lanes[closer]]
                 again = self.draw(lanes, active, starts_left)
                 if len(again):
                     Q[again] = restart(active[again], restarts - starts_left[active[again]])
@@ -528,6 +527,7 @@ class _Descent:
             if converged.any():  # a target's other lanes leave with it
                 finished = active[converged]
                 out_q[finished], ok[finished] = Q[converged], True
+                errors2[:, finished] = pe2[converged], oe2[converged]
                 done |= ok[active]
             if done.any():
                 keep = ~done
@@ -558,7 +558,8 @@ class _Descent:
                     best = np.concatenate([best, np.full(len(targets), inf)])
                     stalled = np.concatenate([stalled, np.zeros(len(targets), dtype=np.int64)])
                     start_steps = np.concatenate([start_steps, np.zeros(len(targets), dtype=np.int64)])
-        return out_q, ok, steps
+        position_error, orientation_error = np.sqrt(errors2)
+        return out_q, ok, steps, position_error, orientation_error
 
     @staticmethod
     def draw(lanes: NDArray[np.intp], active: NDArray[np.intp], starts_left: NDArray[np.int64]) -> NDArray[np.intp]:

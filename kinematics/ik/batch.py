@@ -249,16 +249,19 @@ class _Limits:
     def project(self, Q: NDArray[np.float64]) -> NDArray[np.float64]:
         """Into the limits: whole turns for revolute angles where they suffice, else clamping (in place)."""
         lo, hi = self.lower, self.upper
-        out = (lo > Q) | (hi < Q)
-        if not out.any():
+        rows = ((lo > Q) | (hi < Q)).any(axis=1)
+        if not rows.any():
             return Q
-        turned = Q.copy()
+        q = Q[rows]  # the rows outside, a copy
+        out = (lo > q) | (hi < q)
+        turned = q.copy()
         a = self.angular
-        turns = np.where(hi < Q, -np.ceil((Q - hi) / (2 * np.pi)), np.ceil((lo - Q) / (2 * np.pi)))
-        turned[:, a] = Q[:, a] + 2 * np.pi * turns[:, a]
+        turns = np.where(hi < q, -np.ceil((q - hi) / (2 * np.pi)), np.ceil((lo - q) / (2 * np.pi)))
+        turned[:, a] = q[:, a] + 2 * np.pi * turns[:, a]
         ok = (turned >= lo) & (turned <= hi) & a
-        Q[out & ok] = turned[out & ok]
-        return np.clip(Q, lo, hi, out=Q)
+        q[out & ok] = turned[out & ok]
+        Q[rows] = np.clip(q, lo, hi, out=q)
+        return Q
 
 
 # robot is the self of the method Robot.ik_batch: the docstring documents the parameters after it
@@ -538,7 +541,7 @@ class _Descent:
                 if len(active) == 0:
                     break
             start_steps += 1
-            np.add.at(steps, active, start_steps > 0)
+            steps += np.bincount(active[start_steps > 0], minlength=n)  # a racing target's lanes all count
             if held_out is not None:
                 J = J * held_out
             dq = self.increment(J, e, e2)

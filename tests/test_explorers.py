@@ -82,6 +82,16 @@ def test_explorer_controls_are_checked():
         plotting.euler_explorer("XXY")
 
 
+@pytest.mark.parametrize("make, kwargs", [
+    (plotting.dh_explorer, {"a": "wide"}), (plotting.dh_explorer, {"d": [1.0, 2.0]}),
+    (plotting.differential_drive_explorer, {"v_l": "fast"}), (plotting.bicycle_explorer, {"alpha": None}),
+    (plotting.bicycle_explorer, {"v": np.inf}),
+])
+def test_explorer_start_values_that_are_not_numbers_are_refused(make, kwargs):
+    with pytest.raises(kin.KinematicsError, match=next(iter(kwargs))):
+        make(**kwargs)
+
+
 def test_moving_a_slider_calls_the_callback_and_refreshes_the_picture():
     explorer = plotting.euler_explorer()
     before = explorer.widget.children[2].value

@@ -367,3 +367,23 @@ def test_plot_vector_2d_and_3d():
     assert "vector:head" in plotting.gids(ax)  # a filled cone, visible from every side
     assert all(np.isfinite(lim).all() and np.ptp(lim) < 10 for lim in (ax.get_xlim3d(), ax.get_ylim3d(),
                                                                        ax.get_zlim3d()))
+
+
+def test_every_plotting_function_rejects_what_is_not_axes():
+    """Each public plot_* function (given the arguments it needs) says that ax must be axes, none fails inside."""
+    robot = kin.load(ROBOTS / "planar_2r.toml")
+    needs = {
+        "plot_chain": {"points": np.zeros((3, 3))},
+        "plot_dh_frames": {"table": kin.DHTable([kin.DHLink(0.3, 0.0, 0.0, 0.0)])},
+        "plot_ellipse": {"J": np.eye(2)},
+        "plot_ellipsoid": {"J": np.eye(3)},
+        "plot_robot": {"robot": robot},
+        "plot_workspace": {"points": np.zeros((4, 2))},
+        "plot_vector": {"origin": (0.0, 0.0, 0.0), "vector": (1.0, 0.0, 0.0)},
+    }
+    names = sorted(name for name in plotting.__all__ if name.startswith("plot_"))
+    assert len(names) >= 15
+    for name in names:
+        kwargs = needs.get(name, {})
+        with pytest.raises(kin.KinematicsError, match="ax must be"):
+            getattr(plotting, name)(ax="not axes", **kwargs)

@@ -169,14 +169,15 @@ def plot_vector(
     Raises
     ------
     KinematicsError
-        If ``origin`` or ``vector`` is not finite or of a wrong shape, or ``scale`` is not a number > 0.
+        If ``origin`` or ``vector`` is not finite or of a wrong shape, ``scale`` is not a number > 0, or ``ax``
+        is not matplotlib axes.
     """
     o = np.asarray(origin, dtype=float)
     dim = 3 if o.shape == (3,) else 2
     o = check_array(o, "origin", (dim,), batch=False)
     v = check_array(vector, "vector", (dim,), batch=False)
     scale = check_scalar(scale, "scale", positive=True)
-    ax = axes_for(ax, dim) if ax is None else ax
+    ax = axes_for(ax, dim if ax is None else 2)  # given axes of either kind: a 3D vector projects onto 2D ones
     tip = o + scale * v
     if is_3d(ax):
         o3, tip3 = (np.append(o, 0.0), np.append(tip, 0.0)) if dim == 2 else (o, tip)

@@ -73,10 +73,10 @@ def plot_chain(
     Raises
     ------
     KinematicsError
-        If ``points`` is not finite or not of one of the shapes above.
+        If ``points`` is not finite or not of one of the shapes above, or ``ax`` is not matplotlib axes.
     """
     P = _points(points)
-    ax = axes_for(ax, P.shape[1]) if ax is None else ax
+    ax = axes_for(ax, P.shape[1] if ax is None else 2)  # given axes of either kind: 3D points project onto 2D ones
     marker = "o" if joints else None
     if is_3d(ax):
         P3 = np.column_stack([P, np.zeros(len(P))]) if P.shape[1] == 2 else P
@@ -187,14 +187,14 @@ def plot_robot(
     Raises
     ------
     KinematicsError
-        If ``robot`` is None, ``q`` is not a valid configuration, ``frame`` is unknown, or ``s`` is not a
-        number > 0.
+        If ``robot`` is None, ``q`` is not a valid configuration, ``frame`` is unknown, ``s`` is not a
+        number > 0, or ``ax`` is not matplotlib axes.
     """
     if robot is None:
         raise KinematicsError("robot must be a kinematics Robot; got None")
     q = robot.neutral() if q is None else q
     P = skeleton_points(robot, q, frame)
-    ax = axes_for(ax, 3) if ax is None else ax
+    ax = axes_for(ax, 3 if ax is None else 2)  # given axes of either kind: a 2D one shows the x-y projection
     plot_chain(ax, P if is_3d(ax) else P[:, :2], color=color, lw=lw, alpha=alpha, label=label, gid=gid)
     length = float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
     s = check_scalar(s, "s", positive=True) if s is not None else max(0.1 * length, 1e-3)

@@ -499,10 +499,10 @@ def dh_explorer(a: float = 0.5, alpha: float = 0.8, d: float = 0.4, theta: float
         return {"frames": frames, "H": frames[-1]}
 
     controls = [
-        Control("theta", float(theta), "float", -np.pi, np.pi, 0.01, label="θ [rad]"),
-        Control("d", float(d), "float", -0.5, 0.8, 0.01, label="d [m]"),
-        Control("a", float(a), "float", 0.0, 0.8, 0.01, label="a [m]"),
-        Control("alpha", float(alpha), "float", -np.pi, np.pi, 0.01, label="α [rad]"),
+        Control("theta", check_scalar(theta, "theta"), "float", -np.pi, np.pi, 0.01, label="θ [rad]"),
+        Control("d", check_scalar(d, "d"), "float", -0.5, 0.8, 0.01, label="d [m]"),
+        Control("a", check_scalar(a, "a"), "float", 0.0, 0.8, 0.01, label="a [m]"),
+        Control("alpha", check_scalar(alpha, "alpha"), "float", -np.pi, np.pi, 0.01, label="α [rad]"),
         Control("step", 4, "int", 0, 4, 1, label="step"),
     ]
     return Explorer("DH construction", controls, draw, (5.8, 5.6), 3)
@@ -688,8 +688,8 @@ def differential_drive_explorer(b: float = 0.4, v_l: float = 0.6, v_r: float = 1
         return "green", f"v = {info['v']:.3f} m/s, ω = {info['omega']:.3f} rad/s, r = v/ω = {info['r']:.3f} m"
 
     controls = [
-        Control("v_l", float(v_l), "float", -1.0, 1.0, 0.01, label="v_ℓ [m/s]"),
-        Control("v_r", float(v_r), "float", -1.0, 1.0, 0.01, label="v_r [m/s]"),
+        Control("v_l", check_scalar(v_l, "v_l"), "float", -1.0, 1.0, 0.01, label="v_ℓ [m/s]"),
+        Control("v_r", check_scalar(v_r, "v_r"), "float", -1.0, 1.0, 0.01, label="v_r [m/s]"),
         Control("duration", 2.0, "float", 0.1, 10.0, 0.1, label="time shown [s]"),
     ]
     return Explorer("differential drive", controls, draw, (6.0, 5.4), 2, status)
@@ -740,8 +740,8 @@ def bicycle_explorer(b: float = 1.2, v: float = 1.0, alpha: float = 0.4) -> Expl
         return "green", f"ω = v tan α / b = {info['omega']:.3f} rad/s, r = {info['r']:.3f} m, h = {info['h']:.3f} m"
 
     controls = [
-        Control("v", float(v), "float", -2.0, 2.0, 0.01, label="v [m/s]"),
-        Control("alpha", float(alpha), "float", -limit, limit, 0.01, label="α [rad]"),
+        Control("v", check_scalar(v, "v"), "float", -2.0, 2.0, 0.01, label="v [m/s]"),
+        Control("alpha", check_scalar(alpha, "alpha"), "float", -limit, limit, 0.01, label="α [rad]"),
         Control("duration", 3.0, "float", 0.1, 15.0, 0.1, label="time shown [s]"),
     ]
     return Explorer("bicycle", controls, draw, (6.0, 5.4), 2, status)

@@ -66,8 +66,8 @@ def plot_workspace(
     Raises
     ------
     KinematicsError
-        If ``points`` is None, not finite or of a wrong shape, or ``values`` does not hold one finite number
-        per point.
+        If ``points`` is None, not finite or of a wrong shape, ``values`` does not hold one finite number
+        per point, or ``ax`` is not matplotlib axes.
     """
     if points is not None and hasattr(points, "centers") and hasattr(points, "reachability"):
         if values is None:
@@ -80,7 +80,7 @@ def plot_workspace(
     if P.ndim != 2 or P.shape[1] not in (2, 3):
         raise KinematicsError(f"points must be (N, 2) or (N, 3) positions; got shape {P.shape}")
     P = check_array(P, "points", (None, P.shape[1]), batch=False)
-    ax = axes_for(ax, P.shape[1]) if ax is None else ax
+    ax = axes_for(ax, P.shape[1] if ax is None else 2)  # given axes of either kind: a 2D one shows x and y
     c = None if values is None else check_array(values, "values", (len(P),), batch=False)
     style = {"s": size, "alpha": alpha, "gid": gid, "linewidths": 0}
     style.update({"c": c, "cmap": cmap, "vmin": vmin, "vmax": vmax} if c is not None else {"color": color})

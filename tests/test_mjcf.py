@@ -130,7 +130,7 @@ def test_bodies_and_sites_are_frames_and_the_algorithms_work(tmp_path):
     text = arm()
     robot = kin.load(write(tmp_path, text))  # the mesh file is missing: kinematics does not need it
     assert {"world", "base", "upper", "fore", "slider", "tip"} <= set(robot.frame_names)
-    assert robot.ee_frame == "slider" and robot.name == "arm" and robot.source.kind == "mjcf"
+    assert robot.ee_frame == "tip" and robot.name == "arm" and robot.source.kind == "mjcf"  # the site on the tip
     q = robot.random_q(2)
     h = 1e-6
     J = robot.jacobian(q)
@@ -279,6 +279,16 @@ def test_a_menagerie_style_ur5e_matches_mujoco(tmp_path):
     path = write(tmp_path, UR5E_LIKE)
     robot = kin.load(path)
     assert robot.joint_names[0] == "shoulder_pan_joint" and robot.dof == 6
+    assert robot.ee_frame == "attachment_site"  # Menagerie's flange site, not the wrist_3_link body
     assert_matches_mujoco(robot, UR5E_LIKE, n=50)
     model = mujoco.MjModel.from_xml_string(UR5E_LIKE)
     np.testing.assert_allclose(robot.lower, model.jnt_range[:, 0], atol=1e-12)
+
+
+def test_the_default_end_effector_is_a_site_on_the_tip_link_preferring_end_effector_words(tmp_path):
+    two_sites = arm().replace('<site name="tip" pos="0.05 0 0" zaxis="0 1 1"/>',
+                              '<site name="camera_mount" pos="0 0.02 0"/><site name="grip_site" pos="0.05 0 0"/>')
+    assert kin.load(write(tmp_path, two_sites)).ee_frame == "grip_site"
+    elsewhere = arm().replace('<site name="tip" pos="0.05 0 0" zaxis="0 1 1"/>', "").replace(
+        '<joint name="elbow" pos="0.01 0 0"/>', '<joint name="elbow" pos="0.01 0 0"/><site name="elbow_site"/>')
+    assert kin.load(write(tmp_path, elsewhere)).ee_frame == "slider"  # a site on another link is not the tip

@@ -26,7 +26,32 @@ def frame_ids(model: pin.Model) -> dict[str, int]:
 
 
 def default_ee_frame(model: pin.Model) -> str:
-    """The tip of the longest serial chain.
+    """The tip of the longest serial chain: the link found by :func:`_tip_link`, or a site on it.
+
+    An MJCF model's sites are its only OP_FRAMEs (URDF makes none): a site moved by the same joint as that
+    link is the end effector (MuJoCo Menagerie marks the flange with ``attachment_site``), the one whose name
+    holds a word of SITE_WORDS first, else the first.
+    """
+    tip = _tip_link(model)
+    joint = model.frames[frame_ids(model)[tip]].parentJoint
+    sites = [f for f, frame in enumerate(model.frames)
+             if frame.type == pin.FrameType.OP_FRAME and frame.parentJoint == joint]
+    if not sites:
+        return tip
+
+    def preference(f: int) -> tuple[int, int]:
+        name = model.frames[f].name.lower()
+        return next((len(SITE_WORDS) - i for i, word in enumerate(SITE_WORDS) if word in name), 0), -f
+
+    return model.frames[max(sites, key=preference)].name
+
+
+SITE_WORDS = ("attachment", "tcp", "tool", "pinch", "grip", "end_effector", "eef", "ee", "tip")
+"""Site-name words that mark an end effector, most specific first."""
+
+
+def _tip_link(model: pin.Model) -> str:
+    """The link at the tip of the longest serial chain.
 
     Follow the deepest joint path from the root. If it ends in a gripper-like branch
     (several short sub-chains, e.g. the Panda's fingers), the tip is the link the branch

@@ -51,7 +51,7 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
         Folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first, then the folders
         beside the file, then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``.
     ee_frame : str, optional
-        The end-effector frame; None picks the tip of the longest serial chain.
+        The end-effector frame; None picks the tip of the longest serial chain (an MJCF site on it if any).
     xacro_args : mapping of str to str, optional
         ``{name: value}`` for a xacro file's ``xacro:arg`` (a ``.xacro`` source only).
     srdf : str, os.PathLike, bytes or bool, optional

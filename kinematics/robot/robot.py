@@ -76,7 +76,7 @@ class Robot:
         URDF text, or the ``kinematics.robot.source.Source`` of any format (what :func:`kinematics.load`
         builds).
     ee_frame : str, optional
-        The end-effector frame; None picks the tip of the longest serial chain.
+        The end-effector frame; None picks the tip of the longest serial chain (an MJCF site on it if any).
     package_dirs : str, os.PathLike or iterable of them, optional
         Folders that contain packages, searched first for ``package://`` meshes (with URDF text only).
     urdf_path : pathlib.Path, optional
@@ -135,7 +135,7 @@ class Robot:
         package_dirs : str, os.PathLike or iterable of them, optional
             Folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first for meshes.
         ee_frame : str, optional
-            The end-effector frame; None picks the tip of the longest serial chain.
+            The end-effector frame; None picks the tip of the longest serial chain (an MJCF site on it if any).
         srdf : str, os.PathLike, bytes or bool, optional
             An SRDF path or text (disabled collision pairs, named states); None takes ``NAME.srdf`` beside the
             URDF file or in ``../srdf/`` if there is one; False, none.

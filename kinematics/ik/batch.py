@@ -65,8 +65,6 @@ from .solver import (
 METHODS = ("dls", "pinv", "transpose", "analytic")
 BATCH_RESTARTS = 40
 """Default extra starts per target (a target's racing lanes share them)."""
-BATCH_SEED_WINDOW = 1000
-"""Seed-table entries each target scans for its first start (as many as the single-target solver)."""
 BATCH_TABLE_STARTS = 4
 """Starts from the seed table's nearest entries before random ones (robot.ik takes two)."""
 HANDOFF_LANES = 16
@@ -398,7 +396,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if Q0 is None:
         pose = T.ndim == 3
         table = chain(robot, fid).seed_table
-        table_seeds = table.nearest(T, True, pose, BATCH_SEED_WINDOW, BATCH_TABLE_STARTS)
+        table_seeds = table.nearest(T, True, pose, None, BATCH_TABLE_STARTS)  # the table's window, as robot.ik
         Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()

@@ -43,7 +43,8 @@ RANK_BINS = 4096
 NEAREST_BLOCK = 32
 NEAREST_SPREAD = 1
 """:meth:`SeedTable.nearest` scores up to NEAREST_BLOCK targets together in one matrix product, if their windows
-start within NEAREST_SPREAD windows of each other."""
+start within NEAREST_SPREAD windows of each other (OpenBLAS hands larger products to a second thread, which then
+spins on the other core for the rest of the solve: twice the CPU time for no gain in wall time)."""
 
 _BaseAxis = tuple[NDArray[np.float64], NDArray[np.float64], int]
 """(basis [u, v, a] (3, 3), point c (3,), user index) of a base joint: see :func:`_base_axis`."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Collection, Sequence
-from typing import TypeAlias, overload
+from typing import TypeAlias, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,6 +22,8 @@ ROTATION_TOL = 1e-6
 
 QUATERNION_TOL = 1e-6
 """Default tolerance on the norm of input unit quaternions."""
+
+T = TypeVar("T")
 
 
 def _describe(value: object) -> str:
@@ -183,6 +185,39 @@ def check_name(value: object, name: str) -> str:
             f"got {value!r:.80}"
         )
     return value
+
+
+def check_kind(value: T, name: str, attributes: Collection[str], what: str) -> T:
+    """Validate an object argument by what it has (duck typing: a layer need not import another's class).
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+    attributes : collection of str
+        Attributes every object of the kind has, e.g. ``("model", "coordinates")`` for a Robot.
+    what : str
+        The kind in error messages, e.g. ``"a kinematics Robot (kin.load(...))"``.
+
+    Returns
+    -------
+    object
+        ``value`` itself.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` lacks one of ``attributes``.
+    """
+    if not all(hasattr(value, attribute) for attribute in attributes):
+        raise KinematicsError(f"{name} must be {what}; got {_describe(value)}")
+    return value
+
+
+ROBOT = (("model", "coordinates", "fk_batch"), "a kinematics Robot (kin.load(...))")
+"""``check_kind(robot, "robot", *ROBOT)``: the attributes and the name of a Robot."""
 
 
 def check_rng(rng: object, name: str = "rng") -> np.random.Generator:

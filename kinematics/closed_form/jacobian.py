@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-from ..validation import check_array
+from ..validation import check_array, check_kind
 
 if TYPE_CHECKING:
     from ..dh import DHTable
@@ -82,6 +82,7 @@ def dh_geometric_jacobian(table: DHTable, q: ArrayLike) -> NDArray[np.float64]:
     KinematicsError
         If ``q`` is not ``dof`` finite numbers.
     """
+    check_kind(table, "table", ("links", "frames", "fk"), "a DHTable")
     frames = table.frames(q)
     H_end = table.fk(q)
     movable = [i for i, link in enumerate(table.links) if link.joint != "fixed"]

@@ -47,6 +47,8 @@ def load_description(path: str | os.PathLike[str]) -> DHTable | MobileBase | Mob
     KinematicsError
         For any problem of the file or of the files it refers to, the message starting with the file name.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise KinematicsError(f"path must be a file path or a shipped robot's name; got {type(path).__name__}")
     if isinstance(path, str) and not os.path.exists(path) and path in shipped_names():
         path = shipped_path(path)
     path = Path(path)

@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import KinematicsError
 from ..validation import check_array
 
 VectorField = Callable[[NDArray[np.float64]], NDArray[np.float64]]
@@ -148,11 +149,14 @@ def lie_algebra_rank(
     Raises
     ------
     KinematicsError
-        If ``q`` is not a finite vector.
+        If ``q`` is not a finite vector, or ``fields`` is not a non-empty list of callables whose values are
+        finite vectors like ``q``.
     """
     q = check_array(q, "q", (None,), batch=False)
-    fields = list(fields)
-    columns = [np.asarray(f(q), dtype=float) for f in fields]
+    fields = list(fields) if isinstance(fields, Sequence) and not isinstance(fields, str) else []
+    if not fields or not all(callable(f) for f in fields):
+        raise KinematicsError("fields must be a non-empty list of vector fields, callables q → (n,)")
+    columns = [check_array(f(q), "a vector field's value", (len(q),), batch=False) for f in fields]
     rank, level = span_rank(np.array(columns).T, tol), fields
     while 0 < rank < len(q):
         level = [lie_bracket(f, b, step) for f in fields for b in level]

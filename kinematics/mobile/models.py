@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..validation import check_array, check_scalar
+from ..validation import check_array, check_kind, check_scalar
 from . import holonomy
 from .motion import integrate_body_velocity, wrap_angle
 
@@ -554,6 +554,7 @@ def drive_model(description: MobileBase | MobileManipulator) -> WheeledRobot:
         ``DifferentialDrive(b)``, ``Bicycle(b)`` (Ackermann) or ``Omnidirectional()``, with ``b`` the base's
         drive length.
     """
+    check_kind(description, "description", ("drive", "drive_length"), "a MobileBase or MobileManipulator description")
     if description.drive == "omnidirectional":
         return Omnidirectional()
     # not None: only an omnidirectional base has no drive length b

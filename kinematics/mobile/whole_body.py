@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-from ..validation import check_array
+from ..validation import ROBOT, check_array, check_kind
 from .models import WheeledRobot
 
 if TYPE_CHECKING:  # the robot package imports Pinocchio, which kinematics.mobile does not need
@@ -28,7 +28,12 @@ if TYPE_CHECKING:  # the robot package imports Pinocchio, which kinematics.mobil
     from ..robot.coordinates import JointCoordinates
 
 
-def _base_joint(robot: Robot) -> JointCoordinates:
+def _base_joint(robot: Robot, base: WheeledRobot) -> JointCoordinates:
+    """The robot's one planar joint (checking that ``robot`` is a Robot and ``base`` a wheeled model)."""
+    check_kind(robot, "robot", *ROBOT)
+    if not isinstance(base, WheeledRobot):
+        raise KinematicsError(f"base must be a WheeledRobot (e.g. kin.mobile.drive_model(description)); got "
+                              f"{type(base).__name__}")
     planar = [joint for joint in robot.coordinates.joints if joint.kind == "planar"]
     if len(planar) != 1:
         raise KinematicsError(
@@ -61,10 +66,11 @@ def whole_body_velocity_map(robot: Robot, base: WheeledRobot, q: ArrayLike) -> N
     Raises
     ------
     KinematicsError
-        If ``robot`` has not exactly one planar joint, or ``q`` is not ``dof`` finite numbers.
+        If ``robot`` is not a Robot with exactly one planar joint, ``base`` not a WheeledRobot, or ``q`` is not
+        ``dof`` finite numbers.
     """
+    u = _base_joint(robot, base).idx_user
     q = check_array(q, "q", (robot.dof,), batch=False)
-    u = _base_joint(robot).idx_user
     m = base.m
     T = np.zeros((robot.dof, robot.dof - 3 + m))
     T[u : u + 3, u : u + m] = base.G(q[u : u + 3])
@@ -92,9 +98,9 @@ def whole_body_names(robot: Robot, base: WheeledRobot) -> list[str]:
     Raises
     ------
     KinematicsError
-        If ``robot`` has not exactly one planar joint.
+        If ``robot`` is not a Robot with exactly one planar joint, or ``base`` not a WheeledRobot.
     """
-    joint = _base_joint(robot)
+    joint = _base_joint(robot, base)
     names = robot.joint_names
     u = joint.idx_user
     return names[:u] + [f"{joint.name}_{c}" for c in base.controls] + names[u + 3 :]
@@ -130,6 +136,8 @@ def whole_body_jacobian(
     Raises
     ------
     KinematicsError
-        If ``robot`` has not exactly one planar joint, or an argument is invalid.
+        If ``robot`` is not a Robot with exactly one planar joint, ``base`` not a WheeledRobot, or another
+        argument is invalid.
     """
-    return robot.jacobian(q, frame, reference) @ whole_body_velocity_map(robot, base, q)
+    T = whole_body_velocity_map(robot, base, q)  # checks robot and base first
+    return robot.jacobian(q, frame, reference) @ T

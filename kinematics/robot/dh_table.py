@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 from ..dh import CONVENTIONS, DHLink, DHTable
 from ..errors import KinematicsError
 from ..spatial.transforms import invert_transform
-from ..validation import NAME_PATTERN, check_choice, check_scalar
+from ..validation import NAME_PATTERN, ROBOT, check_choice, check_kind, check_scalar
 
 if TYPE_CHECKING:
     from .robot import Robot
@@ -116,6 +116,7 @@ def robot_to_dh(
     >>> [round(abs(link.a), 6) for link in table.links], [round(abs(link.d), 6) for link in table.links]
     ([0.0, 0.425, 0.39225, 0.0, 0.0, 0.0], [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823])
     """
+    check_kind(robot, "robot", *ROBOT)
     check_choice(convention, "convention", CONVENTIONS)
     parallel_tol = check_scalar(parallel_tol, "parallel_tol", positive=True)
     intersect_tol = check_scalar(intersect_tol, "intersect_tol", positive=True)

@@ -37,7 +37,7 @@ from ..ik.batch import solve_ik_batch
 from ..ik.path import solve_ik_path
 from ..jacobians import analytic_jacobian, jacobian_dot
 from ..urdf import read_urdf, resolve_mesh
-from ..validation import check_array, check_choice, check_count, check_rng, check_transform
+from ..validation import check_array, check_choice, check_count, check_kind, check_rng, check_transform
 from ..velocity import SINGULARITY_TOL, is_singular, manipulability, task_rows
 from .chain_fk import ChainFK
 from .collision import LinkPair, collision_pairs, in_collision, in_collision_batch, named_q, srdf_for
@@ -170,6 +170,7 @@ class Robot:
         Robot
             The robot, whose ``fk`` agrees with ``table.fk`` (chapter Eq. 3.159).
         """
+        check_kind(table, "table", ("links", "to_urdf", "ee_frame"), "a DHTable")
         return cls(table.to_urdf(), ee_frame=table.ee_frame, dh=table, srdf=srdf)
 
     # -- description -------------------------------------------------------------------------

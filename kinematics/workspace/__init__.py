@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..spatial.quaternions import matrix_to_quat
-from ..validation import check_array, check_count, check_rng, check_scalar
+from ..validation import ROBOT, check_array, check_count, check_kind, check_rng, check_scalar
 
 if TYPE_CHECKING:  # Pinocchio and matplotlib load on use only
     from matplotlib.axes import Axes
@@ -64,6 +64,7 @@ def sample_workspace(
     KinematicsError
         If ``n`` is not an integer >= 1, ``rng`` is invalid or ``frame`` is unknown.
     """
+    check_kind(robot, "robot", *ROBOT)
     return robot.fk_batch(robot.random_q_batch(n, rng), frame)[:, :3, 3]
 
 

@@ -33,7 +33,7 @@ from pinocchio import (
 
 from .errors import KinematicsError
 from .spatial.euler import FRAMES, LOCK_TOL, ORDERS, rate_matrix, rotation_to_euler
-from .validation import check_choice, check_scalar
+from .validation import ROBOT, check_choice, check_kind, check_scalar
 
 REFERENCES = {"world": LOCAL_WORLD_ALIGNED, "local": LOCAL}
 _T = TypeVar("_T")
@@ -112,7 +112,7 @@ def jacobian_dot(robot: RobotLike, q: ArrayLike, qdot: ArrayLike, frame: str | N
         If ``q`` or ``qdot`` is not ``dof`` finite numbers, ``frame`` is unknown or ``reference`` is not one
         of the choices.
     """
-    q = robot.check_q(q)
+    q = check_kind(robot, "robot", *ROBOT).check_q(q)
     qdot = robot.check_q(qdot, "qdot")
     fid = robot.frame_id(frame)
     rf = REFERENCES[check_choice(reference, "reference", tuple(REFERENCES))]
@@ -169,6 +169,7 @@ def analytic_jacobian(robot: RobotLike, q: ArrayLike, frame: str | None = None, 
     KinematicsError
         If ``q`` is at gimbal lock of the chosen angles (within ``lock_tol``), or an argument is invalid.
     """
+    check_kind(robot, "robot", *ROBOT)
     i, j, k = map("XYZ".index, check_choice(order, "order", ORDERS))
     check_choice(euler_frame, "euler_frame", FRAMES)
     lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)

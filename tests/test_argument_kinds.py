@@ -54,3 +54,37 @@ def test_descriptions_tables_and_vector_fields_of_the_wrong_kind():
     with pytest.raises(kin.KinematicsError, match="vector field's value"):
         lie_algebra_rank([lambda v: np.zeros(2)], q)
     assert lie_algebra_rank((lambda v: np.array([1.0, 0.0, 0.0]),), q) == 1  # a tuple is a sequence too
+
+
+def test_jacobian_functions_and_skeletons_refuse_what_is_not_a_robot():
+    from kinematics.jacobians import analytic_jacobian, jacobian_dot
+    from kinematics.plotting import skeleton_points
+
+    with pytest.raises(kin.KinematicsError, match="robot must be a kinematics Robot"):
+        jacobian_dot(None, np.zeros(6), np.zeros(6))
+    with pytest.raises(kin.KinematicsError, match="robot must be a kinematics Robot"):
+        analytic_jacobian("ur5", np.zeros(6))
+    with pytest.raises(kin.KinematicsError, match="robot must be a kinematics Robot"):
+        skeleton_points(None, np.zeros(6))
+
+
+def test_axes_helpers_refuse_what_is_not_axes():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from kinematics import plotting
+    from kinematics.plotting._axes import fit_3d
+
+    for helper, args in ((plotting.drawn, ("line",)), (plotting.gids, ()), (plotting.set_axes_equal, ())):
+        with pytest.raises(kin.KinematicsError, match="ax must be matplotlib axes"):
+            helper(None, *args)
+    flat = plt.figure().add_subplot()
+    with pytest.raises(kin.KinematicsError, match="3D axes"):
+        fit_3d(flat, np.zeros((2, 3)))
+    plt.close("all")
+    with pytest.raises(kin.KinematicsError, match="controls must be a list of Control"):
+        plotting.Explorer("title", None, lambda ax: {})
+    with pytest.raises(kin.KinematicsError, match="n_links"):
+        kin.dh.reserved_names(None)

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..urdf.read import MAX_MAGNITUDE
-from ..validation import check_array, check_choice, check_name, check_scalar, check_transform
+from ..validation import check_array, check_choice, check_count, check_name, check_scalar, check_transform
 from .transform import CONVENTIONS, dh_rows_transform
 from .urdf import table_to_urdf
 
@@ -354,6 +354,7 @@ def reserved_names(n_links: int) -> set[str]:
     set of str
         ``base_link``, ``tool``, ``tool_joint`` and ``frame_<k>``, ``frame_<k>_joint``, ``link_<k>``.
     """
+    n_links = check_count(n_links, "n_links", 0)
     names = {"base_link", "tool", "tool_joint"}
     for i in range(n_links + 1):
         names |= {f"frame_{i}", f"frame_{i}_joint", f"link_{i}"}

@@ -153,7 +153,14 @@ def set_axes_equal(ax: Any, margin: float = 0.05) -> Any:
     -------
     matplotlib.axes.Axes
         ``ax``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``ax`` is not matplotlib axes.
     """
+    if not hasattr(ax, "set_aspect"):
+        raise KinematicsError(f"ax must be matplotlib axes; got {type(ax).__name__}")
     if not is_3d(ax):
         ax.set_aspect("equal", adjustable="datalim")
         return ax
@@ -183,8 +190,15 @@ def fit_3d(ax: Any, points: NDArray[np.float64], margin: float = 0.05) -> Any:
     -------
     mpl_toolkits.mplot3d.axes3d.Axes3D
         ``ax``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``ax`` is not a 3D axes.
     """
     points = np.asarray(points, dtype=float).reshape(-1, 3)
+    if not is_3d(ax):
+        raise KinematicsError(f"ax must be a 3D axes (add_subplot(projection='3d')); got {type(ax).__name__}")
     lo, hi = points.min(axis=0), points.max(axis=0)
     ax.set_xlim3d(lo[0], hi[0])
     ax.set_ylim3d(lo[1], hi[1])
@@ -215,8 +229,8 @@ def drawn(ax: Any, gid: str) -> NDArray[np.float64]:
     Raises
     ------
     KinematicsError
-        If no artist on ``ax`` has ``gid`` (the message lists the gids there), or the artist has no
-        coordinates to read.
+        If ``ax`` is not matplotlib axes, no artist on it has ``gid`` (the message lists the gids there), or the
+        artist has no coordinates to read.
     """
     for artist in artists(ax):
         if artist.get_gid() == gid:
@@ -254,7 +268,14 @@ def artists(ax: Any) -> list[Any]:
     -------
     list
         The artists, in the order above (each kind in the order it was added).
+
+    Raises
+    ------
+    KinematicsError
+        If ``ax`` is not matplotlib axes.
     """
+    if not hasattr(ax, "lines") or not hasattr(ax, "texts"):
+        raise KinematicsError(f"ax must be matplotlib axes; got {type(ax).__name__}")
     return [*ax.lines, *ax.patches, *ax.collections, *ax.texts]
 
 
@@ -270,5 +291,10 @@ def gids(ax: Any) -> list[str]:
     -------
     list of str
         The gids, in the order of ``artists(ax)``; artists without a gid are left out.
+
+    Raises
+    ------
+    KinematicsError
+        If ``ax`` is not matplotlib axes.
     """
     return [str(a.get_gid()) for a in artists(ax) if a.get_gid()]

@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..spatial import make_transform, rot_x, rot_z
-from ..validation import check_array, check_scalar
+from ..validation import ROBOT, check_array, check_kind, check_scalar
 from ._axes import axes_for, fit_3d, is_3d
 from .frames import plot_transform
 
@@ -112,7 +112,7 @@ def skeleton_points(robot: Robot, q: ArrayLike, frame: str | None = None) -> NDA
     KinematicsError
         If ``frame`` is not a frame of the robot or ``q`` is not a valid configuration.
     """
-    model = robot.model
+    model = check_kind(robot, "robot", *ROBOT).model
     frame = robot.ee_frame if frame is None else frame
     fid = robot.frame_id(frame)
     pin_frame = model.frames[fid]

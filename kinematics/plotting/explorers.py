@@ -151,7 +151,8 @@ class Explorer:
     Raises
     ------
     KinematicsError
-        If a control's initial value is not valid for it (see ``Control.check``).
+        If ``controls`` is not a list of ``Control``, or a control's initial value is not valid for it (see
+        ``Control.check``).
     """
 
     title: str
@@ -164,6 +165,8 @@ class Explorer:
     info: dict[str, Any] = field(init=False, default_factory=dict)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.controls, (list, tuple)) or not all(isinstance(c, Control) for c in self.controls):
+            raise KinematicsError(f"controls must be a list of Control; got {self.controls!r:.60}")
         self._controls = {c.name: c for c in self.controls}
         self.values = {c.name: c.check(c.value) for c in self.controls}
         self.figure = detached_figure(self.figsize)

@@ -242,3 +242,22 @@ def test_bad_input_raises_kinematics_error(ur5, targets, kwargs, match):
         ur5.ik_batch(targets, **kwargs)
     with pytest.raises(kin.KinematicsError, match="full poses"):
         ur5.ik_batch(np.zeros((2, 3)), method="analytic")
+
+
+def test_far_targets_are_unreachable_with_their_true_errors_and_no_overflow(ur5):
+    """Targets 1e200 m away (beyond FAR_TARGET, as for robot.ik): success False, the real distance as the
+    position error, the near targets of the same batch solved, and no floating-point warning on the way."""
+    import warnings
+
+    targets = ur5.fk_batch(ur5.random_q_batch(6, 51))
+    reachable = targets[3:].copy()
+    targets[:3, :3, 3] += 1e200
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        results = [ur5.ik_batch(targets, rng=0), ur5.ik_batch(targets, method="analytic"),
+                   ur5.ik_batch(targets[:, :3, 3], rng=0), ur5.ik_path(targets)]
+    for result in results:
+        assert not result.success[:3].any() and result.success[3:].all()
+        np.testing.assert_allclose(result.position_error[:3], np.sqrt(3.0) * 1e200, rtol=1e-12)
+    for q, target in zip(results[0].q[3:], reachable, strict=True):  # the near ones, by Pinocchio's FK
+        assert max(errors(ur5, q, target)) <= TOL

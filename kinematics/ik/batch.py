@@ -53,6 +53,7 @@ from .protocols import IKRobot
 from .result import IKBatchResult
 from .solver import (
     DAMPING,
+    FAR_TARGET,
     GAUSS_NEWTON_BELOW,
     MAX_ITER,
     MIN_DAMPING,
@@ -103,6 +104,24 @@ def rotation_error(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDA
     """
     lanes = [np.ascontiguousarray(M.transpose(1, 2, 0)) for M in (R_target, R)]  # einsum is slow on strided lanes
     return rotation_error_lanes(*lanes).T
+
+
+def position_errors(P_target: NDArray[np.float64], P: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``‖P_target − P‖`` per row, without overflow for far targets (``np.hypot``, not the root of a square).
+
+    Parameters
+    ----------
+    P_target : ndarray, shape (N, 3)
+        Target positions [m].
+    P : ndarray, shape (N, 3)
+        Reached positions [m].
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The distances [m].
+    """
+    return cast("NDArray[np.float64]", np.hypot.reduce(P_target - P, axis=1))
 
 
 def rotation_error_lanes(R_target: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -393,6 +412,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
                              empty, empty.copy(), "no targets")
     limits = _Limits(robot)
     use_limits = bool(respect_limits) and limits.limited
+    given, T = T, _towards(T)  # targets beyond FAR_TARGET are solved for in their direction, as robot.ik does
     if Q0 is None:
         pose = T.ndim == 3
         table = chain(robot, fid).seed_table
@@ -432,9 +452,32 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
 
         solver.handoff = handoff
     best_q, success, iterations, position_error, orientation_error = solver.run(Q, restarts, restart)
+    if given is not T:  # the errors against the real targets
+        far = np.flatnonzero(np.any(given != T, axis=tuple(range(1, T.ndim))))
+        reached = robot.fk_batch(best_q[far], robot.model.frames[fid].name)[:, :3, 3]
+        position_error[far] = position_errors(given[far, :3, 3] if T.ndim == 3 else given[far], reached)
+        success[far] &= position_error[far] <= tol_p
     found = int(success.sum())
     message = f"{found} of {n} targets solved ({method}, tol {tol_p:g}); {int(iterations.sum())} iterations in all"
     return IKBatchResult(best_q, success, iterations, position_error, orientation_error, message)
+
+
+def _towards(T: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``T`` with each target position farther than FAR_TARGET from the origin brought to FAR_TARGET along its
+    direction (so that every square stays finite, and the seed table's single precision too); ``T`` itself when
+    none is."""
+    P = T[:, :3, 3] if T.ndim == 3 else T
+    distance = position_errors(P, np.zeros_like(P))
+    far = distance > FAR_TARGET
+    if not far.any():
+        return T
+    out = T.copy()
+    scale = (FAR_TARGET / distance[far])[:, None]
+    if T.ndim == 3:
+        out[far, :3, 3] *= scale
+    else:
+        out[far] *= scale
+    return out
 
 
 class _Descent:
@@ -450,7 +493,8 @@ class _Descent:
         self.pose = T.ndim == 3
         self.p_target = np.ascontiguousarray((T[:, :3, 3] if self.pose else T).T)
         self.R_target = np.ascontiguousarray(T[:, :3, :3].transpose(1, 2, 0)) if self.pose else None
-        self.tol_p, self.tol_o, self.damping, self.patience, self.max_iter = tol_p, tol_o, damping, patience, max_iter
+        self.tol_p2, self.tol_o2 = tol_p * tol_p, tol_o * tol_o  # a product overflows to inf; ** 2 would raise
+        self.damping, self.patience, self.max_iter = damping, patience, max_iter
         self.limits, self.free = limits, free
         self.gauss_newton = GAUSS_NEWTON_BELOW[method]
         fk = robot.chain_fk(frame)
@@ -494,7 +538,7 @@ class _Descent:
                     q, converged_one, taken, position, orientation = self.handoff(target, lane_q, left)
                     steps[target] += taken
                     if converged_one or not np.isfinite(fail_e2[target]):
-                        out_q[target], errors2[:, target] = q, (position ** 2, orientation ** 2)
+                        out_q[target], errors2[:, target] = q, (position * position, orientation * orientation)
                     ok[target] = converged_one
                 break
             p, R, J = self.poses_and_jacobians(Q)
@@ -507,7 +551,7 @@ class _Descent:
             else:
                 e, J, oe2 = ep, J[:3], np.zeros(len(active))
             e2 = pe2 + oe2
-            converged = (pe2 <= self.tol_p ** 2) & (oe2 <= self.tol_o ** 2)
+            converged = (pe2 <= self.tol_p2) & (oe2 <= self.tol_o2)
             better = e2 < PROGRESS * best
             best = np.where(better, e2, best)
             stalled = np.where(better, 0, stalled + 1)
@@ -669,7 +713,7 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
             members = np.flatnonzero(groups == g)
             key = tuple(float(v) for v in values[members[0]])
             q[members], success[members], H[members] = chain_.solve_batch(T[members], key, centre[members], threads)
-    position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
+    position_error = position_errors(T[:, :3, 3], H[:, :3, 3])
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     message = f"{int(success.sum())} of {n} targets solved (analytic){note}"
     return IKBatchResult(q, success, np.zeros(n, dtype=np.int64), position_error, orientation_error, message)

@@ -11,6 +11,7 @@ the same angle of ``q0`` (so a joint with ±2π limits never jumps by a turn), t
 from __future__ import annotations
 
 from collections.abc import Mapping
+from math import hypot
 
 import numpy as np
 import pinocchio as pin
@@ -179,4 +180,4 @@ def pose_errors(robot: IKRobot, fid: int, q: NDArray[np.float64], T: NDArray[np.
     """
     H = robot.fk_batch(q[None], robot.model.frames[fid].name)[0]
     dp = T[:3, 3] - H[:3, 3]
-    return float(np.sqrt(dp @ dp)), float(np.linalg.norm(pin.log3(T[:3, :3] @ H[:3, :3].T)))
+    return hypot(*dp.tolist()), float(np.linalg.norm(pin.log3(T[:3, :3] @ H[:3, :3].T)))  # hypot: no overflow

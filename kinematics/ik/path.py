@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..validation import check_choice, check_scalar
 from .analytic import analytic_chain, check_fixed, check_targets
-from .batch import rotation_error, solve_ik_batch
+from .batch import position_errors, rotation_error, solve_ik_batch
 from .collision import check_collision_free, collision_free_mask
 from .nearest import held_values, nearest_row
 from .protocols import IKRobot
@@ -142,7 +143,7 @@ def predicted_steps(robot: IKRobot, frame: str, Q_prev: NDArray[np.float64], T_p
     """
     J = robot.jacobian_batch(Q_prev, frame) * free
     dq = np.linalg.pinv(J, rcond=1e-10) @ world_twists(T_prev, T)[:, :, None]
-    return np.linalg.norm(dq[:, :, 0], axis=1)
+    return cast("NDArray[np.float64]", np.hypot.reduce(dq[:, :, 0], axis=1))  # no overflow for a far pose
 
 
 def _too_far(robot: IKRobot, frame: str, q_prev: NDArray[np.float64], q: NDArray[np.float64],
@@ -262,7 +263,7 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
             rest = np.clip(np.zeros(dof), robot.coordinates.lower, robot.coordinates.upper)
             Q[i] = q_prev if q_prev is not None else rest
     H = robot.fk_batch(Q, name)
-    position_error = np.linalg.norm(T[:, :3, 3] - H[:, :3, 3], axis=1)
+    position_error = position_errors(T[:, :3, 3], H[:, :3, 3])
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
     success &= (position_error <= tol) & (orientation_error <= tol)
     colliding = robot.in_collision_batch(Q) if collision_free else None

@@ -156,6 +156,8 @@ def test_bad_input(ur5):
         kin.workspace.reachability_map(ur5, orientations=0)
     with pytest.raises(kin.KinematicsError, match="client"):
         kin.workspace.reachability_map(ur5, 0.5, 2, client=42)
+    with pytest.raises(kin.KinematicsError, match="no dask scheduler at 'not an address'"):
+        kin.workspace.reachability_map(ur5, 0.5, 2, client="not an address")
     with pytest.raises(kin.KinematicsError, match="method"):
         kin.workspace.reachability_map(ur5, method="guess")
     with pytest.raises(kin.KinematicsError, match="no analytic"):

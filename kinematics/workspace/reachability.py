@@ -573,8 +573,8 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     Raises
     ------
     KinematicsError
-        If a number or count is out of range, ``method``, ``scheduler`` or ``client`` is not one of the choices,
-        ``frame`` is unknown, ``rng`` is invalid, ``collision_free`` is not a bool, or ``method="analytic"``
+        If a number or count is out of range, ``method``, ``scheduler`` or ``client`` is not one of the choices
+        (or no scheduler answers at the address ``client``), ``frame`` is unknown, ``rng`` is invalid, ``collision_free`` is not a bool, or ``method="analytic"``
         and the arm has no analytic decomposition for ``frame``.
     """
     import dask
@@ -639,7 +639,11 @@ def _on_cluster(client: Any, blob: bytes, frame: str, parts: list[tuple[NDArray[
 
     own = isinstance(client, str)
     if own:
-        client = Client(client)
+        address = client
+        try:
+            client = Client(address)
+        except (ValueError, OSError) as error:  # a malformed address, or no scheduler there
+            raise KinematicsError(f"client: no dask scheduler at {address!r:.80} ({error})") from None
     elif not isinstance(client, Client):
         raise KinematicsError(f"client must be None, a dask.distributed.Client or an address 'tcp://host:port'; "
                               f"got {client!r:.80}")

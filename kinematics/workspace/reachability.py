@@ -574,8 +574,9 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     ------
     KinematicsError
         If a number or count is out of range, ``method``, ``scheduler`` or ``client`` is not one of the choices
-        (or no scheduler answers at the address ``client``), ``frame`` is unknown, ``rng`` is invalid, ``collision_free`` is not a bool, or ``method="analytic"``
-        and the arm has no analytic decomposition for ``frame``.
+        (or no scheduler answers at the address ``client``), ``frame`` is unknown, ``rng`` is invalid,
+        ``collision_free`` is not a bool, or ``method="analytic"`` and the arm has no analytic decomposition for
+        ``frame``.
     """
     import dask
 

@@ -84,7 +84,9 @@ def test_targets_at_wrist_and_shoulder_singularities(ur5):
     assert result.success.mean() >= 0.9
 
 
-def test_targets_along_a_path_with_q0_per_target(panda):
+@pytest.mark.parametrize("small_batch", [0, batch.SMALL_BATCH])  # 50 targets: batched, and one by one
+def test_targets_along_a_path_with_q0_per_target(panda, small_batch, monkeypatch):
+    monkeypatch.setattr(batch, "SMALL_BATCH", small_batch)
     start = panda.fk(panda.random_q(14))
     line = np.repeat(start[None], 50, axis=0)
     line[:, :3, 3] += np.linspace(0.0, 0.3, 50)[:, None] * np.array([0.0, 1.0, -0.5])
@@ -103,8 +105,10 @@ def test_position_targets_and_a_tolerance(ur5):
     np.testing.assert_array_equal(result.orientation_error, 0.0)
 
 
+@pytest.mark.parametrize("small_batch", [0, batch.SMALL_BATCH])  # 40 targets: batched, and one by one
 @pytest.mark.parametrize("method", ["pinv", "transpose"])
-def test_other_methods_from_nearby_starts(ur5, method):
+def test_other_methods_from_nearby_starts(ur5, method, small_batch, monkeypatch):
+    monkeypatch.setattr(batch, "SMALL_BATCH", small_batch)
     Q = ur5.random_q_batch(40, 17)
     targets = ur5.fk_batch(Q)
     result = ur5.ik_batch(targets, q0=Q + 0.05, method=method, rng=5, restarts=1)
@@ -218,6 +222,26 @@ def test_vectorised_cholesky_and_rotation_error_against_references():
     np.testing.assert_allclose(np.linalg.norm(ours, axis=1), angle, atol=1e-9)
     away = angle < np.pi - 1e-6  # at a half turn ±axis are the same rotation
     np.testing.assert_allclose(ours[away], reference[away], atol=1e-9)
+
+
+def test_a_small_batch_is_solved_one_by_one_as_robot_ik_would(ur5, panda):
+    """Below SMALL_BATCH targets (no held joint), each target goes to robot.ik's solver: the same answers as robot.ik
+    with the batch's restarts, in far less time than batched passes would take (a pass costs several solves)."""
+    for robot in (ur5, panda):
+        Q = robot.random_q_batch(7, 52)
+        targets = robot.fk_batch(Q)
+        result = robot.ik_batch(targets, rng=0)
+        assert "one by one" in result.message and result.success.all()
+        assert_honest(robot, result, targets)
+        for k in range(7):  # robot.ik's first start is the seed table's nearest entry: no rng needed to compare
+            single = robot.ik(targets[k], restarts=batch.BATCH_RESTARTS)
+            if single.iterations == result.iterations[k]:
+                np.testing.assert_allclose(result.q[k], single.q, atol=1e-12)
+        with_q0 = robot.ik_batch(targets, q0=Q, rng=0)
+        np.testing.assert_array_equal(with_q0.iterations, 0)  # each start is its own solution
+        np.testing.assert_allclose(with_q0.q, Q, atol=1e-12)
+    held = panda.ik_batch(panda.fk_batch(Q), fixed={"panda_joint7": 0.3}, rng=0)  # held joints: batched
+    assert "one by one" not in held.message
 
 
 def test_empty_batch(ur5):

@@ -53,7 +53,7 @@ from .analytic import (
 )
 from .collision import check_collision_free
 from .protocols import IKRobot
-from .result import IKBatchResult
+from .result import IKBatchResult, IKResult
 from .solver import (
     DAMPING,
     FAR_TARGET,
@@ -411,15 +411,19 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     restarts = BATCH_RESTARTS if restarts is None else check_count(restarts, "restarts", 0)
     patience = PATIENCE[method] if patience is None else check_count(patience, "patience", 1)
     damping = DAMPING if damping is None else check_scalar(damping, "damping", nonnegative=True)
-    generator = None if rng is None else check_rng(rng)
+    generator = np.random.default_rng() if rng is None else check_rng(rng)
     if n == 0:
         empty = np.empty(0)
         return IKBatchResult(np.empty((0, robot.dof)), np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64),
                              empty, empty.copy(), "no targets")
+
+    def single(target: int, start: NDArray[np.float64] | None, left: int) -> IKResult:
+        """Target ``target`` alone, by robot.ik's solver from ``start`` (None: its seed table), ``left`` restarts."""
+        return solve_ik(robot, T[target], frame, start, method, tol_p, max_iter, left, respect_limits, generator,
+                        orientation_tol=tol_o, damping=damping, patience=patience)
+
     if n < SMALL_BATCH and not pairs:  # a pass costs as much as a few single solves: solve one by one
-        singles = [solve_ik(robot, T[i], frame, None if Q0 is None else Q0[i], method, tol_p, max_iter, restarts,
-                            respect_limits, generator, orientation_tol=tol_o, damping=damping, patience=patience)
-                   for i in range(n)]
+        singles = [single(i, None if Q0 is None else Q0[i], restarts) for i in range(n)]
         q, success, iterations = np.array([r.q for r in singles]), np.array([r.success for r in singles]), \
             np.array([r.iterations for r in singles], dtype=np.int64)
         position_error = np.array([r.position_error for r in singles])
@@ -429,11 +433,10 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
         return IKBatchResult(q, success, iterations, position_error, orientation_error, message)
     limits = _Limits(robot)
     use_limits = bool(respect_limits) and limits.limited
-    given, T = T, _towards(T)  # targets beyond FAR_TARGET are solved for in their direction, as robot.ik does
+    towards, far = _towards(T)  # targets beyond FAR_TARGET are solved for in their direction, as robot.ik does
     if Q0 is None:
-        pose = T.ndim == 3
         table = chain(robot, fid).seed_table
-        table_seeds = table.nearest(T, True, pose, None, BATCH_TABLE_STARTS)  # the table's window, as robot.ik
+        table_seeds = table.nearest(towards, True, T.ndim == 3, None, BATCH_TABLE_STARTS)  # the window of robot.ik
         Q = table_seeds[0].copy()
     else:
         Q = Q0.copy()
@@ -443,10 +446,8 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
         Q = limits.project(Q)
     free = np.ones(robot.dof, dtype=bool)
     free[[u for u, _ in pairs]] = False
-    solver = _Descent(robot, robot.model.frames[fid].name, T, method, tol_p, tol_o, damping, patience, max_iter,
-                      limits if use_limits else None, free)
-    if generator is None:
-        generator = np.random.default_rng()
+    solver = _Descent(robot, robot.model.frames[fid].name, towards, method, tol_p, tol_o, damping, patience,
+                      max_iter, limits if use_limits else None, free)
 
     def restart(targets: NDArray[np.intp], starts: NDArray[np.int64]) -> NDArray[np.float64]:
         """New starts for ``targets`` that have made ``starts`` starts: the seed table's next entries for the
@@ -460,41 +461,33 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
             start[:, u] = v
         return limits.project(start) if use_limits else start
 
-    if not pairs:
-        def handoff(target: int, q: NDArray[np.float64], left: int) -> tuple[NDArray[np.float64], bool, int, float,
-                                                                             float]:
-            result = solve_ik(robot, T[target], frame, None, method, tol_p, max_iter, left, respect_limits,
-                              generator, orientation_tol=tol_o, damping=damping, patience=patience)
-            return result.q, result.success, result.iterations, result.position_error, result.orientation_error
-
-        solver.handoff = handoff
+    if not pairs:  # the stragglers, one by one (robot.ik takes no held joints)
+        solver.handoff = lambda target, left: single(target, None, left)
     best_q, success, iterations, position_error, orientation_error = solver.run(Q, restarts, restart)
-    if given is not T:  # the errors against the real targets
-        far = np.flatnonzero(np.any(given != T, axis=tuple(range(1, T.ndim))))
+    if far.any():  # the errors against the real targets
         reached = robot.fk_batch(best_q[far], robot.model.frames[fid].name)[:, :3, 3]
-        position_error[far] = position_errors(given[far, :3, 3] if T.ndim == 3 else given[far], reached)
+        position_error[far] = position_errors(T[far, :3, 3] if T.ndim == 3 else T[far], reached)
         success[far] &= position_error[far] <= tol_p
     found = int(success.sum())
     message = f"{found} of {n} targets solved ({method}, tol {tol_p:g}); {int(iterations.sum())} iterations in all"
     return IKBatchResult(best_q, success, iterations, position_error, orientation_error, message)
 
 
-def _towards(T: NDArray[np.float64]) -> NDArray[np.float64]:
+def _towards(T: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """``T`` with each target position farther than FAR_TARGET from the origin brought to FAR_TARGET along its
-    direction (so that every square stays finite, and the seed table's single precision too); ``T`` itself when
-    none is."""
+    direction (so that every square stays finite, and the seed table's single precision too), and which were."""
     P = T[:, :3, 3] if T.ndim == 3 else T
     distance = position_errors(P, np.zeros_like(P))
     far = distance > FAR_TARGET
     if not far.any():
-        return T
+        return T, far
     out = T.copy()
     scale = (FAR_TARGET / distance[far])[:, None]
     if T.ndim == 3:
         out[far, :3, 3] *= scale
     else:
         out[far] *= scale
-    return out
+    return out, far
 
 
 class _Descent:
@@ -507,17 +500,17 @@ class _Descent:
                  tol_o: float, damping: float, patience: int, max_iter: int, limits: _Limits | None,
                  free: NDArray[np.bool_]) -> None:
         self.robot, self.frame, self.method = robot, frame, method
-        self.pose = T.ndim == 3
-        self.p_target = np.ascontiguousarray((T[:, :3, 3] if self.pose else T).T)
-        self.R_target = np.ascontiguousarray(T[:, :3, :3].transpose(1, 2, 0)) if self.pose else None
+        pose = T.ndim == 3
+        self.p_target = np.ascontiguousarray((T[:, :3, 3] if pose else T).T)
+        self.R_target = np.ascontiguousarray(T[:, :3, :3].transpose(1, 2, 0)) if pose else None
         self.tol_p2, self.tol_o2 = tol_p * tol_p, tol_o * tol_o  # a product overflows to inf; ** 2 would raise
         self.damping, self.patience, self.max_iter = damping, patience, max_iter
         self.limits, self.free = limits, free
         self.gauss_newton = GAUSS_NEWTON_BELOW[method]
         fk = robot.chain_fk(frame)
         self.fk = fk if fk.has_jacobians else None
-        self.handoff: Callable[[int, NDArray[np.float64], int],
-                               tuple[NDArray[np.float64], bool, int, float, float]] | None = None
+        self.handoff: Callable[[int, int], IKResult] | None = None
+        """Solves one target alone with so many restarts (set when robot.ik can: no held joints)."""
 
     def poses_and_jacobians(self, Q: NDArray[np.float64]
                             ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -540,8 +533,7 @@ class _Descent:
         n = len(Q)
         Q = Q.copy()
         out_q, ok, steps = Q.copy(), np.zeros(n, dtype=bool), np.zeros(n, dtype=np.int64)
-        fail_e2 = np.full(n, inf)  # ‖e‖² of the best failed start's end, per target
-        errors2 = np.full((2, n), inf)  # ‖e_p‖², ‖e_o‖² of out_q, per target
+        errors2 = np.full((2, n), inf)  # ‖e_p‖², ‖e_o‖² of out_q (a converged q, else the best failed end), per target
         starts_left = np.full(n, restarts, dtype=np.int64)
         active = np.arange(n)  # per lane: its target (a racing target has several lanes)
         best, stalled, start_steps = np.full(n, inf), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
@@ -549,14 +541,15 @@ class _Descent:
         while len(active):
             if self.handoff is not None and len(active) <= max(HANDOFF_LANES, n // HANDOFF_FRACTION) \
                     and len(active) < n:  # a few stragglers: one by one is cheaper than a pass each
-                targets, first_lanes = np.unique(active, return_index=True)
-                for target, lane_q, left in zip(targets.tolist(), Q[first_lanes], starts_left[targets].tolist(),
-                                                strict=True):
-                    q, converged_one, taken, position, orientation = self.handoff(target, lane_q, left)
-                    steps[target] += taken
-                    if converged_one or not np.isfinite(fail_e2[target]):
-                        out_q[target], errors2[:, target] = q, (position * position, orientation * orientation)
-                    ok[target] = converged_one
+                targets = np.unique(active)
+                for target, left in zip(targets.tolist(), starts_left[targets].tolist(), strict=True):
+                    result = self.handoff(target, left)
+                    steps[target] += result.iterations
+                    if result.success or not np.isfinite(errors2[0, target]):  # or the batch had no end for it
+                        out_q[target] = result.q
+                        p_err, o_err = result.position_error, result.orientation_error  # products: no OverflowError
+                        errors2[:, target] = p_err * p_err, o_err * o_err
+                    ok[target] = result.success
                 break
             p, R, J = self.poses_and_jacobians(Q)
             ep = self.p_target.take(active, axis=1) - p
@@ -576,9 +569,9 @@ class _Descent:
             if failed.any():  # keep the best failed end; restart the lanes whose targets have starts left
                 lanes = np.flatnonzero(failed)
                 targets = active[lanes]
-                closer = e2[lanes] < fail_e2[targets]
-                out_q[targets[closer]], fail_e2[targets[closer]] = Q[lanes[closer]], e2[lanes[closer]]
-                errors2[:, targets[closer]] = pe2[lanes[closer]], oe2[lanes[closer]]
+                closer = e2[lanes] < errors2[0, targets] + errors2[1, targets]
+                out_q[targets[closer]], errors2[:, targets[closer]] = Q[lanes[closer]], (pe2[lanes[closer]],
+                                                                                     oe2[lanes[closer]])
                 again = self.draw(lanes, active, starts_left)
                 if len(again):
                     Q[again] = restart(active[again], restarts - starts_left[active[again]])

@@ -129,10 +129,10 @@ class ChainFK:
         for start in range(0, n, chunk):
             part = slice(start, start + chunk)
             columns = []
-            S, origin = self._chain(Q[part], columns)
+            rotation, end = self._end(*self._chain(Q[part], columns))
             for j in range(3):
-                R[:, j, part] = _combine(S, self._R_end[:, j])
-            p[:, part] = end = origin + _combine(S, self._p_end)
+                R[:, j, part] = rotation[j]
+            p[:, part] = end
             for index, a, o in columns:
                 if o is None:  # a slide moves the origin along its axis
                     J[:3, index, part] = a
@@ -146,12 +146,17 @@ class ChainFK:
 
     def _fill(self, Q: NDArray[np.float64], H: NDArray[np.float64]) -> None:
         """Poses of the frame into ``H``."""
-        S, p = self._chain(Q)
+        rotation, p = self._end(*self._chain(Q))
         for j in range(3):
-            H[:, :3, j] = _combine(S, self._R_end[:, j]).T
-        H[:, :3, 3] = (p + _combine(S, self._p_end)).T
+            H[:, :3, j] = rotation[j].T
+        H[:, :3, 3] = p.T
         H[:, 3, :3] = 0.0
         H[:, 3, 3] = 1.0
+
+    def _end(self, S: list[NDArray[np.float64]], p: NDArray[np.float64]
+             ) -> tuple[list[NDArray[np.float64]], NDArray[np.float64]]:
+        """The frame's rotation columns and origin, each ``(3, n)``, from the last joint's S and p."""
+        return [_combine(S, self._R_end[:, j]) for j in range(3)], p + _combine(S, self._p_end)
 
     def _chain(self, Q: NDArray[np.float64], columns: list[_Column] | None = None
                ) -> tuple[list[NDArray[np.float64]], NDArray[np.float64]]:

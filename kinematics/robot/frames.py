@@ -39,11 +39,13 @@ def default_ee_frame(model: pin.Model) -> str:
     if not sites:
         return tip
 
-    def preference(f: int) -> tuple[int, int]:
-        name = model.frames[f].name.lower()
-        return next((len(SITE_WORDS) - i for i, word in enumerate(SITE_WORDS) if word in name), 0), -f
+    return model.frames[max(sites, key=lambda f: (_word_rank(model.frames[f].name, SITE_WORDS), -f))].name
 
-    return model.frames[max(sites, key=preference)].name
+
+def _word_rank(name: str, words: tuple[str, ...]) -> int:
+    """How specific the first of ``words`` (most specific first) that ``name`` holds is: 0 for none."""
+    name = name.lower()
+    return next((len(words) - i for i, word in enumerate(words) if word in name), 0)
 
 
 SITE_WORDS = ("attachment", "tcp", "tool", "pinch", "grip", "end_effector", "eef", "ee", "tip")
@@ -94,9 +96,7 @@ def _tip_link(model: pin.Model) -> str:
         return n
 
     def preference(f: int) -> tuple[int, int, int]:
-        name = model.frames[f].name.lower()
-        rank = next((len(EE_WORDS) - i for i, word in enumerate(EE_WORDS) if word in name), 0)
-        return rank, fixed_depth(f), f
+        return _word_rank(model.frames[f].name, EE_WORDS), fixed_depth(f), f
 
     return model.frames[max(attached, key=preference)].name
 

@@ -8,6 +8,7 @@ on plain numbers). Every step is element by element, so the result does not depe
 
 from __future__ import annotations
 
+from math import sqrt
 from typing import TypeAlias
 
 import numpy as np
@@ -31,12 +32,38 @@ def entries(R: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.ascontiguousarray(R.transpose(1, 2, 0))
 
 
+SQUARE_SAFE = (1e-150, 1e150)
+"""Norms within which the sum of squares neither overflows nor loses digits to underflow."""
+
+
 def vector_norm(v: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Euclidean norm over the last axis, rounded as ``np.linalg.norm`` but faster on short axes."""
-    squares = v[..., 0] * v[..., 0]
-    for i in range(1, v.shape[-1]):
-        squares = squares + v[..., i] * v[..., i]
-    return np.sqrt(squares)
+    """Euclidean norm over the last axis, rounded as ``np.linalg.norm`` but faster on short axes; vectors whose
+    squares would overflow or underflow (norms outside ``SQUARE_SAFE``) are scaled by their largest entry."""
+    low, high = SQUARE_SAFE
+    if v.ndim == 1:  # on Python floats (the same operations in the same order: the same rounding), which
+        squares = 0.0  # overflow to inf and underflow to 0 without a warning
+        for x in v.tolist():
+            squares += x * x
+        norm = np.float64(sqrt(squares))
+        if low <= norm <= high or (norm == 0.0 and not v.any()):
+            return norm
+        return _scaled_norm(v)
+    with np.errstate(over="ignore", under="ignore"):
+        squares = v[..., 0] * v[..., 0]
+        for i in range(1, v.shape[-1]):
+            squares = squares + v[..., i] * v[..., i]
+    norm = np.sqrt(squares)
+    unsafe = ~((norm >= low) & (norm <= high))  # zero vectors too (cheap: they are rare in a batch)
+    if unsafe.any():
+        norm[unsafe] = _scaled_norm(v[unsafe])
+    return norm
+
+
+def _scaled_norm(v: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The norm over the last axis as ``s ‖v / s‖`` with s the largest ``|entry|`` (0 for a zero vector)."""
+    scale = np.abs(v).max(axis=-1)
+    safe = np.where(scale > 0.0, scale, 1.0)
+    return np.asarray(scale * np.sqrt(np.square(v / safe[..., None]).sum(axis=-1)))
 
 
 def normalised(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

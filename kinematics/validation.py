@@ -403,7 +403,7 @@ def check_unit_quaternion(value: ArrayLike, name: str = "q", tol: float = QUATER
     if (off > tol).any():
         worst = norm.flat[int(np.argmax(off))]
         raise KinematicsError(
-            f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {worst:.6g}"
+            f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {worst:.12g}"
         )
     return q
 
@@ -484,13 +484,14 @@ def check_axis_angle(axis: ArrayLike, angle: ArrayLike) -> tuple[NDArray[np.floa
     Raises
     ------
     KinematicsError
-        If ``axis`` is zero, an argument is not finite or of a wrong shape, or the batch sizes differ.
+        If ``axis`` is zero (a norm below 1e-12 has no direction to trust), an argument is not finite or of a
+        wrong shape, or the batch sizes differ.
     """
     k = check_array(axis, "axis", (3,))
     theta = check_array(angle, "angle", (), batch=True)
     k, norm = normalised(k)
     if (norm < 1e-12).any():
-        raise KinematicsError(f"axis must be a non-zero 3-vector; got norm {norm.min():.3g}")
+        raise KinematicsError(f"axis must be a non-zero 3-vector (norm at least 1e-12); got norm {norm.min():.3g}")
     shape = check_batch(("axis", k.shape[:-1]), ("angle", theta.shape))
     return np.broadcast_to(k, (*shape, 3)), np.broadcast_to(theta, shape)
 

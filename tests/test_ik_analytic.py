@@ -146,6 +146,37 @@ def test_kinova_j2s6s200_with_its_spherical_wrist_is_solved():
             np.testing.assert_allclose(kinova.fk(row), T, atol=1e-9, rtol=0)
 
 
+@pytest.mark.parametrize("name", ["puma560", "so101", "z1"])
+def test_a_branch_with_a_joint_exactly_on_its_limit_is_kept(name):
+    """The solver returns such a branch a rounding error beyond the stop: it is put on the stop, not dropped
+    (before, a third of these configurations lost their own branch, a fifth every branch)."""
+    robot = kin.load(name)
+    rng = np.random.default_rng(11)
+    moving = np.abs(robot.jacobian(robot.random_q(rng))).max(axis=0) > 0  # the chain (a gripper is held at 0)
+    bounded = np.flatnonzero(moving & np.isfinite(robot.lower) & (robot.upper - robot.lower < TWO_PI))
+    tried = 0
+    for _ in range(100):
+        q = robot.random_q(rng)
+        k = rng.choice(bounded)
+        q[k] = robot.lower[k] if rng.random() < 0.5 else robot.upper[k]
+        s = np.linalg.svd(robot.jacobian(q)[:, moving], compute_uv=False)
+        if s[-1] < 1e-3 * s[0]:  # near a singularity the branch count is not the point
+            continue
+        tried += 1
+        if tried > 12:
+            break
+        T = robot.fk(q)
+        rows = robot.ik_solutions(T)
+        check_rows(robot, rows, T)
+        assert contains(rows, q, moving), (q, rows)
+        result = robot.ik(T, method="analytic", q0=q)
+        assert result.success and np.abs(wrapped(result.q - q)[moving]).max() < 1e-7
+        batch = robot.ik_batch(T[None], method="analytic", q0=q)
+        assert batch.success[0] and np.abs(wrapped(batch.q[0] - q)[moving]).max() < 1e-7
+        assert np.all(batch.q[0] >= robot.lower) and np.all(batch.q[0] <= robot.upper)
+    assert tried > 12
+
+
 def test_planar_chains_2r_and_3r():
     for name, dof in (("planar_2r", 2), ("planar_3r", 3)):
         robot = kin.load(ROOT / "robots" / f"{name}.toml")

@@ -57,6 +57,8 @@ POLISH_BELOW = 1e-4
 """A least-squares row whose pose residual (largest |ΔH| entry) is below this is polished; above, dropped."""
 POLISH_STEPS = 6
 """Gauss–Newton steps at most per polished row."""
+LIMIT_SLACK = 1e-10
+"""[rad] A branch angle this far outside a joint limit is taken as on it (set onto it, then verified by FK)."""
 DUPLICATE_TOL = 1e-7
 """[rad] Rows whose angles all agree mod 2π within this are one branch."""
 MAX_JOINTS = 6
@@ -94,6 +96,8 @@ def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: N
 
     The representative nearest the centre is c + wrap(θ − c) (θ itself when |θ − c| <= π); if it lies below the
     limits, every one inside lies above it and the first turn up that enters is the nearest (likewise from above).
+    An angle within :data:`LIMIT_SLACK` outside a limit counts as inside and is put on the limit: a branch on a
+    joint stop comes out of the solver a rounding error beyond it.
 
     Parameters
     ----------
@@ -120,15 +124,16 @@ def representatives(Q: NDArray[np.float64], lower: NDArray[np.float64], upper: N
         w += pi
         np.remainder(w, tau, out=w)
         w += centre - pi
-    fits = (w >= lower) & (w <= upper)
-    if fits.all():
-        return w, np.asarray(fits.all(axis=-1))
-    out = ~fits  # only the angles outside are turned
-    x, lo, hi = w[out], np.broadcast_to(lower, w.shape)[out], np.broadcast_to(upper, w.shape)[out]
-    below, above = x < lo, x > hi
-    x = np.where(below, x + tau * np.ceil((lo - x) / tau), x)
-    x = np.where(above, x - tau * np.ceil((x - hi) / tau), x)
-    w[out], fits[out] = x, (x >= lo) & (x <= hi)
+    low, high = lower - LIMIT_SLACK, upper + LIMIT_SLACK
+    fits = (w >= low) & (w <= high)
+    if not fits.all():
+        out = ~fits  # only the angles outside are turned
+        x, lo, hi = w[out], np.broadcast_to(low, w.shape)[out], np.broadcast_to(high, w.shape)[out]
+        below, above = x < lo, x > hi
+        x = np.where(below, x + tau * np.ceil((lo - x) / tau), x)
+        x = np.where(above, x - tau * np.ceil((x - hi) / tau), x)
+        w[out], fits[out] = x, (x >= lo) & (x <= hi)
+    np.clip(w, lower, upper, out=w)  # those within the slack onto the limits
     return w, np.all(fits, axis=-1)
 
 

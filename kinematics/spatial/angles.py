@@ -93,6 +93,8 @@ def wrap_array(theta: NDArray[np.float64]) -> NDArray[np.float64]:
     """
     if theta.ndim == 0:
         return np.array(wrap(float(theta)))
+    if theta.size == 0:
+        return np.array(theta, dtype=np.float64)
     if -3.0 * math.pi < theta.min() and theta.max() < 3.0 * math.pi:  # NaN fails both: fmod
         r = theta * (0.5 / math.pi)
         np.rint(r, out=r)

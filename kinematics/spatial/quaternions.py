@@ -117,10 +117,10 @@ def quat_inverse(q: ArrayLike) -> NDArray[np.float64]:
         If ``q`` is zero, not finite or of a wrong shape.
     """
     q = _quat(q, "q")
-    norm2 = np.einsum("...i,...i->...", q, q)
-    if (norm2 == 0.0).any():
+    norm = vector_norm(q)[..., None]
+    if (norm == 0.0).any():
         raise KinematicsError("q must be a non-zero quaternion to be inverted; got [0, 0, 0, 0]")
-    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2[..., None]
+    return q * np.array([1.0, -1.0, -1.0, -1.0]) / norm / norm  # not / ‖q‖²: that overflows from ‖q‖ ~ 1e154
 
 
 def quat_canonical(q: ArrayLike) -> NDArray[np.float64]:

@@ -52,14 +52,15 @@ def _series(coefficients: tuple[float, ...], theta2: NDArray[np.float64]) -> NDA
 def _coefficient(theta: NDArray[np.float64], closed: str) -> NDArray[np.float64]:
     """C (``closed="C"``) or D (``"D"``) of the module docstring at angles ``theta`` ≥ 0."""
     small = theta < SERIES_BELOW
-    safe = np.where(small, 1.0, theta)  # the closed forms are evaluated only where θ is not small
+    safe = np.where(small, 1.0, theta)  # the closed forms are evaluated only where θ is not small,
+    tiny = np.where(small, theta, 0.0)  # the series only where it is (θ² of a huge angle overflows)
     if closed == "C":
-        exact = (safe - np.sin(safe)) / safe**3
-        series = _series(_C_SERIES, theta * theta)
+        exact = (safe - np.sin(safe)) / safe / safe / safe
+        series = _series(_C_SERIES, tiny * tiny)
     else:
         half = 0.5 * safe
-        exact = (1.0 - half * np.cos(half) / np.sin(half)) / (safe * safe)
-        series = _series(_D_SERIES, theta * theta)
+        exact = (1.0 - half * np.cos(half) / np.sin(half)) / safe / safe
+        series = _series(_D_SERIES, tiny * tiny)
     return np.where(small, series, exact)
 
 

@@ -41,10 +41,10 @@ def vector_norm(v: NDArray[np.float64]) -> NDArray[np.float64]:
     squares would overflow or underflow (norms outside ``SQUARE_SAFE``) are scaled by their largest entry."""
     low, high = SQUARE_SAFE
     if v.ndim == 1:  # on Python floats (the same operations in the same order: the same rounding), which
-        squares = 0.0  # overflow to inf and underflow to 0 without a warning
+        total = 0.0  # overflow to inf and underflow to 0 without a warning
         for x in v.tolist():
-            squares += x * x
-        norm = np.float64(sqrt(squares))
+            total += x * x
+        norm = np.float64(sqrt(total))
         if low <= norm <= high or (norm == 0.0 and not v.any()):
             return norm
         return _scaled_norm(v)

@@ -228,6 +228,10 @@ def test_ik_out_of_reach_exits_1_with_the_result(capsys):
     ("fk", PLANAR_2R),                                              # --q missing
     ("fk", "no_such_robot", "--q", "1"),
     ("fk", PLANAR_2R, "--q", "1", "2", "--frame", "no_frame"),
+    ("fk", PLANAR_2R, "--q", "1", "2", "--frame", ""),                # an empty name is not the end effector
+    ("jacobian", PLANAR_2R, "--q", "1", "2", "--frame", ""),
+    ("ik", PLANAR_2R, "--position", "0.5", "0.5", "0", "--frame", ""),
+    ("jacobian", PLANAR_2R),                                        # --q missing
     ("jacobian", PLANAR_2R, "--q", "1", "2", "--reference", "global"),
     ("ik", PLANAR_2R, "--position", "1", "2"),
     ("ik", PLANAR_2R, "--position", "1", "0", "0", "--rpy", "0", "0", "0", "--quat", "1", "0", "0", "0"),
@@ -244,6 +248,19 @@ def test_bad_input_is_one_line_on_stderr_and_exit_2(capsys, args):
     status, out, err = cli(capsys, *args)
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("kinematics") and "error" in err and "Traceback" not in err
+
+
+def test_fk_and_jacobian_of_a_robot_without_degrees_of_freedom_need_no_q(capsys):
+    """example-robot-data's hector (a quadrotor's fixed body) has dof 0: kinematics list offers it."""
+    robot = kin.load("hector")
+    assert robot.dof == 0
+    for args in (("fk", "hector", "--json"), ("fk", "hector", "--q", "--json")):
+        status, out, _ = cli(capsys, *args)
+        assert status == 0
+        record = json.loads(out)
+        assert record["q"] == [] and np.allclose(record["transform"], robot.fk([]), atol=0)
+    status, out, _ = cli(capsys, "jacobian", "hector", "--json")
+    assert status == 0 and np.array(json.loads(out)["jacobian"]).reshape(6, 0).shape == (6, 0)
 
 
 def test_bad_input_in_a_real_process_has_no_traceback():

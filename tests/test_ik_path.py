@@ -73,6 +73,24 @@ def test_ur5_numerical_path(ur5):
     check_continuity(ur5, result, poses)
 
 
+def test_the_numerical_keywords_of_ik_reach_each_solve(ur5):
+    """max_iter and restarts bound each pose's iterations (as in robot.ik: iterations over all starts); the same
+    rng gives the same path."""
+    q = np.array([0.3, -1.2, 1.4, -1.6, -1.5, 0.4])
+    poses = line(ur5.fk(q), [0.1, 0.2, 0.0], 10)
+    far = q + 1.0  # far from the path: two steps per start are not enough for every pose
+    tight = ur5.ik_path(poses, q0=far, method="dls", max_iter=2, restarts=1, rng=3)
+    assert np.all(tight.iterations <= 2 * 2)
+    assert not tight.success.all()
+    again = ur5.ik_path(poses, q0=far, method="dls", max_iter=2, restarts=1, rng=3)
+    np.testing.assert_array_equal(again.q, tight.q)
+    roomy = ur5.ik_path(poses, q0=far, method="dls", max_iter=100, rng=3)
+    assert roomy.success.all()
+    for keyword, value in (("max_iter", 0), ("restarts", -1), ("respect_limits", "yes"), ("rng", "x")):
+        with pytest.raises(kin.KinematicsError, match=keyword):
+            ur5.ik_path(poses, **{keyword: value})
+
+
 def test_panda_line_and_circle(panda):
     q = np.array([0.2, 0.5, 0.1, -2.0, 0.4, 1.8, 0.6, 0.02, 0.02])  # away from the singularities (q2, q6 ≠ 0)
     start = panda.fk(q)

@@ -150,6 +150,9 @@ def test_slices_plots_and_viewer_colours(ur5_map):
 
 
 def test_bad_input(ur5):
+    for not_a_robot in ("ur5", None):  # a name is not a robot: kin.load it first
+        with pytest.raises(kin.KinematicsError, match="robot must be a kinematics Robot"):
+            kin.workspace.reachability_map(not_a_robot, resolution=0.3)
     with pytest.raises(kin.KinematicsError, match="resolution"):
         kin.workspace.reachability_map(ur5, resolution=0.0)
     with pytest.raises(kin.KinematicsError, match="orientations"):

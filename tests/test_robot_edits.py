@@ -5,6 +5,7 @@ References: products of world poses (Eq. 3.136, 3.140), Pinocchio's full model w
 their values, finite differences, and each thread's results against the same calls made serially.
 """
 
+import io
 import multiprocessing
 import pickle
 import sys
@@ -104,6 +105,24 @@ def test_added_frames_are_known_to_fk_jacobian_and_ik(panda):
         robot.add_frame("camera", "nope", np.eye(4))
     with pytest.raises(kin.KinematicsError):
         robot.add_frame("camera", "panda_hand", np.ones((4, 4)))
+
+
+def test_to_urdf_writes_added_frames_as_links_on_fixed_joints():
+    """Reloaded by Pinocchio and by yourdfpy, every added frame (one on another, one on a joint's frame, one
+    whose name needs XML escapes) has the pose it had."""
+    import yourdfpy
+
+    robot = kin.load("ur5")
+    robot.add_frame("tcp", "tool0", kin.make_transform(kin.rot_x(0.3), [0.0, 0.0, 0.1]))
+    robot.add_frame("tip", "tcp", kin.make_transform(kin.rot_z(-0.7), [0.01, 0.0, 0.02]))
+    robot.add_frame('cam"&<', "wrist_2_joint", kin.make_transform(p=[0.1, 0.0, 0.0]))
+    again = kin.load(robot.to_urdf())
+    urdf = yourdfpy.URDF.load(io.BytesIO(robot.to_urdf().encode()), load_meshes=False, build_scene_graph=True)
+    for q in robot.random_q_batch(5, 8):
+        urdf.update_cfg(dict(zip(robot.joint_names, q, strict=True)))
+        for name in robot.added_frames:
+            np.testing.assert_allclose(again.fk(q, name), robot.fk(q, name), atol=1e-12)
+            np.testing.assert_allclose(urdf.get_transform(name, "world"), robot.fk(q, name), atol=1e-12)
 
 
 def test_a_robot_pickles_with_its_frames_reductions_and_end_effector():

@@ -19,6 +19,7 @@ import socket
 import struct
 import subprocess
 import sys
+import urllib.parse
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -597,6 +598,25 @@ def test_the_command_serves_until_a_signal_and_leaves_nothing_behind(sig):
         process.send_signal(sig)
         returncode = process.wait(30)
     assert returncode == (-signal.SIGKILL if sig == signal.SIGKILL else 0)
+    assert process.stderr.read() == ""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_while_a_page_still_receives_the_scene_stops_quietly(sig):
+    """The writes still queued are cancelled; tornado's callbacks on them raised CancelledError, which the event
+    loop printed (150 lines of traceback for the UR5's meshes)."""
+    process, url = start_teach("ur5")
+    try:
+        port = int(url.split(":")[2].split("/")[0])
+        assert process.stdout.readline().startswith("Serving until interrupted")
+        page = RawWebSocket(port, "/ws?" + urllib.parse.urlsplit(url).query)  # ?token=...
+        assert page.status == 101
+        page.receive()  # the first frame; the rest of the scene is still queued
+    finally:
+        process.send_signal(sig)
+        returncode = process.wait(30)
+    page.close()
+    assert returncode == 0
     assert process.stderr.read() == ""
 
 

@@ -395,7 +395,7 @@ def fk(args: argparse.Namespace) -> int:
     """
     robot = _load(args.robot, args)
     q = _q(robot, args.q, degrees=args.degrees)
-    frame = args.frame or robot.ee_frame
+    frame = robot.ee_frame if args.frame is None else args.frame
     H = robot.fk(q, frame, relative_to=args.relative_to)
     quaternion = matrix_to_quat(H[:3, :3])
     shown = np.asarray(args.q, dtype=float)  # q as typed (degrees back from radians would not round-trip exactly)
@@ -435,7 +435,7 @@ def jacobian(args: argparse.Namespace) -> int:
     """
     robot = _load(args.robot, args)
     q = _q(robot, args.q, degrees=args.degrees)
-    frame = args.frame or robot.ee_frame
+    frame = robot.ee_frame if args.frame is None else args.frame
     J = robot.jacobian(q, frame, reference=args.reference)
     shown = np.asarray(args.q, dtype=float)  # q as typed
     if args.json:
@@ -470,7 +470,7 @@ def ik(args: argparse.Namespace) -> int:
         quaternion, or ``frame`` is unknown.
     """
     robot = _load(args.robot, args)
-    frame = args.frame or robot.ee_frame
+    frame = robot.ee_frame if args.frame is None else args.frame
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0", args.degrees)
     if args.rpy is not None:  # roll, pitch, yaw about the fixed x, y, z axes: R = Rz(yaw) Ry(pitch) Rx(roll)
         rpy = np.radians(args.rpy) if args.degrees else args.rpy
@@ -658,7 +658,7 @@ def check(args: argparse.Namespace) -> int:
                     row.name, old.samples + n, max(old.deviation, row.deviation), row.tolerance)
             bar.update(n)
     results = list(rows.values())
-    print(f"{robot.name}: {robot.dof} degrees of freedom, frame {args.frame or robot.ee_frame}")
+    print(f"{robot.name}: {robot.dof} degrees of freedom, frame {robot.ee_frame if args.frame is None else args.frame}")
     print(format_rows(results))
     return 0 if all(row.ok for row in results) else 1
 
@@ -712,8 +712,8 @@ def build_parser() -> argparse.ArgumentParser:
                   "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n"
                   "  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --frame wrist_1_link --json\n")
     robot_argument(sub)
-    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q",
-                     help="joint coordinates [rad or m], one per degree of freedom")
+    sub.add_argument("--q", nargs="*", type=finite_number, default=[], metavar="Q",
+                     help="joint coordinates [rad or m], one per degree of freedom (none for a robot without any)")
     frame_argument(sub)
     sub.add_argument("--relative-to", metavar="F",
                      help="give the pose in the axes of frame F (default: the world)")
@@ -724,8 +724,8 @@ def build_parser() -> argparse.ArgumentParser:
                   "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n"
                   "  kinematics jacobian panda --q 0 0 0 -1.5 0 1.5 0 0 0 --reference local --json\n")
     robot_argument(sub)
-    sub.add_argument("--q", nargs="+", type=finite_number, required=True, metavar="Q",
-                     help="joint coordinates [rad or m]")
+    sub.add_argument("--q", nargs="*", type=finite_number, default=[], metavar="Q",
+                     help="joint coordinates [rad or m], one per degree of freedom (none for a robot without any)")
     frame_argument(sub)
     sub.add_argument("--reference", choices=("world", "local"), default="world",
                      help="world: origin velocity and ω in world axes (default); local: both in the frame's axes")

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-from ..validation import check_choice, check_scalar
+from ..validation import check_choice, check_count, check_rng, check_scalar
 from .analytic import analytic_chain, check_fixed, check_targets
 from .batch import position_errors, rotation_error, solve_ik_batch
 from .collision import check_collision_free, collision_free_mask
@@ -156,6 +156,8 @@ def _too_far(robot: IKRobot, frame: str, q_prev: NDArray[np.float64], q: NDArray
 # robot is the self of the method Robot.ik_path: the docstring documents the parameters after it
 def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
                   method: str = "auto", tol: float = 1e-6, fixed: Mapping[str, float] | None = None, *,
+                  max_iter: int | None = None, restarts: int | None = None, respect_limits: bool = True,
+                  rng: int | np.random.Generator | None = None,
                   collision_free: bool = False) -> IKPathResult:  # numpydoc ignore=PR01
     """A continuous joint path through N poses of ``frame`` (default ``robot.ee_frame``).
 
@@ -179,6 +181,9 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
         Tolerance [m, rad] on both errors of each pose.
     fixed : dict of str to float, optional
         ``{joint name: value}`` of joints held by the analytic method.
+    max_iter, restarts, respect_limits, rng
+        As in ``robot.ik``, for the numerical solves (and the warm-started Newton solves of the analytic method,
+        which never restart). Keyword only.
     collision_free : bool, default False
         Take at each pose the nearest branch (or Newton solution) free of self-collision; poses where none is
         free count as unreachable, and ``in_collision`` reports every returned q.
@@ -206,6 +211,11 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     tol = check_scalar(tol, "tol", positive=True)
     q_prev = None if q0 is None else robot.check_q(q0, "q0").copy()
     pairs = check_fixed(robot, fixed)
+    generator = check_rng(rng) if rng is not None else None  # one generator for the whole path
+    max_iter = None if max_iter is None else check_count(max_iter, "max_iter", 1)
+    restarts = None if restarts is None else check_count(restarts, "restarts", 0)
+    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
+        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r:.80}")
     n, dof = len(T), robot.dof
     name = robot.model.frames[fid].name
     chain, note = None, ""
@@ -242,7 +252,8 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
                                        _too_far(robot, name, q_prev, candidate, T[i - 1], T[i], free)):
                 # at a singularity the analytic branch through q_prev may be missing (a continuum of solutions):
                 # a warm-started Newton solve, with the same joints held, stays on it
-                newton = solve_ik_batch(robot, T[i:i + 1], frame, q0=q_prev, tol=tol, restarts=0,
+                newton = solve_ik_batch(robot, T[i:i + 1], frame, q0=q_prev, tol=tol, max_iter=max_iter, restarts=0,
+                                        respect_limits=respect_limits,
                                         fixed={robot.joint_names[u]: v for u, v in zip(held, values, strict=True)},
                                         collision_free=collision_free)
                 q_newton = newton.q[0]
@@ -251,7 +262,8 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
                     candidate = q_newton
                     iterations[i] = newton.iterations[0]
         else:
-            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol,
+            result = solve_ik(robot, T[i], frame, q0=q_prev, method=used, tol=tol, max_iter=max_iter,
+                              restarts=restarts, respect_limits=respect_limits, rng=generator,
                               collision_free=collision_free)
             iterations[i] = result.iterations
             if result.success and not result.in_collision:

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+from xml.sax.saxutils import escape
+
 import pinocchio as pin
+
+from ..urdf.write import joint, origin
+from ..urdf.write import link as link_element
 
 EE_WORDS = ("tcp", "tool", "end_effector", "eef", "ee", "flange", "hand", "gripper")
 """Link-name words that mark an end effector, most specific first."""
@@ -118,3 +123,41 @@ def _gripper_fixed_frame(model: pin.Model, jaw: int, bodies: list[int]) -> int |
 
     candidates = [f for f in bodies if model.frames[f].parentJoint == parent and rank(f) > 0] if parent > 0 else []
     return max(candidates, key=lambda f: (rank(f), f)) if candidates else None
+
+
+def added_frames_urdf(model: pin.Model, names: list[str], taken: set[str]) -> list[str]:
+    """URDF lines for frames added to ``model``: per frame a link of its name and a fixed joint to the link it is on.
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        The model with the frames.
+    names : list of str
+        The added frames, in the order they were added.
+    taken : set of str
+        Joint names of the URDF already; each new joint is ``<frame>_joint`` (made unique).
+
+    Returns
+    -------
+    list of str
+        ``<link>`` and ``<joint>`` elements, one per line.
+    """
+    ids = frame_ids(model)
+    lines: list[str] = []
+    for name in names:
+        frame = model.frames[ids[name]]
+        link = next(f for f in model.frames  # the URDF link that Pinocchio's joint carries (a BODY frame)
+                    if f.type == pin.FrameType.BODY and f.parentJoint == frame.parentJoint)
+        H = (link.placement.inverse() * frame.placement).homogeneous  # the frame in the link's axes
+        joint_name = f"{name}_joint"
+        while joint_name in taken:
+            joint_name += "_"
+        taken.add(joint_name)
+        lines += [*link_element(_attribute(name), []),
+                  *joint(_attribute(joint_name), "fixed", _attribute(link.name), _attribute(name), origin(H))]
+    return lines
+
+
+def _attribute(text: str) -> str:
+    """``text`` escaped for a double-quoted XML attribute."""
+    return escape(text, {'"': "&quot;"})

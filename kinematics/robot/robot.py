@@ -43,7 +43,7 @@ from .chain_fk import ChainFK
 from .collision import LinkPair, collision_pairs, in_collision, in_collision_batch, named_q, srdf_for
 from .configuration_space import ConfigurationSpace
 from .coordinates import Coordinates
-from .frames import default_ee_frame, frame_ids
+from .frames import added_frames_urdf, default_ee_frame, frame_ids
 from .joint_maps import held_joints, q_from_names
 from .source import AddedFrame, Edit, Reduction, Source, apply_edits
 
@@ -232,7 +232,7 @@ class Robot:
         return f"Robot({self.name!r}, dof={self.dof}, ee_frame={self.ee_frame!r})"
 
     def to_urdf(self) -> str:
-        """The URDF text this robot was built from, without the frames of :meth:`add_frame`.
+        """The URDF text this robot was built from, with a link (and a fixed joint) per frame of :meth:`add_frame`.
 
         Returns
         -------
@@ -250,7 +250,13 @@ class Robot:
         if any(isinstance(edit, Reduction) for edit in self._edits):
             raise KinematicsError(f"robot {self.name!r} holds joints (robot.reduced); the URDF of the robot it was "
                                   "made from is robot.source.text")
-        return self._urdf
+        added = self.added_frames
+        if not added:
+            return self._urdf
+        taken = {self.model.names[j] for j in range(1, self.model.njoints)} | {
+            f.name for f in self.model.frames if f.type == pin.FrameType.FIXED_JOINT}
+        end = self._urdf.rindex("</robot>")
+        return "\n".join([self._urdf[:end].rstrip(), *added_frames_urdf(self.model, added, taken), self._urdf[end:]])
 
     def __reduce__(self) -> tuple[Callable[..., Robot], tuple[Any, ...]]:
         """Pickled as its source text, edits, ``ee_frame`` and DH table (see the module docstring)."""

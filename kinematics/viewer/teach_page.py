@@ -229,6 +229,7 @@ class TeachServer:
         import tornado.httpserver
 
         self._loop, self._stop = asyncio.get_running_loop(), asyncio.Event()
+        self._loop.set_exception_handler(_quiet_cancellations)
         server = tornado.httpserver.HTTPServer(_application(self))
         server.add_sockets(sockets)
         self._started.set()
@@ -332,6 +333,13 @@ def _render_page(session: TeachSession, token: str) -> bytes:
     template = tornado.template.Template((resources.files(__package__) / "teach.html").read_text("utf-8"),
                                          autoescape="xhtml_escape")
     return template.generate(config=config, json_config=script)
+
+
+def _quiet_cancellations(loop: asyncio.AbstractEventLoop, context: dict[str, Any]) -> None:
+    """The loop's exception handler: writes still queued to a page when the server stops are cancelled, and
+    tornado's callback on each then raises CancelledError, which is expected, not an error to print."""
+    if not isinstance(context.get("exception"), asyncio.CancelledError):
+        loop.default_exception_handler(context)
 
 
 def _application(owner: TeachServer) -> Any:

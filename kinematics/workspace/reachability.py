@@ -52,7 +52,7 @@ from ..errors import KinematicsError
 from ..ik.batch import analytic_batch
 from ..ik.collision import check_collision_free
 from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
-from ..validation import check_array, check_count, check_rng, check_scalar, check_transform
+from ..validation import ROBOT, check_array, check_count, check_kind, check_rng, check_scalar, check_transform
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -580,6 +580,7 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     """
     import dask
 
+    check_kind(robot, "robot", *ROBOT)
     resolution = check_scalar(resolution, "resolution", positive=True)
     orientations = check_count(orientations, "orientations")
     chunk = check_count(chunk, "chunk")

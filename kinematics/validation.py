@@ -402,8 +402,9 @@ def check_unit_quaternion(value: ArrayLike, name: str = "q", tol: float = QUATER
     off = np.abs(norm - 1.0)
     if (off > tol).any():
         worst = norm.flat[int(np.argmax(off))]
+        shown = f"{worst:.6g}" if f"{worst:.6g}" != "1" else f"{worst:.12g}"  # never "1" for a norm that is not
         raise KinematicsError(
-            f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {worst:.12g}"
+            f"{name} must be a unit quaternion [w, x, y, z] (norm 1 within {tol:g}); got norm {shown}"
         )
     return q
 

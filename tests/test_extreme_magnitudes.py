@@ -38,6 +38,20 @@ def test_huge_rotation_vectors_turn_by_their_length():
     np.testing.assert_allclose(batch, [kin.rot_x(1e200), kin.rot_z(0.3), np.eye(3)], atol=1e-15)
 
 
+def test_a_huge_rotation_rate_moves_along_the_screw_axis():
+    """V v = v + (1 − cos θ)/θ u × v + (1 − sin θ/θ) u × (u × v) for the unit axis u: as θ grows without bound only
+    the component of v along u is left (seed Eq. 3.133's p of the screw motion), and no entry is NaN."""
+    theta, v = 1e200, np.array([1.0, 2.0, 3.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        H = kin.se3_exp([*v, 0.0, theta, 0.0])
+    u = np.array([0.0, 1.0, 0.0])
+    uv = np.cross(u, v)
+    expected = v + (1 - np.cos(theta)) / theta * uv + (1 - np.sin(theta) / theta) * np.cross(u, uv)
+    np.testing.assert_allclose(H[:3, 3], expected, atol=1e-15)
+    np.testing.assert_allclose(H[:3, 3], [0.0, 2.0, 0.0], atol=1e-15)
+
+
 @pytest.mark.parametrize("scale", [1e-170, 1e200])
 def test_quaternion_inverse_at_the_ends_of_the_range(scale):
     q = scale * np.array([0.5, -0.5, 0.5, 0.5])

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._layout import vector_norm
+from .._layout import SQUARE_SAFE, vector_norm
 from ..validation import check_array, check_batch, check_fraction, check_transform
 from .axis_angle import rotvec_to_matrix
 from .quaternions import rotation_to_quat, unit_quat_to_axis_angle
@@ -120,10 +120,18 @@ def se3_exp(xi: ArrayLike) -> NDArray[np.float64]:
     theta = vector_norm(w)
     B = 0.5 * np.sinc(theta / (2.0 * np.pi)) ** 2  # (1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²
     C = _coefficient(theta, "C")
-    wv = np.cross(w, v)
     H = np.zeros((*xi.shape[:-1], 4, 4))
     H[..., :3, :3] = rotvec_to_matrix(w)
-    H[..., :3, 3] = v + B[..., None] * wv + C[..., None] * np.cross(w, wv)
+    huge = theta > SQUARE_SAFE[1]
+    with np.errstate(over="ignore", invalid="ignore"):  # ω × (ω × v) overflows only where θ is huge
+        wv = np.cross(w, v)
+        t = v + B[..., None] * wv + C[..., None] * np.cross(w, wv)
+    if np.any(huge):  # there the same terms on the unit axis u = ω/θ: θ B u × v and θ² C u × (u × v)
+        th = np.where(huge, theta, 1.0)[..., None]
+        u = w / th
+        uv = np.cross(u, v)
+        t = np.where(huge[..., None], v + (1.0 - np.cos(th)) / th * uv + (1.0 - np.sin(th) / th) * np.cross(u, uv), t)
+    H[..., :3, 3] = t
     H[..., 3, 3] = 1.0
     return H
 

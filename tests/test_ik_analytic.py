@@ -146,7 +146,7 @@ def test_kinova_j2s6s200_with_its_spherical_wrist_is_solved():
             np.testing.assert_allclose(kinova.fk(row), T, atol=1e-9, rtol=0)
 
 
-@pytest.mark.parametrize("name", ["puma560", "so101", "z1"])
+@pytest.mark.parametrize("name", ["puma560", "so101", "z1", "kinova"])
 def test_a_branch_with_a_joint_exactly_on_its_limit_is_kept(name):
     """The solver returns such a branch a rounding error beyond the stop: it is put on the stop, not dropped
     (before, a third of these configurations lost their own branch, a fifth every branch)."""
@@ -175,6 +175,73 @@ def test_a_branch_with_a_joint_exactly_on_its_limit_is_kept(name):
         assert batch.success[0] and np.abs(wrapped(batch.q[0] - q)[moving]).max() < 1e-7
         assert np.all(batch.q[0] >= robot.lower) and np.all(batch.q[0] <= robot.upper)
     assert tried > 12
+
+
+@pytest.mark.parametrize("name, q", [
+    ("ur5", [0.0, -np.pi / 2, 0.0, -np.pi / 2, 0.0, 0.0]),   # upright: wrist and shoulder singular
+    ("ur5", [0.3, -1.0, 1.2, -0.5, 0.0, 0.7]),               # wrist singular (q5 = 0), generic otherwise
+    ("ur5", [0.0, -np.pi / 2, 0.0, -np.pi / 2, 1e-6, 0.0]),  # just off it
+    ("talos_arm", [1.642664, -2.443461, 0.0, 0.215239, 0.841239, 0.546099, 0.0]),  # elbow straight, at its stop
+])
+def test_a_singular_target_keeps_its_branches(name, q):
+    """There a branch is a continuum and EAIK's rows miss the target (least squares, or 1e-8 off): they are
+    repaired by damped steps, not dropped (before: k = 0, and the analytic ik failed, on reachable targets)."""
+    robot = kin.load(name)
+    q = np.array(q)
+    T = robot.fk(q)
+    rows = robot.ik_solutions(T)
+    assert len(rows) >= 1
+    check_rows(robot, rows, T)
+    assert np.abs(wrapped(rows[:, 0] - q[0])).min() < 1e-6  # the generating shoulder branch is among them
+    result = robot.ik(T, method="analytic", q0=q)
+    assert result.success and result.position_error < 1e-9
+
+
+def test_out_of_reach_gives_no_rows_even_after_repair():
+    ur5 = kin.load("ur5")
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        T = kin.make_transform(kin.rotvec_to_matrix(rng.normal(size=3)), rng.normal(size=3))
+        T[:3, 3] *= 1.2 / np.linalg.norm(T[:3, 3])  # 1.2 m from the base: beyond the UR5's ~1 m reach
+        assert len(ur5.ik_solutions(T)) == 0
+
+
+def test_held_values_are_brought_into_the_limits_or_refused():
+    """Every analytic row lies within the limits, the held joints too: a value outside is moved by whole turns
+    (the same pose) where one brings it inside, else refused (fixed) or clipped (a start's value)."""
+    panda = kin.load("panda")
+    q = panda.random_q(np.random.default_rng(0))
+    q[7:] = 0.0
+    q[6] = 3.5 - 2 * np.pi  # within the limits; 3.5 is the same angle, beyond the upper limit 2.8973
+    T = panda.fk(q)
+    rows = panda.ik_solutions(T, fixed={"panda_joint7": 3.5})
+    check_rows(panda, rows, T)
+    assert len(rows) and np.allclose(rows[:, 6], q[6], atol=1e-12) and contains(rows, q)
+    batch = panda.ik_batch(np.array([T, T]), method="analytic", fixed={"panda_joint7": 3.5})
+    assert batch.success.all() and np.allclose(batch.q[:, 6], q[6], atol=1e-12)
+    q0 = q.copy()
+    q0[6] = 3.5
+    result = panda.ik(T, method="analytic", q0=q0)  # joint 7 held at its q0 value, turned into the limits
+    assert result.success and result.q[6] == pytest.approx(q[6], abs=1e-12)
+    assert np.all(result.q >= panda.lower) and np.all(result.q <= panda.upper)
+    with pytest.raises(kin.KinematicsError, match=r"fixed\['panda_joint7'\] = 3 lies outside the joint's limits"):
+        panda.ik_solutions(T, fixed={"panda_joint7": 3.0})  # 3 − 2π = −3.28: no turn brings it inside
+
+
+def test_the_analytic_methods_honour_tol_and_check_it():
+    kinova = kin.load("kinova")
+    T = kinova.fk(kinova.random_q(np.random.default_rng(2)))
+    tight = kinova.ik_batch(T[None], method="analytic", tol=1e-300)
+    loose = kinova.ik_batch(T[None], method="analytic")
+    assert loose.success[0] and not tight.success[0]  # the rows reproduce T to ~1e-13, not to 1e-300
+    assert not kinova.ik_batch(T[None], method="analytic", orientation_tol=1e-300).success[0]
+    assert not kinova.ik(T, method="analytic", tol=1e-300).success and kinova.ik(T, method="analytic").success
+    for tol in (-1.0, 0.0, float("nan")):
+        with pytest.raises(kin.KinematicsError, match="tol"):
+            kinova.ik(T, method="analytic", tol=tol)
+    for target in ("abc", [[1, 2], [3]]):
+        with pytest.raises(kin.KinematicsError, match="target"):
+            kinova.ik(target, method="analytic")
 
 
 def test_planar_chains_2r_and_3r():

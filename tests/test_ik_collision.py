@@ -146,6 +146,24 @@ def test_every_ik_entry_point_filters_self_collision():
         robot.ik_batch(targets, collision_free="yes")
 
 
+def test_a_held_joint_stays_held_when_colliding_solutions_are_solved_again(panda):
+    """ik_batch with fixed= and collision_free=True: the targets of colliding configurations (panda_joint7 at 0.5),
+    started from them, are solved again from random starts with the joint still held (robot.ik, which holds no
+    joint, used to move it and report success)."""
+    rng = np.random.default_rng(41)
+    Q = panda.random_q_batch(3000, rng)
+    Q = Q[panda.in_collision_batch(Q)][:8]
+    Q[:, 6] = 0.5
+    Q = Q[panda.in_collision_batch(Q)][:4]
+    result = panda.ik_batch(panda.fk_batch(Q), q0=Q, fixed={"panda_joint7": 0.5}, collision_free=True, rng=1)
+    assert "solved again" in result.message
+    np.testing.assert_array_equal(result.q[:, 6], 0.5)
+    assert not np.any(result.success & panda.in_collision_batch(result.q))
+    for T, q, ok in zip(panda.fk_batch(Q), result.q, result.success, strict=True):
+        if ok:
+            np.testing.assert_allclose(panda.fk(q), T, atol=1e-5)
+
+
 def test_reachability_counts_only_collision_free_reach():
     robot = kin.load("ur5")
     plain = kin.workspace.reachability_map(robot, resolution=0.4, orientations=6, rng=1, scheduler="sync")

@@ -35,7 +35,7 @@ equal mod 2π (within :data:`DUPLICATE_TOL`) are kept once. An unreachable targe
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from math import dist, hypot, pi, sqrt, tau
+from math import dist, hypot, inf, pi, sqrt, tau
 from operator import sub
 from typing import Any
 
@@ -57,7 +57,10 @@ POLISH_BELOW = 1e-4
 """A least-squares row whose pose residual (largest |ΔH| entry) is below this is polished; above, dropped."""
 POLISH_STEPS = 6
 """Gauss–Newton steps at most per polished row."""
-LIMIT_SLACK = 1e-10
+REPAIR_STEPS = 40
+"""Gauss–Newton steps at most per row that misses the target by more than POLISH_BELOW (EAIK's rows at a
+singular target, where a branch is a continuum); the steps stop when the residual stalls."""
+LIMIT_SLACK = 1e-8
 """[rad] A branch angle this far outside a joint limit is taken as on it (set onto it, then verified by FK)."""
 DUPLICATE_TOL = 1e-7
 """[rad] Rows whose angles all agree mod 2π within this are one branch."""
@@ -213,6 +216,56 @@ def check_fixed(robot: IKRobot, fixed: Mapping[str, float] | None) -> tuple[tupl
     return tuple(sorted(pairs))
 
 
+def held_within_limits(robot: IKRobot, held: Sequence[int], values: NDArray[np.float64],
+                       given: bool) -> NDArray[np.float64]:
+    """Values of held joints in their limits: a revolute angle moved by whole turns (the same pose), else clipped.
+
+    Every analytic row lies within the limits, the held joints too.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    held : sequence of int
+        User indices of the held joints.
+    values : ndarray, shape (..., len(held))
+        Their values [rad or m].
+    given : bool
+        Whether the values are the user's ``fixed`` (one that no turn brings inside is then an error) or taken
+        from a start (clipped onto the limits).
+
+    Returns
+    -------
+    ndarray, shape (..., len(held))
+        The values within the limits.
+
+    Raises
+    ------
+    KinematicsError
+        If a given value lies outside its joint's limits by more than whole turns can mend.
+    """
+    index = list(held)
+    lower, upper = robot.coordinates.lower[index], robot.coordinates.upper[index]
+    values = np.array(values, dtype=np.float64)
+    if np.all((values >= lower) & (values <= upper)):
+        return values
+    kinds = {joint.idx_user: joint.kind for joint in robot.coordinates.joints}
+    turns = np.array([kinds[u] in ("revolute", "continuous") for u in index], dtype=bool)
+    if given:  # one set of values, the user's
+        for k, v in enumerate(values.tolist()):
+            inside = lower[k] - LIMIT_SLACK <= v <= upper[k] + LIMIT_SLACK
+            if not inside and turns[k]:
+                turned, fits = representatives(np.array([v]), lower[k:k + 1], upper[k:k + 1], v)
+                inside, values[k] = bool(fits), turned[0]
+            if not inside:
+                raise KinematicsError(
+                    f"fixed[{robot.joint_names[index[k]]!r}] = {v:.6g} lies outside the joint's limits "
+                    f"[{lower[k]:.6g}, {upper[k]:.6g}]" + (" (no whole turn brings it inside)" if turns[k] else ""))
+    else:
+        values = np.where(turns, representatives(values, lower, upper, values)[0], values)
+    return np.clip(values, lower, upper)
+
+
 class AnalyticChain:
     """The geometry of the chain to one frame, read once from the Pinocchio model, with its EAIK solvers.
 
@@ -349,37 +402,62 @@ class AnalyticChain:
         H = pin.updateFramePlacement(self.model, data, self.fid).homogeneous
         return float(np.abs(H - T).max())
 
-    def polish(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data) -> NDArray[np.float64] | None:
+    def polish(self, q: NDArray[np.float64], T: NDArray[np.float64], data: pin.Data,
+               steps: int = POLISH_STEPS, damped: bool = False) -> NDArray[np.float64] | None:
         """Gauss–Newton steps on the free chain joints from ``q`` until it reproduces ``T`` to :data:`FK_TOL`.
 
         Parameters
         ----------
         q : ndarray, shape (dof,)
-            The start [rad or m], a least-squares row of EAIK.
+            The start [rad or m], a row of EAIK that misses the target.
         T : ndarray, shape (4, 4)
             The target pose, in the world.
         data : pinocchio.Data
             The Pinocchio data the steps write.
+        steps : int, default POLISH_STEPS
+            Steps at most; they also stop when two in a row do not halve ‖e‖² of the error twist.
+        damped : bool, default False
+            Damped least-squares steps (for a start far from the target) instead of Gauss–Newton.
 
         Returns
         -------
         ndarray, shape (dof,), or None
-            The polished configuration; None when :data:`POLISH_STEPS` steps do not reach :data:`FK_TOL`.
+            The polished configuration; None when the steps do not reach :data:`FK_TOL`.
         """
         free = self._free
         target = pin.SE3(T)
         q = q.copy()
         solve = self.robot.thread_cache(("analytic_polish", len(free)), _Polisher, len(free))
-        for _ in range(POLISH_STEPS):
+        best, stalled = inf, 0
+        for _ in range(steps):
             q_pin = q if self.same_q else self.robot.coordinates.to_pinocchio(q)
             pin.forwardKinematics(self.model, data, q_pin)
             M = pin.updateFramePlacement(self.model, data, self.fid)
             if float(np.abs(M.homogeneous - T).max()) <= FK_TOL:
                 return q
             e = pin.log6(M.actInv(target)).vector
+            size = float(e.dot(e))
+            best, stalled = (size, 0) if size < 0.5 * best else (best, stalled + 1)
+            if stalled >= 2:  # a least-squares point: the target is out of reach
+                return None
             J = pin.computeFrameJacobian(self.model, data, q_pin, self.fid, pin.LOCAL).reshape(6, -1)
-            q[free] += solve(J[:, self._free_columns], e)
+            J = J[:, self._free_columns]
+            if damped:  # damped least squares, λ² = ½‖e‖²/10 as robot.ik's: Gauss–Newton overshoots near a singularity
+                q[free] += J.T @ np.linalg.solve(J @ J.T + (0.05 * size) * np.eye(6), e)
+            else:
+                q[free] += solve(J, e)
         return q if self.residual(q, T, data) <= FK_TOL else None
+
+    def _repaired(self, row: NDArray[np.float64], miss: float, T: NDArray[np.float64], values: tuple[float, ...],
+                  centre: NDArray[np.float64] | None, data: pin.Data) -> NDArray[np.float64] | None:
+        """A row that missed ``T`` by ``miss`` (largest |ΔH| entry), polished, brought into the limits and verified
+        again; None if it cannot be."""
+        near = miss <= POLISH_BELOW
+        polished = self.polish(row, T, data, POLISH_STEPS if near else REPAIR_STEPS, damped=not near)
+        if polished is None:
+            return None
+        new, inside = self.assemble(polished[None, self.chain], values, centre)
+        return new[0] if inside[0] and self.residual(new[0], T, data) <= FK_TOL else None
 
     def _velocity_index(self, u: int) -> int:
         for joint in self.robot.coordinates.joints:
@@ -437,22 +515,23 @@ class AnalyticChain:
             for row in rows:  # by Pinocchio's forward kinematics, one call per row (the cheapest way in Python)
                 forwardKinematics(model, data, row)
                 M = updateFramePlacement(model, data, fid)
-                keep.append(M.isApprox(target, prec) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL)
+                keep.append(M.isApprox(target, prec))
+            missed = [i for i, ok in enumerate(keep) if not ok]
         else:
+            missed = []
             for i, row in enumerate(rows):
-                if not keep[i]:
-                    continue
-                forwardKinematics(model, data, row if same_q else self.robot.coordinates.to_pinocchio(row))
-                M = updateFramePlacement(model, data, fid)
-                if not least_squares[i]:
-                    keep[i] = M.isApprox(target, prec) or float(np.abs(M.homogeneous - T).max()) <= FK_TOL
-                    continue
-                keep[i] = False  # a least-squares row: polished (then checked again) or dropped
-                if float(np.abs(M.homogeneous - T).max()) <= POLISH_BELOW:
-                    polished = self.polish(row, T, data)
-                    if polished is not None:
-                        new, ok = self.assemble(polished[None, self.chain], values, centre)
-                        rows[i], keep[i] = new[0], bool(ok[0])
+                if keep[i]:  # within the limits
+                    forwardKinematics(model, data, row if same_q else self.robot.coordinates.to_pinocchio(row))
+                    keep[i] = not least_squares[i] and updateFramePlacement(model, data, fid).isApprox(target, prec)
+                    if not keep[i]:
+                        missed.append(i)
+        for i in missed:  # checked entry by entry; a row that misses is polished (a least-squares row, one at a
+            row = rows[i]  # singular target, one a rounding error off), or dropped
+            forwardKinematics(model, data, row if same_q else self.robot.coordinates.to_pinocchio(row))
+            miss = float(np.abs(updateFramePlacement(model, data, fid).homogeneous - T).max())
+            repaired = row if miss <= FK_TOL else self._repaired(row, miss, T, values, centre, data)
+            if repaired is not None:
+                rows[i], keep[i] = repaired, True
         rows = rows if all(keep) else rows[keep]
         return distinct(rows) if len(rows) > 1 else rows
 
@@ -667,6 +746,8 @@ def ik_solutions(robot: IKRobot, target: ArrayLike, frame: str | None = None,
         raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
     collision_free = check_collision_free(collision_free)
     held, values = (tuple(u for u, _ in pairs), tuple(v for _, v in pairs)) if pairs else ((), ())
+    if held:
+        values = tuple(held_within_limits(robot, held, np.array(values), given=True).tolist())
     rows = analytic_chain(robot, fid, held).solve(T, values, verify=verify)
     return drop_colliding(robot, rows) if collision_free and len(rows) else rows
 

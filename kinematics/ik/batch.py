@@ -48,6 +48,7 @@ from .analytic import (
     chain_joints,
     check_fixed,
     check_targets,
+    held_within_limits,
     hold_value,
     redundant_hold,
 )
@@ -67,6 +68,8 @@ from .solver import (
 )
 
 METHODS = ("dls", "pinv", "transpose", "analytic")
+COLLISION_RETRIES = 20
+"""Random starts per target in self-collision that ``collision_free`` tries when joints are held."""
 BATCH_RESTARTS = 40
 """Default extra starts per target (a target's racing lanes share them)."""
 BATCH_TABLE_STARTS = 4
@@ -374,6 +377,9 @@ def _collision_free(robot: IKRobot, result: IKBatchResult, T: NDArray[np.float64
         if method == "analytic":
             again = solve_ik(robot, T[i], frame, start, "analytic", tol, fixed=fixed,
                              collision_free=True)
+        elif fixed:  # robot.ik holds no joint: the batch's own solve, from random starts, until one is free
+            again = _free_with_held(robot, T[i], frame, method, tol, max_iter, respect_limits, rng, orientation_tol,
+                                    fixed, damping, patience)
         else:
             again = solve_ik(robot, T[i], frame, start, method, tol, max_iter, None, respect_limits,
                              rng, orientation_tol=orientation_tol, damping=damping, patience=patience,
@@ -386,6 +392,27 @@ def _collision_free(robot: IKRobot, result: IKBatchResult, T: NDArray[np.float64
                f"solved again, {int((colliding & result.success).sum())} still colliding")
     return IKBatchResult(q, success & ~colliding, iterations, position_error, orientation_error, message,
                          in_collision=colliding)
+
+
+def _free_with_held(robot: IKRobot, target: NDArray[np.float64], frame: str | None, method: str, tol: float,
+                    max_iter: int | None, respect_limits: bool, rng: int | np.random.Generator | None,
+                    orientation_tol: float | None, fixed: Mapping[str, float], damping: float | None,
+                    patience: int | None) -> IKResult:
+    """One target solved with joints held, from up to COLLISION_RETRIES random starts, until a solution is free of
+    self-collision (the last one found, marked colliding, if none is)."""
+    generator = np.random.default_rng() if rng is None else check_rng(rng)
+    result = None
+    for _ in range(COLLISION_RETRIES):
+        start = robot.coordinates.sample(generator, 1)
+        found = _solve_batch(robot, target[None], frame, start, method, tol, max_iter, 0, respect_limits, generator,
+                             orientation_tol, fixed, damping, patience)
+        colliding = bool(found.success[0]) and robot.in_collision(found.q[0])
+        result = IKResult(found.q[0], bool(found.success[0]), int(found.iterations[0]), float(found.position_error[0]),
+                          float(found.orientation_error[0]), found.message, colliding)
+        if found.success[0] and not colliding:
+            break
+    assert result is not None  # COLLISION_RETRIES >= 1
+    return result
 
 
 def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: ArrayLike | None, method: str,
@@ -406,7 +433,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if method == "analytic":
         if T.ndim != 3:
             raise KinematicsError("method='analytic' needs full poses: targets of shape (N, 4, 4)")
-        return analytic_batch(robot, T, fid, Q0, pairs)
+        return analytic_batch(robot, T, fid, Q0, pairs, tol_p, tol_o)
     max_iter = MAX_ITER[method] if max_iter is None else check_count(max_iter, "max_iter", 1)
     restarts = BATCH_RESTARTS if restarts is None else check_count(restarts, "restarts", 0)
     patience = PATIENCE[method] if patience is None else check_count(patience, "patience", 1)
@@ -673,7 +700,8 @@ class _Descent:
 
 
 def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,
-                   pairs: tuple[tuple[int, float], ...], threads: int = BATCH_THREADS) -> IKBatchResult:
+                   pairs: tuple[tuple[int, float], ...], tol: float = 1e-6, orientation_tol: float | None = None,
+                   threads: int = BATCH_THREADS) -> IKBatchResult:
     """``method="analytic"`` for N poses: per target, the verified analytic branch nearest its start.
 
     Parameters
@@ -688,6 +716,11 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
         The configuration each branch should be nearest; None is the zero configuration.
     pairs : tuple of (int, float)
         Held joints as (user index, value) pairs.
+    tol : float, default 1e-6
+        Tolerance [m] on the position error for ``success``, and [rad] on the orientation error unless
+        ``orientation_tol`` is given.
+    orientation_tol : float, optional
+        Tolerance [rad] on the orientation error; None is ``tol``.
     threads : int, default BATCH_THREADS
         Worker threads of EAIK's batched call.
 
@@ -695,7 +728,7 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
     -------
     IKBatchResult
         ``iterations`` 0; ``success`` False (with the start) where no branch reaches the target within the
-        limits.
+        limits, or where an error exceeds its tolerance.
     """
     n = len(T)
     held = [u for u, _ in pairs]
@@ -714,6 +747,12 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
     for k, u in enumerate(held_all):
         values[:, k] = fixed_values[u] if u in fixed_values else (
             centre[:, u] if Q0 is not None else hold_value(lower[u], upper[u]))
+    if held_all:  # within the limits: the given ones moved by whole turns (or refused), the starts' also clipped
+        given = np.array([u in fixed_values for u in held_all])
+        values[:, given] = held_within_limits(robot, [u for u in held_all if u in fixed_values], values[0, given],
+                                              given=True)
+        values[:, ~given] = held_within_limits(robot, [u for u in held_all if u not in fixed_values],
+                                               values[:, ~given], given=False)
     if not held_all:  # one solver for the whole batch
         q, success, H = chain_.solve_batch(T, (), centre, threads)
     else:  # one per set of values of the held joints
@@ -725,5 +764,6 @@ def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray
             q[members], success[members], H[members] = chain_.solve_batch(T[members], key, centre[members], threads)
     position_error = position_errors(T[:, :3, 3], H[:, :3, 3])
     orientation_error = np.linalg.norm(rotation_error(T[:, :3, :3], H[:, :3, :3]), axis=1)
+    success &= (position_error <= tol) & (orientation_error <= (tol if orientation_tol is None else orientation_tol))
     message = f"{int(success.sum())} of {n} targets solved (analytic){note}"
     return IKBatchResult(q, success, np.zeros(n, dtype=np.int64), position_error, orientation_error, message)

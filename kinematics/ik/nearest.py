@@ -19,7 +19,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..validation import check_transform
-from .analytic import MAX_JOINTS, analytic_chain, chain_joints, check_fixed, hold_value, redundant_hold
+from .analytic import (
+    MAX_JOINTS,
+    analytic_chain,
+    chain_joints,
+    check_fixed,
+    held_within_limits,
+    hold_value,
+    redundant_hold,
+)
 from .collision import collision_free_mask
 from .protocols import IKRobot
 from .result import IKResult
@@ -53,9 +61,11 @@ def held_values(robot: IKRobot, fid: int, q0: NDArray[np.float64] | None,
     held = [u for u, _ in pairs]
     extra = redundant_hold(chain_joints(robot, fid), held)
     lower, upper = robot.coordinates.lower, robot.coordinates.upper
-    values = dict(pairs)
+    values = dict(zip(held, held_within_limits(robot, held, np.array([v for _, v in pairs]), given=True).tolist(),
+                      strict=True)) if held else {}
     for u in extra:
-        values[u] = float(q0[u]) if q0 is not None else hold_value(float(lower[u]), float(upper[u]))
+        values[u] = (float(held_within_limits(robot, [u], np.array([q0[u]]), given=False)[0]) if q0 is not None
+                     else hold_value(float(lower[u]), float(upper[u])))
     note = ""
     if extra:
         names = ", ".join(f"{robot.joint_names[u]} = {values[u]:.6g}" for u in extra)
@@ -88,7 +98,8 @@ def nearest_row(rows: NDArray[np.float64], q0: NDArray[np.float64] | None) -> in
 
 
 def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: ArrayLike | None = None,
-                fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False) -> IKResult:
+                fixed: Mapping[str, float] | None = None, tol: float = 1e-6, collision_free: bool = False,
+                orientation_tol: float | None = None) -> IKResult:
     """The analytic branch nearest ``q0``, as an :class:`~kinematics.IKResult`.
 
     This is ``robot.ik(target, method="analytic")``; the branches are those of
@@ -107,9 +118,12 @@ def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0:
     fixed : dict of str to float, optional
         ``{joint name: value}`` [rad or m] of chain joints to hold (a redundant arm).
     tol : float, default 1e-6
-        Tolerance [m, rad] on both errors for ``success``.
+        Tolerance [m] on the position error for ``success``, and [rad] on the orientation error unless
+        ``orientation_tol`` is given (both validated by the caller).
     collision_free : bool, default False
         Return the nearest branch free of self-collision.
+    orientation_tol : float, optional
+        Tolerance [rad] on the orientation error; None is ``tol``.
 
     Returns
     -------
@@ -125,10 +139,13 @@ def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0:
         robot has no known analytic decomposition for the frame.
     """
     fid = robot.frame_id(frame)
-    T = np.asarray(target, dtype=float) if not isinstance(target, np.ndarray) else target
-    if T.shape != (4, 4):
-        raise KinematicsError(f"target must be a 4×4 pose for method='analytic'; got shape {np.shape(target)}")
-    T = check_transform(T, "target")
+    try:
+        shape = None if isinstance(target, (str, bytes)) else np.shape(target)
+    except ValueError:  # ragged: check_transform says so
+        shape = None
+    if shape is not None and shape != (4, 4):
+        raise KinematicsError(f"target must be a 4×4 pose for method='analytic'; got shape {shape}")
+    T = check_transform(target, "target")
     q_start = None if q0 is None else robot.check_q(q0, "q0")
     pairs = check_fixed(robot, fixed)
     held, values, note = held_values(robot, fid, q_start, pairs)
@@ -153,7 +170,8 @@ def analytic_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0:
             q[u] = v
         message = "analytic: no branch reaches the target within the joint limits (out of reach?)"
     position_error, orientation_error = pose_errors(robot, fid, q, T)
-    success = bool(len(rows)) and position_error <= tol and orientation_error <= tol
+    success = (bool(len(rows)) and position_error <= tol
+               and orientation_error <= (tol if orientation_tol is None else orientation_tol))
     return IKResult(q, success, 0, position_error, orientation_error, message + note, colliding)
 
 

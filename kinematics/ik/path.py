@@ -181,9 +181,15 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
         Tolerance [m, rad] on both errors of each pose.
     fixed : dict of str to float, optional
         ``{joint name: value}`` of joints held by the analytic method.
-    max_iter, restarts, respect_limits, rng
-        As in ``robot.ik``, for the numerical solves (and the warm-started Newton solves of the analytic method,
-        which never restart). Keyword only.
+    max_iter : int, optional
+        Steps per start of each numerical solve, as in ``robot.ik`` (also of the warm-started Newton solves of
+        the analytic method). Keyword only.
+    restarts : int, optional
+        Random starts after the warm start of each numerical solve, as in ``robot.ik``. Keyword only.
+    respect_limits : bool, default True
+        Keep every numerical iterate within the joint limits, as in ``robot.ik``. Keyword only.
+    rng : int or numpy.random.Generator, optional
+        Draws the random starts, one generator for the whole path. Keyword only.
     collision_free : bool, default False
         Take at each pose the nearest branch (or Newton solution) free of self-collision; poses where none is
         free count as unreachable, and ``in_collision`` reports every returned q.

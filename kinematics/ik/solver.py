@@ -480,8 +480,9 @@ def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: Ar
         numerical method.
     """
     if method == "analytic":
-        return analytic_ik(robot, target, frame, q0, fixed, tol,
-                           check_collision_free(collision_free))
+        tol_p = _positive(tol, "tol")
+        return analytic_ik(robot, target, frame, q0, fixed, tol_p, check_collision_free(collision_free),
+                           tol_p if orientation_tol is None else _positive(orientation_tol, "orientation_tol"))
     if fixed is not None:
         raise KinematicsError("fixed applies to method='analytic' only (robot.ik_batch takes it for every method); got "
                               f"fixed={fixed!r:.80}")

@@ -193,6 +193,12 @@ def test_load_rejects_what_is_not_a_model(source):
         kin.load(source)
 
 
+@pytest.mark.parametrize("source", ["", " \n", b""])
+def test_an_empty_source_is_called_empty_not_a_folder(source):
+    with pytest.raises(kin.URDFError, match="source is empty"):  # Path("") is the working folder
+        kin.load(source)
+
+
 def test_unknown_frames_and_bad_arguments_are_named_with_the_valid_choices(panda):
     with pytest.raises(kin.KinematicsError, match="panda_hand"):
         panda.fk(panda.neutral(), "no_such_frame")

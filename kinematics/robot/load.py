@@ -80,6 +80,8 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
     (2, ['joint1', 'joint2'])
     """
     folders = _folders(package_dirs)
+    if isinstance(source, (str, bytes)) and not source.strip():
+        raise URDFError(f"source is empty ({source!r}): give a robot name (kin.robot_names()), a path or URDF text")
     text = isinstance(source, str) and source.lstrip("\ufeff \t\r\n").startswith("<")
     path = Path(source) if isinstance(source, (str, os.PathLike)) and not text else None
     if xacro_args is not None and (path is None or not path.name.endswith(XACRO_SUFFIXES)):

@@ -181,11 +181,11 @@ def null_space(J: ArrayLike, tol: float = NULL_SPACE_TOL) -> NDArray[np.float64]
 def manipulability(J: ArrayLike) -> np.float64 | NDArray[np.float64]:
     """Yoshikawa's manipulability ``w = sqrt(det(J Jᵀ))``, the product of the singular values of J.
 
-    ``w`` is proportional to the volume of the velocity ellipsoid ``{J q̇ : |q̇| <= 1}`` and is zero
-    exactly at a singular configuration. For a J with more rows than columns (the 6 × 2 Jacobian of a
-    planar 2R arm) ``det(J Jᵀ)`` vanishes identically; the product of the singular values,
-    ``sqrt(det(Jᵀ J))``, is returned instead — select the task rows first (``J[[0, 1]]``) to measure the
-    chapter's ``J_V``.
+    ``w`` is proportional to the volume of the velocity ellipsoid ``{J q̇ : |q̇| <= 1}`` and vanishes at a
+    singular configuration (in floating point: a value near zero, not 0.0 exactly). For a J with more rows
+    than columns (the 6 × 2 Jacobian of a planar 2R arm) ``det(J Jᵀ)`` vanishes identically; the product of
+    the singular values, ``sqrt(det(Jᵀ J))``, is returned instead — select the task rows first (``J[[0, 1]]``)
+    to measure the chapter's ``J_V``.
 
     Parameters
     ----------

@@ -387,3 +387,55 @@ def test_every_plotting_function_rejects_what_is_not_axes():
         kwargs = needs.get(name, {})
         with pytest.raises(kin.KinematicsError, match="ax must be"):
             getattr(plotting, name)(ax="not axes", **kwargs)
+
+
+def test_a_3d_vector_on_2d_axes_is_drawn_as_its_top_view():
+    ax = plotting.plot_vector(plt.figure().add_subplot(), (0.1, 0.2, 0.3), (1.0, -2.0, 5.0), scale=0.5)
+    np.testing.assert_allclose(drawn(ax, "vector"), [[0.1, 0.2], [0.6, -0.8]], atol=1e-12)  # (x, y), z dropped
+
+
+def test_plot_robot_needs_a_robot_and_plot_dh_frames_a_table():
+    robot = kin.load(ROBOTS / "planar_2r.toml")
+    for bad in ("planar_2r", None):  # a name, with or without q: load it first
+        with pytest.raises(kin.KinematicsError, match=r"robot must be a kinematics Robot \(kin\.load"):
+            plotting.plot_robot(None, bad)
+        with pytest.raises(kin.KinematicsError, match=r"robot must be a kinematics Robot \(kin\.load"):
+            plotting.plot_robot(None, bad, q=[0.0, 0.0])
+    for bad in ("planar_2r", robot, None):
+        with pytest.raises(kin.KinematicsError, match=r"table must be a DHTable \(a Robot's: kin\.robot_to_dh"):
+            plotting.plot_dh_frames(None, bad)
+
+
+@pytest.mark.parametrize("name, kwargs", [
+    ("plot_2r_ik_geometry", {}),
+    ("plot_ellipse", {"J": np.eye(2)}),
+    ("plot_icr", {}),
+    ("plot_bicycle", {}),
+])
+def test_planar_drawings_refuse_3d_axes_before_drawing(name, kwargs):
+    ax = axes3d()
+    with pytest.raises(kin.KinematicsError, match="ax must be a 2D axes"):
+        getattr(plotting, name)(ax, **kwargs)
+    assert plotting.gids(ax) == []
+    assert getattr(plotting, name)(plt.figure().add_subplot(), **kwargs).name == "rectilinear"  # 2D axes still work
+
+
+def test_plot_path_every_and_plot_arc_n_must_be_whole_counts():
+    path = np.column_stack([np.linspace(0, 1, 30), np.zeros(30), np.zeros(30)])
+    for bad in (0, -1, 1.5, True, "2"):
+        with pytest.raises(kin.KinematicsError, match="every must be an integer >= 1"):
+            plotting.plot_path(None, path, every=bad)
+        with pytest.raises(kin.KinematicsError, match="n must be an integer >= 1"):
+            plotting.plot_arc(None, n=bad)
+    ax = plotting.plot_path(None, path, every=np.int64(7))  # poses 0, 7, 14, 21, 28
+    assert [g for g in plotting.gids(ax) if ":pose" in g] == [f"path:pose{k}" for k in range(5)]
+    assert len(drawn(plotting.plot_arc(None, n=np.int64(5)), "arc")) == 5
+    assert len(drawn(plotting.plot_arc(None, n=1), "arc")) == 2  # as documented: at least 2 are drawn
+
+
+def test_a_jacobian_of_a_wrong_shape_is_told_the_shape_it_needs():
+    for J in (np.ones(2), np.eye(3), np.ones((4, 2))):
+        with pytest.raises(kin.KinematicsError, match=r"J must have shape \(2, N\), got shape"):
+            plotting.plot_ellipse(None, J)
+    with pytest.raises(kin.KinematicsError, match=r"J must have shape \(3, N\), got shape \(2, 2\)"):
+        plotting.plot_ellipsoid(None, np.eye(2))

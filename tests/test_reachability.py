@@ -165,3 +165,74 @@ def test_bad_input(ur5):
         kin.workspace.reachability_map(ur5, method="guess")
     with pytest.raises(kin.KinematicsError, match="no analytic"):
         kin.workspace.reachability_map(kin.load("xarm7"), 0.5, 2, method="analytic")
+
+
+def small_map():
+    """Two voxels on z = 0 and one on z = 0.1, built directly (no IK): what the argument checks act on."""
+    centers = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.1]])
+    reached = np.array([[True, False], [True, True], [False, False]])
+    return kin.workspace.ReachabilityMap(centers, reached.mean(axis=1), reached, super_fibonacci(2), 0.1,
+                                         "tool0", "analytic")
+
+
+@pytest.mark.parametrize("axis, value, message", [
+    ("w", 0.0, "axis must be one of x, y, z; got 'w'"),
+    (2, 0.0, "axis must be one of x, y, z; got 2"),
+    (["z"], 0.0, r"axis must be one of x, y, z; got \['z'\]"),
+    ("z", np.nan, "value must be finite, got nan"),
+    ("z", np.inf, "value must be finite, got inf"),
+    ("z", "0.1", "value must be a real number, got '0.1'"),
+    ("z", None, "value must be a real number, got None"),
+])
+def test_slice_and_plot_slice_name_a_bad_axis_or_value(axis, value, message):
+    m = small_map()
+    plt.close("all")
+    with pytest.raises(kin.KinematicsError, match=message):
+        m.slice(axis, value)
+    with pytest.raises(kin.KinematicsError, match=message):
+        m.plot_slice(axis, value)
+    assert not plt.get_fignums()  # refused before a figure is made
+
+
+def test_slice_layer_still_found_by_its_coordinate():
+    centres, level = small_map().slice("z", np.float32(0.09))  # the layer nearest 0.09 is z = 0.1
+    np.testing.assert_allclose(centres, [[0.0, 0.0, 0.1]])
+    np.testing.assert_allclose(level, [0.0])
+
+
+def test_plot_slice_draws_only_on_2d_axes():
+    m = small_map()
+    with pytest.raises(kin.KinematicsError, match="ax must be 2D matplotlib axes or None; got <object"):
+        m.plot_slice(ax=object())
+    ax3 = plt.figure().add_subplot(projection="3d")
+    with pytest.raises(kin.KinematicsError, match="ax must be 2D matplotlib axes for a slice; got a 3D axes"):
+        m.plot_slice(ax=ax3)
+    assert not ax3.collections  # nothing drawn on it
+    with pytest.raises(kin.KinematicsError, match=r"scatter must not hold c, vmin or vmax .*\['c', 'vmax'\]"):
+        m.plot_slice(ax=plt.figure().add_subplot(111), c="red", vmax=2.0)
+    ax = plt.figure().add_subplot(111)
+    assert m.plot_slice(ax=ax) is ax
+    np.testing.assert_allclose(ax.collections[0].get_offsets(), [[0.0, 0.0], [0.1, 0.0]])
+    plt.close("all")
+
+
+def test_show_needs_a_viewer_and_sane_numbers():
+    m = small_map()
+    for not_a_viewer in (object(), None, "viewer"):
+        with pytest.raises(kin.KinematicsError, match="viewer must be a kinematics Viewer"):
+            m.show(not_a_viewer)
+
+    class Recorder:
+        def show_points(self, points, name, color, size):
+            self.points, self.size = points, size
+
+    viewer = Recorder()
+    for bad, message in [({"minimum": "all"}, "minimum must be a real number"),
+                         ({"minimum": np.nan}, "minimum must be finite"),
+                         ({"size": 0.0}, "size must be > 0"), ({"size": "big"}, "size must be a real number")]:
+        with pytest.raises(kin.KinematicsError, match=message):
+            m.show(viewer, **bad)
+        assert not hasattr(viewer, "points")  # nothing sent to the viewer
+    m.show(viewer, minimum=0.5)
+    np.testing.assert_allclose(viewer.points, [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]])
+    assert viewer.size == 0.05  # half the resolution

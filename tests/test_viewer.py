@@ -219,6 +219,60 @@ def test_display_needs_a_robot_and_checks_q():
         viewer.display([0.0, np.nan])
 
 
+def test_a_frame_added_after_the_viewer_was_built_gets_its_triad_on_display():
+    robot = kin.load(str(ROBOTS / "planar_2r.toml"))
+    viewer = Viewer(robot, serve=False)
+    robot.add_frame("tcp", robot.ee_frame, kin.make_transform(kin.rot_z(0.5), [0.1, 0.0, 0.0]))
+    q = [0.3, -0.2]
+    viewer.display(q)
+    colours = scene_object(viewer, "frames/user/tcp")["geometries"][0]["data"]["attributes"]["color"]
+    assert colours["itemSize"] == 3  # a triad, as the frames there at the build get
+    np.testing.assert_allclose(transform(viewer, "frames/user/tcp"), robot.fk(q, "tcp"), atol=1e-12)
+
+
+def test_scene_names_must_be_non_empty_strings():
+    viewer = Viewer(kin.load(str(ROBOTS / "planar_2r.toml")), serve=False)
+    for bad in ("", "/", 3, None):  # "" and "/" would address the scene's root (or the group's node)
+        with pytest.raises(kin.KinematicsError, match="name must be a non-empty string"):
+            viewer.show_line(bad, [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+        with pytest.raises(kin.KinematicsError, match="name must be a non-empty string"):
+            viewer.show_points([[0.0, 0.0, 0.0]], name=bad)
+        with pytest.raises(kin.KinematicsError, match="name must be a non-empty string"):
+            viewer.show_mobile([[0.0, 0.0, 0.0]], name=bad)
+    assert viewer.window.node("/meshcat").object is None and viewer.window.node("/meshcat/points") is None
+
+
+def test_save_html_needs_a_path(tmp_path):
+    viewer = Viewer(serve=False)
+    for bad in (None, 1.5):
+        with pytest.raises(kin.KinematicsError, match=r"path must be a file path \(str or os\.PathLike\)"):
+            viewer.save_html(bad)
+    viewer.save_html(tmp_path / "scene.html")
+    assert "MeshCat.Viewer" in (tmp_path / "scene.html").read_text(encoding="utf-8")
+
+
+def test_show_frames_takes_true_false_or_none_and_changes_nothing_on_a_bad_one():
+    viewer = Viewer(kin.load(str(ROBOTS / "planar_2r.toml")), serve=False)
+    with pytest.raises(kin.KinematicsError, match="world must be True, False or None; got 'no'"):
+        viewer.show_frames(world="no")
+    with pytest.raises(kin.KinematicsError, match="ee must be True, False or None; got 0"):
+        viewer.show_frames(joints=False, ee=0)
+    assert visible(viewer, "frames/joints") is True  # joints=False was not applied either
+    viewer.show_frames(joints=np.False_)
+    assert visible(viewer, "frames/joints") is False
+
+
+def test_point_colours_out_of_range_are_told_the_range():
+    viewer = Viewer(serve=False)
+    points = np.zeros((2, 3))
+    with pytest.raises(kin.KinematicsError, match=r"color must lie in \[0, 1\]; got 2\.0"):
+        viewer.show_points(points, color=(2.0, 0.0, 0.0))
+    with pytest.raises(kin.KinematicsError, match=r"color must lie in \[0, 1\]; got -0\.5"):
+        viewer.show_points(points, color=[[0.0, 0.0, 0.0], [0.0, -0.5, 0.0]])
+    with pytest.raises(kin.KinematicsError, match=r"color must have shape \(3,\) or \(2, 3\)"):
+        viewer.show_points(points, color=np.zeros((3, 3)))
+
+
 def colors(viewer, link):
     """The last colour property sent to each visual of ``link`` (None where none was)."""
     out = []

@@ -70,3 +70,66 @@ def test_plot_workspace_draws_the_points_in_2d_or_3d():
 def test_dexterity_map_needs_a_positive_count_of_references(references):
     with pytest.raises(kin.KinematicsError, match="references"):
         dexterity_map(planar_2r(0.5, 0.5), 100, 0.05, references=references)
+
+
+@pytest.mark.parametrize("not_a_robot", ["ur5", None])
+def test_dexterity_needs_a_robot(not_a_robot):
+    # a name is not a robot (kin.load it first): said so, not an AttributeError from inside
+    for function in (dexterity_map, dexterous_workspace):
+        with pytest.raises(kin.KinematicsError, match="robot must be a kinematics Robot"):
+            function(not_a_robot, 100, 0.05)
+
+
+def test_plot_workspace_takes_only_axes():
+    with pytest.raises(kin.KinematicsError, match="ax must be matplotlib axes or None; got <object"):
+        plot_workspace(np.zeros((3, 3)), ax=object())
+    ax = plt.figure().add_subplot(111)
+    assert plot_workspace(np.zeros((3, 3)), ax=ax) is ax  # 2D axes: drawn by x and y
+    plt.close("all")
+
+
+@pytest.mark.parametrize("points, message", [
+    (np.zeros((4, 4)), r"points must be \(N, 2\) or \(N, 3\) positions, N >= 1; got shape \(4, 4\)"),
+    (np.zeros(3), r"points must have shape"),
+    (np.zeros((0, 3)), r"points must be .* N >= 1; got shape \(0, 3\)"),
+    ([], r"points must have shape"),
+    ([[0.0, np.nan, 0.0]], r"points must be finite, got nan at index \(0, 1\)"),
+    ("points", r"points must be a numeric array"),
+    ([["a", "b"]], r"points must be a numeric array"),
+    ([[0.0, 1.0], [2.0]], r"points must be a numeric array"),
+])
+def test_plotting_plot_workspace_names_bad_points(points, message):
+    plt.close("all")
+    with pytest.raises(kin.KinematicsError, match=message):
+        kin.plotting.plot_workspace(None, points)
+    assert not plt.get_fignums()  # refused before a figure is made
+
+
+@pytest.mark.parametrize("keyword, message", [
+    ({"alpha": -0.1}, r"alpha must lie in \[0, 1\]; got -0.1"),
+    ({"alpha": 1.5}, r"alpha must lie in \[0, 1\]; got 1.5"),
+    ({"alpha": np.nan}, "alpha must be finite"),
+    ({"alpha": "half"}, "alpha must be a real number"),
+    ({"size": 0.0}, "size must be > 0, got 0.0"),
+    ({"size": -2}, "size must be > 0"),
+    ({"size": "big"}, "size must be a real number"),
+    ({"cmap": "no_such_map"}, "cmap must be a matplotlib colour map, a name in matplotlib.colormaps; got 'no_such"),
+    ({"cmap": 3}, "cmap must be a matplotlib colour map"),
+    ({"cmap": ["viridis"]}, "cmap must be a matplotlib colour map"),
+])
+def test_plotting_plot_workspace_names_bad_styles(keyword, message):
+    P = np.random.default_rng(0).random((5, 3))
+    plt.close("all")
+    with pytest.raises(kin.KinematicsError, match=message):
+        kin.plotting.plot_workspace(None, P, values=P[:, 0], **keyword)
+    assert not plt.get_fignums()
+
+
+def test_plotting_plot_workspace_keeps_the_edges_of_its_ranges():
+    P = np.random.default_rng(0).random((5, 2))
+    for alpha in (0, 1):
+        ax = kin.plotting.plot_workspace(None, P, alpha=alpha, size=1e-3)
+        assert ax.collections[0].get_alpha() == alpha
+    ax = kin.plotting.plot_workspace(None, P, values=P[:, 0], cmap=matplotlib.colormaps["magma"])
+    assert ax.collections[0].get_cmap().name == "magma"  # a Colormap, not only a name
+    plt.close("all")

@@ -107,7 +107,7 @@ def is_3d(ax: Any) -> bool:
     return getattr(ax, "name", "") == "3d"
 
 
-def axes_for(ax: Any, dim: int) -> Any:
+def axes_for(ax: Any, dim: int, planar: bool = False) -> Any:
     """The axes a plotting function draws on: ``ax``, or new axes when it is None.
 
     Parameters
@@ -116,6 +116,8 @@ def axes_for(ax: Any, dim: int) -> Any:
         The axes to draw on; None makes a new figure (:func:`new_axes`).
     dim : {2, 3}
         The dimension the drawing needs: 3 requires a 3D axes; 2 accepts either.
+    planar : bool, default False
+        The drawing has no 3D form (angle arcs, text, filled shapes): a 3D axes is refused too.
 
     Returns
     -------
@@ -125,7 +127,8 @@ def axes_for(ax: Any, dim: int) -> Any:
     Raises
     ------
     KinematicsError
-        If ``ax`` is not None and has no ``plot`` method, or ``dim`` is 3 and ``ax`` is a 2D axes.
+        If ``ax`` is not None and has no ``plot`` method, ``dim`` is 3 and ``ax`` is a 2D axes, or ``planar`` is
+        True and ``ax`` is a 3D axes.
     """
     if ax is None:
         return new_axes(dim)
@@ -133,6 +136,8 @@ def axes_for(ax: Any, dim: int) -> Any:
         raise KinematicsError(f"ax must be matplotlib axes or None; got {type(ax).__name__}")
     if dim == 3 and not is_3d(ax):
         raise KinematicsError("ax must be a 3D axes (add_subplot(projection='3d')) for a 3D drawing; got a 2D axes")
+    if planar and is_3d(ax):
+        raise KinematicsError("ax must be a 2D axes (add_subplot()) for a planar drawing; got a 3D axes")
     return ax
 
 

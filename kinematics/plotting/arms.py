@@ -60,13 +60,13 @@ def plot_2r_ik_geometry(
     UnreachableError
         If (x, y) lies outside the workspace annulus ``|l1 − l2| ≤ r ≤ l1 + l2``.
     KinematicsError
-        If a length is not a number > 0, ``x`` or ``y`` is not a finite number, or ``ax`` is not matplotlib
+        If a length is not a number > 0, ``x`` or ``y`` is not a finite number, or ``ax`` is not 2D matplotlib
         axes.
     """
     l1, l2 = check_scalar(l1, "l1", positive=True), check_scalar(l2, "l2", positive=True)
     x, y = check_scalar(x, "x"), check_scalar(y, "y")
     solutions = sorted(planar_2r_ik_geometric(l1, l2, x, y), key=lambda s: s[1])  # θ2 ≤ 0 first
-    ax = axes_for(ax, 2)
+    ax = axes_for(ax, 2, planar=True)
     hand = np.array([x, y])
     for k, (t1, t2) in enumerate(solutions):
         elbow = l1 * np.array([np.cos(t1), np.sin(t1)])
@@ -186,6 +186,7 @@ def plot_vector(
         if label:
             ax.text(*tip3, label, color=color, fontsize=10)
         return ax
+    o, tip = o[:2], tip[:2]  # a 3D vector's top view
     ax.plot([o[0], tip[0]], [o[1], tip[1]], color=color, lw=lw, gid=gid)
     ax.annotate("", xy=tuple(tip), xytext=tuple(o + 0.8 * (tip - o)),
                 arrowprops={"arrowstyle": "-|>", "color": color, "lw": lw})

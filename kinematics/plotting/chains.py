@@ -159,7 +159,7 @@ def plot_robot(
     ax : matplotlib.axes.Axes, optional
         The axes to draw on; None makes a new 3D figure.
     robot : Robot
-        The robot to draw (required; None is an error).
+        The robot to draw (required; None or a name is an error: ``kin.load(name)`` makes the Robot).
     q : array_like, shape (dof,), optional
         Joint coordinates [rad or m]; None is ``robot.neutral()``.
     frame : str, optional
@@ -187,11 +187,11 @@ def plot_robot(
     Raises
     ------
     KinematicsError
-        If ``robot`` is None, ``q`` is not a valid configuration, ``frame`` is unknown, ``s`` is not a
+        If ``robot`` is not a Robot, ``q`` is not a valid configuration, ``frame`` is unknown, ``s`` is not a
         number > 0, or ``ax`` is not matplotlib axes.
     """
-    if robot is None:
-        raise KinematicsError("robot must be a kinematics Robot; got None")
+    check_kind(robot, "robot", *ROBOT)
+    assert robot is not None  # for mypy: check_kind refused None
     q = robot.neutral() if q is None else q
     P = skeleton_points(robot, q, frame)
     ax = axes_for(ax, 3 if ax is None else 2)  # given axes of either kind: a 2D one shows the x-y projection
@@ -220,7 +220,7 @@ def plot_dh_frames(
     ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
         The 3D axes to draw on; None makes a new figure.
     table : DHTable
-        The DH table (required; None is an error).
+        The DH table (required; None, a name or a Robot is an error: ``kin.robot_to_dh(robot)`` gives a Robot's).
     q : array_like, shape (dof,), optional
         Joint coordinates [rad or m]; None is zeros.
     s : float, default 0.1
@@ -240,11 +240,11 @@ def plot_dh_frames(
     Raises
     ------
     KinematicsError
-        If ``table`` is None, ``q`` is not finite or does not hold ``table.dof`` values, ``s`` is not a number
-        > 0, or ``ax`` is a 2D axes.
+        If ``table`` is not a DHTable, ``q`` is not finite or does not hold ``table.dof`` values, ``s`` is not
+        a number > 0, or ``ax`` is a 2D axes.
     """
-    if table is None:
-        raise KinematicsError("table must be a DHTable; got None")
+    check_kind(table, "table", ("links", "dof", "frames"), "a DHTable (a Robot's: kin.robot_to_dh(robot))")
+    assert table is not None  # for mypy: check_kind refused None
     q = np.zeros(table.dof) if q is None else q
     frames = table.frames(q)
     ax = axes_for(ax, 3)

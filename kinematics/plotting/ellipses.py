@@ -65,7 +65,7 @@ def plot_ellipse(
     Parameters
     ----------
     ax : matplotlib.axes.Axes, optional
-        The axes to draw on; None makes a new 2D figure.
+        The 2D axes to draw on; None makes a new figure.
     J : array_like, shape (2, n)
         The Jacobian (required; None is an error).
     center : array_like, shape (2,), default (0, 0)
@@ -91,17 +91,15 @@ def plot_ellipse(
     Raises
     ------
     KinematicsError
-        If ``J`` is None, not finite or not of 2 rows, ``center`` is not finite or of a wrong shape, or
-        ``scale`` is not a number > 0.
+        If ``J`` is None, not finite or not of shape (2, n), ``center`` is not finite or of a wrong shape,
+        ``scale`` is not a number > 0, or ``ax`` is not 2D matplotlib axes.
     """
     if J is None:
         raise KinematicsError("J must be a 2 × n Jacobian; got None")
-    radii, U = ellipse_axes(J)
-    if len(radii) != 2:
-        raise KinematicsError(f"J must have 2 rows for an ellipse (plot_ellipsoid draws 3); got {len(radii)}")
+    radii, U = ellipse_axes(check_array(J, "J", (2, None), batch=False))
     c = check_array(center, "center", (2,), batch=False)
     scale = check_scalar(scale, "scale", positive=True)
-    ax = axes_for(ax, 2)
+    ax = axes_for(ax, 2, planar=True)
     t = np.linspace(0.0, 2.0 * np.pi, 200)
     outline = c + scale * (U @ (radii[:, None] * np.vstack([np.cos(t), np.sin(t)]))).T
     ax.fill(outline[:, 0], outline[:, 1], color=color, alpha=alpha, lw=0, gid=f"{gid}:fill")
@@ -155,14 +153,12 @@ def plot_ellipsoid(
     Raises
     ------
     KinematicsError
-        If ``J`` is None, not finite or not of 3 rows, ``center`` is not finite or of a wrong shape, ``scale``
-        is not a number > 0, or ``ax`` is a 2D axes.
+        If ``J`` is None, not finite or not of shape (3, n), ``center`` is not finite or of a wrong shape,
+        ``scale`` is not a number > 0, or ``ax`` is a 2D axes.
     """
     if J is None:
         raise KinematicsError("J must be a 3 × n Jacobian; got None")
-    radii, U = ellipse_axes(J)
-    if len(radii) != 3:
-        raise KinematicsError(f"J must have 3 rows for an ellipsoid (plot_ellipse draws 2); got {len(radii)}")
+    radii, U = ellipse_axes(check_array(J, "J", (3, None), batch=False))
     c = check_array(center, "center", (3,), batch=False)
     scale = check_scalar(scale, "scale", positive=True)
     ax = axes_for(ax, 3)

@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..mobile import Bicycle, DifferentialDrive, Unicycle, instantaneous_center
 from ..spatial import rot_2d
-from ..validation import check_array, check_scalar
+from ..validation import check_array, check_count, check_scalar
 from ._axes import axes_for
 
 PARALLEL_TOL = 1e-9
@@ -79,7 +79,7 @@ def plot_path(
     path : array_like, shape (N, 3)
         Poses (x [m], y [m], θ [rad]), N ≥ 1.
     every : int, optional
-        A triangle at every ``every``-th pose from the first; None draws about ten.
+        A triangle at every ``every``-th pose from the first, ≥ 1; None draws about ten.
     size : float, optional
         Triangle size [m], > 0 (see :func:`plot_pose_2d`); None is 5 % of the path's larger extent in x or y.
     color : str, default "tab:blue"
@@ -97,16 +97,17 @@ def plot_path(
     Raises
     ------
     KinematicsError
-        If ``path`` is not finite, of a wrong shape or empty, or ``size`` is not a number > 0.
+        If ``path`` is not finite, of a wrong shape or empty, ``every`` is not an integer ≥ 1, or ``size`` is
+        not a number > 0.
     """
     P = check_array(path, "path", (None, 3), batch=False)
     if len(P) == 0:
         raise KinematicsError("path must hold at least one pose; got none")
-    ax = axes_for(ax, 2)
-    ax.plot(P[:, 0], P[:, 1], color=color, lw=1.5, label=label, gid=gid)
-    every = max(1, len(P) // 10) if every is None else max(1, int(every))
+    every = max(1, len(P) // 10) if every is None else check_count(every, "every")
     extent = max(float(np.ptp(P[:, 0])), float(np.ptp(P[:, 1])), 1e-3)
     size = 0.05 * extent if size is None else check_scalar(size, "size", positive=True)
+    ax = axes_for(ax, 2)
+    ax.plot(P[:, 0], P[:, 1], color=color, lw=1.5, label=label, gid=gid)
     for k, q in enumerate(P[::every]):
         plot_pose_2d(ax, q, size=size, color=color, gid=f"{gid}:pose{k}")
     ax.set_aspect("equal", adjustable="datalim")
@@ -304,12 +305,12 @@ def plot_icr(
     ------
     KinematicsError
         If ``positions`` or ``y_axes`` is not finite or of a wrong shape, there are fewer than 2 wheels, an axle
-        direction is zero, or ``extent`` is not a number > 0.
+        direction is zero, ``extent`` is not a number > 0, or ``ax`` is not 2D matplotlib axes.
     """
     P = check_array(positions, "positions", (None, 2), batch=False)
     layout = wheel_layout(P, y_axes)
     Y = np.array([_unit(y, f"y_axes[{i}]") for i, y in enumerate(np.asarray(y_axes, dtype=float))])
-    ax = axes_for(ax, 2)
+    ax = axes_for(ax, 2, planar=True)
     span = float(np.ptp(P, axis=0).max()) if len(P) > 1 else 1.0
     reach = [np.linalg.norm(layout.center - P, axis=1).max()] if layout.center is not None else []
     extent = check_scalar(extent, "extent", positive=True) if extent is not None else max(2.0 * span, *reach, 1.0) * 1.3
@@ -401,7 +402,7 @@ def plot_arc(
     duration : float, default 2.0
         Time driven [s], ≥ 0.
     n : int, default 100
-        Number of points of the path (at least 2 are drawn).
+        Number of points of the path, ≥ 1 (at least 2 are drawn).
     color : str, default "tab:blue"
         Matplotlib colour of the path.
     center : bool, default True
@@ -419,14 +420,15 @@ def plot_arc(
     Raises
     ------
     KinematicsError
-        If ``q`` is not finite or of a wrong shape, ``v`` or ``omega`` is not a finite number, or ``duration``
-        is negative.
+        If ``q`` is not finite or of a wrong shape, ``v`` or ``omega`` is not a finite number, ``duration`` is
+        negative, or ``n`` is not an integer ≥ 1.
     """
     q0 = check_array(q, "q", (3,), batch=False)
     duration = check_scalar(duration, "duration", nonnegative=True)
+    n = check_count(n, "n")
     ax = axes_for(ax, 2)
     model = Unicycle()
-    points = np.array([model.step(q0, [v, omega], t) for t in np.linspace(0.0, duration, max(2, int(n)))])
+    points = np.array([model.step(q0, [v, omega], t) for t in np.linspace(0.0, duration, max(2, n))])
     ax.plot(points[:, 0], points[:, 1], color=color, lw=2, label=label, gid=gid)
     c = arc_center(q0, v, omega)
     if center and c is not None:
@@ -563,7 +565,7 @@ def plot_bicycle(
     ------
     KinematicsError
         If ``b`` is not a number > 0, ``alpha`` is not in (−π/2, π/2), ``v`` is not a finite number, ``q`` is
-        not finite or of a wrong shape, or ``duration`` is negative.
+        not finite or of a wrong shape, ``duration`` is negative, or ``ax`` is not 2D matplotlib axes.
     """
     bike = Bicycle(b)
     alpha = check_scalar(alpha, "alpha")
@@ -572,7 +574,7 @@ def plot_bicycle(
     q0 = check_array(q, "q", (3,), batch=False)
     v = check_scalar(v, "v")
     omega = float(bike.omega(v, alpha))
-    ax = axes_for(ax, 2)
+    ax = axes_for(ax, 2, planar=True)
     R = rot_2d(q0[2])
     x_b, y_b = R[:, 0], R[:, 1]
     rear, front = q0[:2], q0[:2] + b * x_b

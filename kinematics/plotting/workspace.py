@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import KinematicsError
-from ..validation import check_array, check_scalar
+from ..validation import check_array, check_fraction, check_scalar
 from ._axes import axes_for, fit_3d, is_3d
 
 
@@ -66,9 +66,13 @@ def plot_workspace(
     Raises
     ------
     KinematicsError
-        If ``points`` is None, not finite or of a wrong shape, ``values`` does not hold one finite number
-        per point, or ``ax`` is not matplotlib axes.
+        If ``points`` is None, empty, not finite or of a wrong shape, ``values`` does not hold one finite number
+        per point, ``cmap`` is not a matplotlib colour map, ``size`` is not a positive number, ``alpha`` is not
+        in [0, 1], or ``ax`` is not matplotlib axes.
     """
+    from matplotlib import colormaps
+    from matplotlib.colors import Colormap
+
     if points is not None and hasattr(points, "centers") and hasattr(points, "reachability"):
         if values is None:
             values, vmin, vmax = points.reachability, 0.0 if vmin is None else vmin, 1.0 if vmax is None else vmax
@@ -76,10 +80,13 @@ def plot_workspace(
         points = points.centers
     if points is None:
         raise KinematicsError("points must be (N, 2) or (N, 3) positions or a ReachabilityMap; got None")
-    P = np.asarray(points, dtype=float)
-    if P.ndim != 2 or P.shape[1] not in (2, 3):
-        raise KinematicsError(f"points must be (N, 2) or (N, 3) positions; got shape {P.shape}")
-    P = check_array(P, "points", (None, P.shape[1]), batch=False)
+    P = check_array(points, "points", (None, None), batch=False)
+    if P.shape[1] not in (2, 3) or not len(P):
+        raise KinematicsError(f"points must be (N, 2) or (N, 3) positions, N >= 1; got shape {P.shape}")
+    if not isinstance(cmap, Colormap) and (not isinstance(cmap, str) or cmap not in colormaps):
+        raise KinematicsError(f"cmap must be a matplotlib colour map, a name in matplotlib.colormaps; got {cmap!r:.80}")
+    size = check_scalar(size, "size", positive=True)
+    alpha = float(check_fraction(check_scalar(alpha, "alpha"), "alpha"))
     ax = axes_for(ax, P.shape[1] if ax is None else 2)  # given axes of either kind: a 2D one shows x and y
     c = None if values is None else check_array(values, "values", (len(P),), batch=False)
     style = {"s": size, "alpha": alpha, "gid": gid, "linewidths": 0}

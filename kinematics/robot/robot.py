@@ -776,7 +776,11 @@ class Robot:
 
     # -- velocity kinematics (§3.9) ----------------------------------------------------------
     def manipulability(self, q: ArrayLike, frame: str | None = None, rows: Sequence[int] | None = None) -> float:
-        """Yoshikawa's manipulability ``sqrt(det(J Jᵀ))`` of the world Jacobian of a frame.
+        """Yoshikawa's manipulability: the product of the singular values of a frame's (row-selected) world Jacobian J.
+
+        That is ``sqrt(det(J Jᵀ))`` when J has no more rows than columns (the task rows at most ``dof``), and
+        ``sqrt(det(Jᵀ J))`` when it has more (all six rows of an arm with fewer than six degrees of freedom, where
+        ``det(J Jᵀ)`` is zero everywhere); see ``kinematics.velocity.manipulability``.
 
         Parameters
         ----------
@@ -790,8 +794,8 @@ class Robot:
         Returns
         -------
         float
-            The manipulability, zero exactly at a singular configuration (see
-            ``kinematics.velocity.manipulability``).
+            The manipulability, >= 0. At a singular configuration it is zero in exact arithmetic, but in floating
+            point a value near zero (rounding error), not exactly zero: test singularity with :meth:`is_singular`.
 
         Raises
         ------

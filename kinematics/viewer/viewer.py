@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError, URDFError
 from ..robot import Robot, load
-from ..validation import check_array, check_choice, check_count, check_scalar
+from ..validation import check_array, check_choice, check_count, check_fraction, check_scalar
 from .meshes import BAD_MESH, STAND_IN_SIZE, MeshBudget, MeshWarning, mesh_geometry
 from .mjcf_visuals import mjcf_visuals
 from .scene import Window
@@ -178,8 +178,8 @@ class Viewer:
         for j in range(1, model.njoints):
             self.vis["frames/joints"][model.names[j]].set_object(g.triad(self.frame_scale))
         self.vis["frames/ee"].set_object(g.triad(1.5 * self.frame_scale))
-        for name in self.robot.added_frames:
-            self.vis["frames/user"][name].set_object(g.triad(self.frame_scale))
+        self._user_frames: set[str] = set()
+        self._draw_user_frames()
         for path, H in poses.items():
             self.vis[path].set_transform(H)
         self.set_camera(max(CAMERA_MIN_SIZE, size) * CAMERA_DIRECTION)
@@ -197,13 +197,21 @@ class Viewer:
         poses["frames/ee"] = robot.fk(q)
         return poses
 
+    def _draw_user_frames(self) -> None:
+        """Give a triad to every frame added with robot.add_frame that has none yet (added after the build too)."""
+        assert self.robot is not None  # only called with a robot (_build, display)
+        for name in self.robot.added_frames:
+            if name not in self._user_frames:
+                self.vis["frames/user"][name].set_object(g.triad(self.frame_scale))
+                self._user_frames.add(name)
+
     def _need_robot(self, what: str) -> Robot:
         if self.robot is None:
             raise KinematicsError(f"{what} needs a robot: Viewer(robot)")
         return self.robot
 
     def display(self, q: ArrayLike) -> None:
-        """Show the robot at configuration ``q``.
+        """Show the robot at configuration ``q``, with a triad for every frame added to it, since the build too.
 
         Parameters
         ----------
@@ -217,7 +225,9 @@ class Viewer:
             answer.
         """
         self._need_robot("display")
-        for path, H in self._poses(q).items():
+        poses = self._poses(q)
+        self._draw_user_frames()
+        for path, H in poses.items():
             self.vis[path].set_transform(H)
 
     def show_collisions(self, q: ArrayLike, color: ArrayLike = COLLISION_COLOR) -> list[tuple[str, str, float]]:
@@ -317,9 +327,13 @@ class Viewer:
         Raises
         ------
         KinematicsError
-            If the server does not answer.
+            If an argument is not True, False or None, or the server does not answer.
         """
-        for group, visible in (("world", world), ("joints", joints), ("ee", ee)):
+        groups = {"world": world, "joints": joints, "ee": ee}
+        for group, visible in groups.items():
+            if visible is not None and not isinstance(visible, (bool, np.bool_)):
+                raise KinematicsError(f"{group} must be True, False or None; got {visible!r:.80}")
+        for group, visible in groups.items():
             if visible is not None:
                 self.vis["frames"][group].set_property("visible", bool(visible))
 
@@ -378,7 +392,7 @@ class Viewer:
         Parameters
         ----------
         name : str
-            The scene path under ``/meshcat`` (``"path/ee"``).
+            The scene path under ``/meshcat`` (``"path/ee"``), not empty (that would be the scene's root).
         points : array_like, shape (N, 3)
             The points [m] in world coordinates, in order.
         color : int, default 0xE69F00
@@ -387,9 +401,10 @@ class Viewer:
         Raises
         ------
         KinematicsError
-            If ``points`` is not N rows of three finite numbers, ``color`` is not an integer in
-            0..0xFFFFFF, or the server does not answer.
+            If ``name`` is not a non-empty scene path, ``points`` is not N rows of three finite numbers,
+            ``color`` is not an integer in 0..0xFFFFFF, or the server does not answer.
         """
+        name = _scene_name(name)
         points = check_array(points, "points", (None, 3), batch=False)
         if isinstance(color, (bool, np.bool_)) or not isinstance(color, (int, np.integer)) or not 0 <= color < 2**24:
             raise KinematicsError(f"color must be an integer 0xRRGGBB in 0..0xFFFFFF; got {color!r:.40}")
@@ -406,7 +421,7 @@ class Viewer:
         points : array_like, shape (N, 3)
             The positions [m] in world coordinates (workspace samples, say).
         name : str, default "workspace"
-            The cloud's name.
+            The cloud's name, not empty.
         color : array_like, shape (3,) or (N, 3), default (0.0, 0.45, 0.7)
             RGB in [0, 1]: one colour for every point, or one per point.
         size : float, default 0.01
@@ -415,15 +430,15 @@ class Viewer:
         Raises
         ------
         KinematicsError
-            If ``points`` is not N rows of three finite numbers, ``color`` has another shape or values
-            outside [0, 1], ``size`` is not positive, or the server does not answer.
+            If ``name`` is not a non-empty string, ``points`` is not N rows of three finite numbers, ``color``
+            has another shape or values outside [0, 1], ``size`` is not positive, or the server does not answer.
         """
+        name = _scene_name(name)
         points = check_array(points, "points", (None, 3), batch=False)
         colors = check_array(color, "color", (3,), batch=True)
-        if colors.shape not in ((3,), points.shape) or np.any((colors < 0) | (colors > 1)):
-            raise KinematicsError(
-                f"color must be RGB in [0, 1], shape (3,) or {points.shape}; got shape {colors.shape}"
-            )
+        if colors.shape not in ((3,), points.shape):
+            raise KinematicsError(f"color must have shape (3,) or {points.shape} (RGB); got shape {colors.shape}")
+        check_fraction(colors.reshape(-1), "color")
         colors = np.broadcast_to(colors, points.shape)
         size = check_scalar(size, "size", positive=True)
         cloud = g.PointCloud(points.T.astype(np.float32), colors.T.astype(np.float32), size=size)
@@ -443,14 +458,15 @@ class Viewer:
             The instantaneous centre of rotation ``(x, y)`` [m], drawn as a sphere with a line to the last
             pose; None draws none.
         name : str, default "base"
-            The drawing's name.
+            The drawing's name, not empty.
 
         Raises
         ------
         KinematicsError
-            If ``path`` is not N ≥ 1 rows of three finite numbers, ``center`` is not two finite numbers, or
-            the server does not answer.
+            If ``path`` is not N ≥ 1 rows of three finite numbers, ``center`` is not two finite numbers,
+            ``name`` is not a non-empty string, or the server does not answer.
         """
+        name = _scene_name(name)
         X = check_array(path, "path", (None, 3), batch=False)
         if len(X) == 0:
             raise KinematicsError("path must hold at least one pose; got none")
@@ -494,8 +510,10 @@ class Viewer:
         Raises
         ------
         KinematicsError
-            If the file cannot be written.
+            If ``path`` is not a str or os.PathLike, or the file cannot be written.
         """
+        if not isinstance(path, (str, os.PathLike)):  # open() takes an int as a file descriptor
+            raise KinematicsError(f"path must be a file path (str or os.PathLike); got {type(path).__name__}")
         try:
             with open(path, "w", encoding="utf-8") as file:
                 file.write(self.static_html())
@@ -542,6 +560,13 @@ class Viewer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _scene_name(name: object) -> str:
+    """``name`` if it is a string with a key between its slashes: an empty one would address the node above."""
+    if not isinstance(name, str) or not any(name.split("/")):
+        raise KinematicsError(f"name must be a non-empty string (a scene path such as 'path/ee'); got {name!r:.80}")
+    return name
 
 
 def _rgb(color: int) -> list[float]:

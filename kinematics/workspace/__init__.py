@@ -126,9 +126,10 @@ def dexterity_map(robot: Robot, n: int, voxel: float, frame: str | None = None, 
     Raises
     ------
     KinematicsError
-        If ``voxel`` or ``angle`` is not a positive number, ``n`` or ``references`` is not an integer >= 1,
-        ``rng`` is invalid or ``frame`` is unknown.
+        If ``robot`` is not a Robot, ``voxel`` or ``angle`` is not a positive number, ``n`` or ``references`` is
+        not an integer >= 1, ``rng`` is invalid or ``frame`` is unknown.
     """
+    check_kind(robot, "robot", *ROBOT)
     voxel = check_scalar(voxel, "voxel", positive=True)
     angle = check_scalar(angle, "angle", positive=True)
     references = check_count(references, "references")
@@ -182,9 +183,10 @@ def dexterous_workspace(robot: Robot, n: int, voxel: float, threshold: float = 1
     Raises
     ------
     KinematicsError
-        If ``threshold``, ``voxel`` or ``angle`` is not a positive number, ``n`` is not an integer >= 1,
-        ``rng`` is invalid or ``frame`` is unknown.
+        If ``robot`` is not a Robot, ``threshold``, ``voxel`` or ``angle`` is not a positive number, ``n`` is not
+        an integer >= 1, ``rng`` is invalid or ``frame`` is unknown.
     """
+    check_kind(robot, "robot", *ROBOT)
     threshold = check_scalar(threshold, "threshold", positive=True)
     found = dexterity_map(robot, n, voxel, frame, angle, references, rng)
     return found.centres[found.dexterity >= threshold]
@@ -212,11 +214,13 @@ def plot_workspace(points: ArrayLike, ax: Axes | None = None, **scatter: Any) ->
     Raises
     ------
     KinematicsError
-        If ``points`` is not an array of finite numbers of shape (n, 3).
+        If ``points`` is not an array of finite numbers of shape (n, 3), or ``ax`` is not matplotlib axes.
     """
     import matplotlib.pyplot as plt
 
     points = check_array(points, "points", (None, 3), batch=False)
+    if ax is not None:  # (kinematics.plotting's axes checks lie a layer above this one)
+        check_kind(ax, "ax", ("scatter", "set"), "matplotlib axes or None")
     planar = len(points) == 0 or np.ptp(points[:, 2]) < 1e-12
     if ax is None:
         fig = plt.figure(figsize=(4.5, 4.5))

@@ -52,7 +52,16 @@ from ..errors import KinematicsError
 from ..ik.batch import analytic_batch
 from ..ik.collision import check_collision_free
 from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
-from ..validation import ROBOT, check_array, check_count, check_kind, check_rng, check_scalar, check_transform
+from ..validation import (
+    ROBOT,
+    check_array,
+    check_choice,
+    check_count,
+    check_kind,
+    check_rng,
+    check_scalar,
+    check_transform,
+)
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -310,11 +319,10 @@ class ReachabilityMap:
         Raises
         ------
         KinematicsError
-            If ``axis`` is not one of "x", "y", "z".
+            If ``axis`` is not one of "x", "y", "z" or ``value`` is not a finite number.
         """
-        k = {"x": 0, "y": 1, "z": 2}.get(axis)
-        if k is None:
-            raise KinematicsError(f"axis must be one of x, y, z; got {axis!r}")
+        k = "xyz".index(check_choice(axis, "axis", ("x", "y", "z")))
+        value = check_scalar(value, "value")
         layer = np.abs(self.centers[:, k] - np.round(value / self.resolution) * self.resolution) < 0.5 * self.resolution
         return self.centers[layer], self.reachability[layer]
 
@@ -344,14 +352,21 @@ class ReachabilityMap:
         Raises
         ------
         KinematicsError
-            If ``axis`` is not one of "x", "y", "z".
+            If ``axis`` is not one of "x", "y", "z", ``value`` is not a finite number, ``ax`` is not 2D matplotlib
+            axes, or ``scatter`` holds ``c``, ``vmin`` or ``vmax``.
         """
         import matplotlib.pyplot as plt
 
         centres, level = self.slice(axis, value)
-        others = [i for i in range(3) if i != {"x": 0, "y": 1, "z": 2}[axis]]
+        others = [i for i in range(3) if i != "xyz".index(axis)]
         if ax is None:
             ax = plt.figure(figsize=(4.8, 4.2)).add_subplot(111)
+        check_kind(ax, "ax", ("scatter", "set", "figure"), "2D matplotlib axes or None")
+        if hasattr(ax, "zaxis"):  # (kinematics.plotting's axes checks lie a layer above this one)
+            raise KinematicsError("ax must be 2D matplotlib axes for a slice; got a 3D axes")
+        taken = sorted({"c", "vmin", "vmax"} & scatter.keys())
+        if taken:
+            raise KinematicsError(f"scatter must not hold c, vmin or vmax (the slice sets them); got {taken}")
         scatter.setdefault("marker", "s")
         scatter.setdefault("cmap", "viridis")
         points = ax.scatter(centres[:, others[0]], centres[:, others[1]], c=level, vmin=0.0, vmax=1.0, **scatter)
@@ -389,11 +404,13 @@ class ReachabilityMap:
         Raises
         ------
         KinematicsError
-            If ``size`` is not a positive number.
+            If ``viewer`` has no ``show_points``, ``minimum`` is not a finite number or ``size`` is not a positive
+            number.
         """
-        keep = self.reachability >= minimum
-        viewer.show_points(self.centers[keep], name=name, color=self.colors()[keep],
-                           size=self.resolution * 0.5 if size is None else size)
+        check_kind(viewer, "viewer", ("show_points",), "a kinematics Viewer (kin.viewer.Viewer(...))")
+        keep = self.reachability >= check_scalar(minimum, "minimum")
+        size = self.resolution * 0.5 if size is None else check_scalar(size, "size", positive=True)
+        viewer.show_points(self.centers[keep], name=name, color=self.colors()[keep], size=size)
 
 
 def workspace_voxels(robot: Robot, resolution: float, frame: str | None, rng: np.random.Generator,

@@ -96,3 +96,38 @@ def test_bad_input():
         instantaneous_center([(0, 0), (1, 0)], [(0, 1)])
     with pytest.raises(kin.KinematicsError, match="non-zero"):
         instantaneous_center([(0, 0), (1, 0)], [(0, 1), (0, 0)])
+
+
+def axle_crossing(p_i, y_i, p_j, y_j):
+    """Where the axle lines p_i − s y_i and p_j − t y_j cross (Cramer's rule), an independent reference."""
+    d, cross = np.subtract(p_i, p_j), y_i[0] * y_j[1] - y_i[1] * y_j[0]
+    return np.asarray(p_i) - (d[0] * y_j[1] - d[1] * y_j[0]) / cross * np.asarray(y_i)
+
+
+@pytest.mark.parametrize("scale", [1e-12, 1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e8])
+def test_consistency_does_not_depend_on_the_scale_of_the_drawing(scale):
+    """Fig. 3.7 drawn in any unit: the axle lines of (a) meet in one point and those of (b) do not."""
+    P = np.array(POSITIONS) * scale
+    for y_axes in (Y_AXES_A, Y_AXES_B):
+        Y = np.array(y_axes, dtype=float)
+        crossings = np.array([axle_crossing(P[i], Y[i], P[j], Y[j]) for i, j in ((0, 1), (0, 2), (1, 2))])
+        meet = np.ptp(crossings, axis=0).max() <= 1e-12 * scale  # one common point, to rounding
+        result = instantaneous_center(P, Y)
+        assert result.consistent == meet, (scale, y_axes)
+        if meet:
+            np.testing.assert_allclose(result.center, crossings[0], atol=1e-12 * scale)
+        else:
+            assert result.center is None
+            # Eq. 3.34's residual (−1/3, −1/3, 0, 2/3) in the drawing's unit
+            np.testing.assert_allclose(result.residual, np.array([-1, -1, 0, 2]) / 3 * scale, atol=1e-14 * scale)
+
+
+def test_short_and_long_axle_directions_are_directions():
+    """y_axes need not be unit vectors (t scales with them): (1e-200, 0) is a direction, not zero."""
+    rear, front, alpha = (0.0, 0.0), (1.2, 0.0), 0.3
+    for size in (1e-200, 1e-100, 1.0, 1e100, 1e200):
+        y = [(0.0, size), (-np.sin(alpha) * size, np.cos(alpha) * size)]
+        result = instantaneous_center([rear, front], y)
+        assert result.consistent
+        np.testing.assert_allclose(result.center, axle_crossing(rear, (0.0, 1.0), front, np.array(y[1]) / size),
+                                   rtol=1e-12)  # (0, b / tan α), Eqs. 3.44–3.45

@@ -207,3 +207,75 @@ def test_mobile_is_reachable_from_the_package_and_imports_nothing_heavy():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split() == ["[]", "[]"]
+
+
+@pytest.mark.parametrize("speed", [1e-12, 1e-9, 1e-6, 1.0, 1e4, 1e8])
+def test_slip_is_slip_at_every_speed(speed):
+    """Eq. 3.10 forbids any velocity along the body y-axis, however slow; G u obeys it at any speed."""
+    rng = np.random.default_rng(17)
+    for model in (Unicycle(), UnsteeredCart(), DifferentialDrive(0.4), Bicycle(1.2)):
+        for _ in range(10):
+            q = rng.uniform(-4, 4, 3)
+            theta = q[2]
+            sideways = speed * np.array([-np.sin(theta), np.cos(theta), 0.0])  # w_1(q) of Eq. 3.9, as a velocity
+            assert abs(sideways[1] * np.cos(theta) - sideways[0] * np.sin(theta)) == pytest.approx(speed)
+            assert not model.satisfies_constraints(q, sideways)
+            u = speed * rng.uniform(-1, 1, model.m)
+            assert model.satisfies_constraints(q, model.qdot(q, u))
+    assert Unicycle().satisfies_constraints([0.0, 0.0, 0.3], [0.0, 0.0, 0.0])  # standing still breaks nothing
+
+
+@pytest.mark.parametrize("scale", [1e-8, 1e-4, 1.0, 1e4, 1e8])
+def test_lie_rank_does_not_depend_on_the_units_of_the_controls(scale):
+    """The unicycle's fields in any unit of speed: sympy's det[g1, g2, [g1, g2]] = scale⁴ ≠ 0, so rank 3
+    (nonholonomic); the circle-keeping fields (−y, x, 0), (0, 0, 1) have a zero bracket: rank 2 (holonomic,
+    x² + y² = const)."""
+    x, y, th = q = sp.symbols("x y theta")
+    Q, s = sp.Matrix(q), sp.Symbol("s", positive=True)
+    g1, g2 = s * sp.Matrix([sp.cos(th), sp.sin(th), 0]), s * sp.Matrix([0, 0, 1])
+    assert sp.simplify(sp.Matrix.hstack(g1, g2, symbolic_bracket(g1, g2, Q)).det()) in (s**4, -(s**4))
+    h1, h2 = sp.Matrix([-y, x, 0]), sp.Matrix([0, 0, 1])
+    assert symbolic_bracket(h1, h2, Q) == sp.zeros(3, 1)
+    point = np.array([0.4, -0.7, 1.1])
+    unicycle = [lambda v: scale * np.array([np.cos(v[2]), np.sin(v[2]), 0.0]), lambda v: np.array([0.0, 0.0, scale])]
+    circle = [lambda v: scale * np.array([-v[1], v[0], 0.0]), lambda v: np.array([0.0, 0.0, scale])]
+    assert lie_algebra_rank(unicycle, point) == 3
+    assert lie_algebra_rank(circle, point) == 2
+    # one field slow and one fast: the span is the same
+    mixed = [unicycle[0], lambda v: np.array([0.0, 0.0, 1.0 / scale])]
+    assert lie_algebra_rank(mixed, point) == 3
+
+
+def test_lie_brackets_refuse_bad_arguments():
+    f1, f2 = (lambda v: Unicycle().G(v)[:, 0]), (lambda v: Unicycle().G(v)[:, 1])
+    with pytest.raises(kin.KinematicsError, match="f must be a vector field"):
+        lie_bracket("g1", f2)
+    with pytest.raises(kin.KinematicsError, match="g must be a vector field"):
+        lie_bracket(f1, None)
+    for step in (0.0, -1e-4, np.nan, "1e-4", True):
+        with pytest.raises(kin.KinematicsError, match="step"):
+            lie_bracket(f1, f2, step)
+        with pytest.raises(kin.KinematicsError, match="step"):
+            lie_algebra_rank([f1, f2], [0.0, 0.0, 0.1], step=step)
+    for tol in (0.0, -1.0, np.inf, "small"):
+        with pytest.raises(kin.KinematicsError, match="tol"):
+            lie_algebra_rank([f1, f2], [0.0, 0.0, 0.1], tol=tol)
+    # a field that is NaN next to q (its bracket is then NaN) is refused, not counted as some rank
+    edge = [lambda v: np.array([1.0, 0.0, 0.0]), lambda v: np.array([0.0, 1.0 if v[0] <= 1.0 else np.nan, 0.0])]
+    with pytest.raises(kin.KinematicsError, match="bracket's value must be finite"):
+        lie_algebra_rank(edge, [1.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("model", MODELS, ids=IDS)
+def test_batches_of_different_sizes_are_refused(model):
+    rng = np.random.default_rng(18)
+    Q, U = rng.uniform(-1, 1, (5, 3)), rng.uniform(-1, 1, (4, model.m))
+    for call in (lambda: model.qdot(Q, U), lambda: model.step(Q, U, 0.1)):
+        with pytest.raises(kin.KinematicsError, match=r"batch sizes.*q \(5,\) and u \(4,\)"):
+            call()
+    # one pose with many controls, and many poses with one control, broadcast
+    np.testing.assert_allclose(model.qdot(Q[0], U), [model.qdot(Q[0], u) for u in U], atol=1e-15)
+    np.testing.assert_allclose(model.step(Q, U[0], 0.3), [model.step(q, U[0], 0.3) for q in Q], atol=1e-15)
+    if isinstance(model, UnsteeredCart):
+        with pytest.raises(kin.KinematicsError, match=r"q \(5,\) and q0 \(4,\)"):
+            model.integrated_constraints(Q, Q[:4])

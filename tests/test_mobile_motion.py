@@ -96,3 +96,30 @@ def test_step_batches_over_poses_and_controls():
     Q, U = rng.uniform(-1, 1, (6, 3)), rng.uniform(-1, 1, (6, 3))
     np.testing.assert_allclose(model.step(Q, U, 0.7), [model.step(q, u, 0.7) for q, u in zip(Q, U, strict=True)],
                                atol=1e-15)
+
+
+def test_large_but_representable_motions_are_the_closed_form_arc():
+    """From 1e-12 to 1e8: the arc x + (v/ω)(sin(θ + ωt) − sin θ), y − (v/ω)(cos(θ + ωt) − cos θ)."""
+    q0 = np.array([0.3, -0.2, 0.7])
+    for v, omega, dt in ((1e8, 0.5, 3.0), (1e-12, 0.5, 3.0), (1.0, 1e-12, 1e8), (3e7, 2e-8, 1e8), (1e8, 1e-3, 1e2)):
+        got = Unicycle().step(q0, [v, omega], dt)
+        x = q0[0] + v / omega * (np.sin(q0[2] + omega * dt) - np.sin(q0[2]))
+        y = q0[1] - v / omega * (np.cos(q0[2] + omega * dt) - np.cos(q0[2]))
+        np.testing.assert_allclose(got[:2], [x, y], rtol=1e-6, atol=1e-9 * max(1.0, v / omega))
+        assert abs(wrap_angle(got[2] - (q0[2] + omega * dt))) < 1e-9
+
+
+@pytest.mark.parametrize("u, dt", [([1e200, 1e200], 1e200), ([1.0, 1e300], 1e10), ([1e308, 0.0], 10.0)])
+def test_a_pose_beyond_the_float_range_is_refused(u, dt):
+    """|v| dt or |ω| dt past 1.8e308: no float holds the answer, so no inf, NaN or bare ValueError comes back."""
+    for q in ([0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]]):
+        with pytest.raises(kin.KinematicsError, match="dt"):
+            Unicycle().step(q, u, dt)
+
+
+def test_simulate_and_integrate_refuse_what_they_cannot_use():
+    for model in (None, "unicycle", Unicycle):
+        with pytest.raises(kin.KinematicsError, match="model must be a wheeled model"):
+            simulate(model, [0.0, 0.0, 0.0], [[1.0, 0.0]], 0.1)
+    with pytest.raises(kin.KinematicsError, match=r"q \(5,\) and xi \(4,\)"):
+        kin.mobile.integrate_body_velocity(np.zeros((5, 3)), np.ones((4, 3)), 0.1)

@@ -224,3 +224,16 @@ def test_manipulator_with_a_urdf_arm_and_the_errors_of_its_references(tmp_path):
     assert prefixed.joint_names[3] == "arm_hinge" and "arm_w" in prefixed.frame_names
     with pytest.raises(kin.KinematicsError, match=r"\.toml.*or a \.urdf"):
         load_description(write(tmp_path, "mm6.toml", text.replace("arm.urdf", "arm.sdf")))
+
+
+def test_an_unknown_drive_is_named_not_a_key_error():
+    """A base built in code (not read from a file) with a drive the package has no model for."""
+    wheels = (load_description(ROBOTS / "diff_drive_base.toml").wheels)
+    with pytest.raises(kin.KinematicsError, match="drive must be one of differential, ackermann, omnidirectional"):
+        MobileBase("hover", "hovercraft", wheels, (0.5, 0.3, 0.1), (0.0, 0.0, 0.05))
+
+    class Described:  # what drive_model reads of a description
+        drive, drive_length = "hovercraft", 0.4
+
+    with pytest.raises(kin.KinematicsError, match=r"description\.drive must be one of"):
+        kin.mobile.drive_model(Described())

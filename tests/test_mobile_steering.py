@@ -134,3 +134,18 @@ def test_bad_input():
         DifferentialDrive(1.0).forward(np.nan, 1.0)
     with pytest.raises(kin.KinematicsError, match="alpha"):
         Bicycle(1.0).omega(1.0, "left")
+
+
+def test_batches_of_different_sizes_are_refused_and_equal_ones_broadcast():
+    drive, bike = DifferentialDrive(0.4), Bicycle(1.2)
+    calls = {("v_l", "v_r"): (drive.forward, drive.curvature, drive.steering_response),
+             ("v", "omega"): (drive.inverse, bike.steering_angle), ("v", "alpha"): (bike.omega, bike.steering_response)}
+    a, b = np.linspace(-1.0, 1.0, 3), np.linspace(0.2, 0.9, 2)
+    for (name_a, name_b), functions in calls.items():
+        for function in functions:
+            with pytest.raises(kin.KinematicsError, match=rf"{name_a} \(3,\) and {name_b} \(2,\)"):
+                function(a, b)
+            # one number against an array broadcasts, item by item as for two numbers
+            batch = np.asarray(function(a, 0.5))
+            single = np.asarray([function(x, 0.5) for x in a])
+            np.testing.assert_allclose(batch, single.T if batch.ndim == 2 else single, atol=0)

@@ -259,3 +259,24 @@ def test_every_method_follows_a_new_ee_frame_at_once():
     with pytest.raises(kin.KinematicsError, match="ee_frame"):
         robot.ee_frame = "no_such_link"
     assert robot.ee_frame == "wrist_1_link"
+
+
+def test_a_missing_file_is_called_missing_and_a_misspelt_name_gets_the_nearest(tmp_path):
+    with pytest.raises(kin.URDFError, match=r"robot file not found: .*nothere\.urdf$"):
+        kin.load(str(tmp_path / "nothere.urdf"))
+    with pytest.raises(kin.URDFError, match=r"not found: .*puma560\.toml \(kin\.load\('puma560'\)"):
+        kin.load(tmp_path / "robots" / "puma560.toml")  # a checkout's robots/ path, run elsewhere
+    with pytest.raises(kin.URDFError, match="did you mean 'panda'") as info:
+        kin.load("Panda")
+    assert "ur5" in str(info.value)  # the names are still listed
+    with pytest.raises(kin.URDFError) as info:
+        kin.load("zzzz")
+    assert "did you mean" not in str(info.value)
+
+
+def test_load_takes_a_dh_table():
+    table = kin.robot_to_dh(kin.load("puma560"))
+    robot, reference = kin.load(table), kin.Robot.from_dh(table)
+    q = reference.random_q(3)
+    np.testing.assert_array_equal(robot.fk(q), reference.fk(q))
+    assert kin.load(table, ee_frame=reference.frame_names[1]).ee_frame == reference.frame_names[1]

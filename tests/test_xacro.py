@@ -13,6 +13,7 @@ import pytest
 
 import kinematics as kin
 from kinematics.cli import main
+from kinematics.urdf.xacro import expand_xacro
 
 DATA = Path(__file__).resolve().parent / "data" / "xacro"
 ROBOT = DATA / "robot_description" / "urdf" / "robot.urdf.xacro"
@@ -145,8 +146,10 @@ def test_includes_and_yaml_outside_the_package_folders_are_refused(tmp_path):
 
 
 def test_a_missing_xacro_file_is_an_error(tmp_path):
-    with pytest.raises(kin.URDFError, match="does not exist"):
+    with pytest.raises(kin.URDFError, match="robot file not found"):
         kin.load(tmp_path / "none.urdf.xacro")
+    with pytest.raises(kin.URDFError, match="does not exist"):
+        expand_xacro(tmp_path / "none.urdf.xacro")
 
 
 def test_cli_takes_xacro_args_wherever_it_takes_a_robot(capsys):

@@ -151,6 +151,8 @@ class MobileBase:
         wheelbase from the rear axle to the steered axle of an Ackermann drive (Fig. 3.8). Raises
         KinematicsError if the wheels do not make the drive.
         """
+        if self.drive not in DRIVES:
+            raise KinematicsError(f"drive must be one of {', '.join(DRIVES)}; got {self.drive!r:.80}")
         fixed, steered = self.wheels_of("fixed"), self.wheels_of("steered")
         if self.drive == "omnidirectional":
             if fixed or steered:

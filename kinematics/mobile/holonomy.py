@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-from ..validation import check_array
+from ..validation import check_array, check_scalar
 
 VectorField = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
@@ -86,7 +86,16 @@ def lie_bracket(f: VectorField, g: VectorField, step: float = DIFFERENCE_STEP) -
     -------
     callable
         The bracket, a vector field ``q → (n,)``.
+
+    Raises
+    ------
+    KinematicsError
+        If ``f`` or ``g`` is not callable, or ``step`` is not a number > 0.
     """
+    for name, field in (("f", f), ("g", g)):
+        if not callable(field):
+            raise KinematicsError(f"{name} must be a vector field, a callable q → (n,); got {type(field).__name__}")
+    step = check_scalar(step, "step", positive=True)
 
     def bracket(q: ArrayLike) -> NDArray[np.float64]:
         q = np.asarray(q, dtype=float)
@@ -126,6 +135,8 @@ def lie_algebra_rank(
 ) -> int:
     """Dimension at ``q`` of the span of vector fields and all their iterated Lie brackets.
 
+    Each field is first divided by its largest entry at ``q`` (a constant, which changes no span): the rank then
+    does not depend on the units of the controls, although brackets scale with the square of the fields' size.
     Brackets are added level by level, ``[g_i, b]`` for every field g_i and every bracket b of the previous
     level (these left-nested brackets span the whole Lie algebra), until the rank reaches ``len(q)`` or a
     level adds no direction (then the span is closed under brackets and no deeper level can add one).
@@ -149,23 +160,36 @@ def lie_algebra_rank(
     Raises
     ------
     KinematicsError
-        If ``q`` is not a finite vector, or ``fields`` is not a non-empty list of callables whose values are
-        finite vectors like ``q``.
+        If ``q`` is not a finite vector, ``fields`` is not a non-empty list of callables whose values (and
+        brackets) are finite vectors like ``q``, or ``tol`` or ``step`` is not a number > 0.
     """
     q = check_array(q, "q", (None,), batch=False)
     fields = list(fields) if isinstance(fields, Sequence) and not isinstance(fields, str) else []
     if not fields or not all(callable(f) for f in fields):
         raise KinematicsError("fields must be a non-empty list of vector fields, callables q → (n,)")
+    tol, step = check_scalar(tol, "tol", positive=True), check_scalar(step, "step", positive=True)
     columns = [check_array(f(q), "a vector field's value", (len(q),), batch=False) for f in fields]
+    sizes = [float(np.abs(c).max()) or 1.0 for c in columns]  # a field zero at q stays as it is
+    fields = [_divided(f, size) for f, size in zip(fields, sizes, strict=True)]
+    columns = [c / size for c, size in zip(columns, sizes, strict=True)]
     rank, level = span_rank(np.array(columns).T, tol), fields
     while 0 < rank < len(q):
         level = [lie_bracket(f, b, step) for f in fields for b in level]
-        columns += [np.asarray(b(q), dtype=float) for b in level]
+        columns += [check_array(b(q), "a Lie bracket's value", (len(q),), batch=False) for b in level]
         new_rank = span_rank(np.array(columns).T, tol)
         if new_rank == rank:
             break
         rank = new_rank
     return rank
+
+
+def _divided(f: VectorField, size: float) -> VectorField:
+    """The vector field ``f / size``."""
+
+    def divided(q: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(f(q), dtype=float) / size
+
+    return divided
 
 
 def generic_rank(

@@ -23,7 +23,8 @@ from ..errors import KinematicsError
 from ..validation import check_array, check_scalar
 
 CONSISTENCY_TOL = 1e-9
-"""Largest ``|A t − b|``, relative to ``max(1, |b|)``, of a consistent set of wheels."""
+"""Largest ``|A t − b|``, relative to ``|b|``, of a consistent set of wheels (relative only: a layout drawn to
+any scale is consistent or not alike)."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +80,7 @@ def icr_system(positions: ArrayLike, y_axes: ArrayLike) -> tuple[NDArray[np.floa
     y = check_array(y_axes, "y_axes", (len(p), 2), batch=False)
     if len(p) < 2:
         raise KinematicsError(f"positions must hold at least 2 wheels (an (n, 2) array, n >= 2); got {len(p)}")
-    zero = np.linalg.norm(y, axis=1) == 0.0
+    zero = ~y.any(axis=1)  # exactly zero: a norm would underflow to 0 for a short direction such as (1e-200, 0)
     if zero.any():
         raise KinematicsError(
             f"y_axes must be non-zero directions; got {y[zero][0].tolist()} for wheel {int(np.argmax(zero)) + 1}"
@@ -107,7 +108,7 @@ def instantaneous_center(positions: ArrayLike, y_axes: ArrayLike, tol: float = C
     y_axes : array_like, shape (n, 2)
         Axle directions.
     tol : float, default 1e-9
-        Largest ``|A t − b|`` relative to ``max(1, |b|)`` of a consistent set (``CONSISTENCY_TOL``).
+        Largest ``|A t − b|`` relative to ``|b|`` of a consistent set (``CONSISTENCY_TOL``), at every scale.
 
     Returns
     -------
@@ -124,6 +125,6 @@ def instantaneous_center(positions: ArrayLike, y_axes: ArrayLike, tol: float = C
     # lstsq of float64 A and b is float64; numpy's stubs only promise `floating`
     t = cast("NDArray[np.float64]", np.linalg.lstsq(A, b, rcond=None)[0])
     residual = A @ t - b
-    consistent = bool(np.linalg.norm(residual) <= tol * max(1.0, float(np.linalg.norm(b))))
+    consistent = bool(np.linalg.norm(residual) <= tol * float(np.linalg.norm(b)))
     p0, y0 = np.asarray(positions, dtype=float)[0], np.asarray(y_axes, dtype=float)[0]
     return ICRResult(t, residual, consistent, p0 - t[0] * y0 if consistent else None)

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..validation import check_array, check_kind, check_scalar
+from ..validation import check_array, check_batch, check_choice, check_kind, check_scalar
 from . import holonomy
 from .motion import integrate_body_velocity, wrap_angle
 
@@ -32,7 +32,8 @@ _Real = np.float64 | NDArray[np.float64]
 """What the drive conversions return: a numpy float64 for scalar inputs, an array for array inputs."""
 
 CONSTRAINT_TOL = 1e-9
-"""Largest ``|W(q) q̇|``, relative to ``max(1, |q̇|)``, that still counts as satisfying the constraints."""
+"""Largest ``|W(q) q̇|``, relative to ``|q̇|``, that still counts as satisfying the constraints (relative only, so
+that a slow slip is as much a slip as a fast one)."""
 
 
 def _frame(theta: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -135,9 +136,11 @@ class WheeledRobot:
         Raises
         ------
         KinematicsError
-            If an argument is not finite or of a wrong shape.
+            If an argument is not finite or of a wrong shape, or the batch sizes differ.
         """
-        return np.einsum("...ij,...j->...i", self.G(q), self._u(u))
+        q, u = self._q(q), self._u(u)
+        check_batch(("q", q.shape[:-1]), ("u", u.shape[:-1]))
+        return np.einsum("...ij,...j->...i", self.G(q), u)
 
     def satisfies_constraints(self, q: ArrayLike, qdot: ArrayLike, tol: float = CONSTRAINT_TOL) -> bool:
         """Test whether a configuration rate obeys every constraint ``w_i(q) · q̇ = 0`` of chapter equation 3.6.
@@ -149,7 +152,7 @@ class WheeledRobot:
         qdot : array_like, shape (3,)
             Rate ``(ẋ, ẏ, θ̇)`` [m/s, m/s, rad/s].
         tol : float, default 1e-9
-            Largest ``|W(q) q̇|`` relative to ``max(1, |q̇|)`` (``CONSTRAINT_TOL``).
+            Largest ``|W(q) q̇|`` relative to ``|q̇|`` (``CONSTRAINT_TOL``): the same at every speed.
 
         Returns
         -------
@@ -165,7 +168,7 @@ class WheeledRobot:
         qdot = check_array(qdot, "qdot", (3,), batch=False)
         tol = check_scalar(tol, "tol", positive=True)
         violation = np.abs(self.W(q) @ qdot).max(initial=0.0)
-        return bool(violation <= tol * max(1.0, float(np.linalg.norm(qdot))))
+        return bool(violation <= tol * float(np.linalg.norm(qdot)))
 
     def vector_fields(self) -> list[holonomy.VectorField]:
         """The instantaneous freedoms as vector fields.
@@ -244,9 +247,11 @@ class WheeledRobot:
         Raises
         ------
         KinematicsError
-            If an argument is not finite or of a wrong shape.
+            If an argument is not finite or of a wrong shape, the batch sizes differ, or the pose overflows.
         """
-        return integrate_body_velocity(self._q(q), self.body_velocity(u), dt)
+        q, u = self._q(q), self._u(u)
+        check_batch(("q", q.shape[:-1]), ("u", u.shape[:-1]))
+        return integrate_body_velocity(q, self.body_velocity(u), dt)
 
 
 _TURNING = np.array([[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])  # u = (v, ω)
@@ -294,9 +299,10 @@ class UnsteeredCart(WheeledRobot):
         Raises
         ------
         KinematicsError
-            If an argument is not finite or of a wrong shape.
+            If an argument is not finite or of a wrong shape, or the batch sizes differ.
         """
         q, q0 = self._q(q), check_array(q0, "q0", (3,))
+        check_batch(("q", q.shape[:-1]), ("q0", q0.shape[:-1]))
         dx, dy = q[..., 0] - q0[..., 0], q[..., 1] - q0[..., 1]
         lateral = dy * np.cos(q0[..., 2]) - dx * np.sin(q0[..., 2])
         return np.stack([lateral, wrap_angle(q[..., 2] - q0[..., 2])], axis=-1)
@@ -356,9 +362,9 @@ class DifferentialDrive(Unicycle):
         Raises
         ------
         KinematicsError
-            If a speed is not finite.
+            If a speed is not finite, or the two do not broadcast together.
         """
-        v_l, v_r = _numbers(v_l, "v_l"), _numbers(v_r, "v_r")
+        v_l, v_r = _pair(v_l, "v_l", v_r, "v_r")
         return _out(0.5 * (v_r + v_l)), _out((v_r - v_l) / self.b)
 
     def inverse(self, v: ArrayLike, omega: ArrayLike) -> tuple[_Real, _Real]:
@@ -381,9 +387,9 @@ class DifferentialDrive(Unicycle):
         Raises
         ------
         KinematicsError
-            If an argument is not finite.
+            If an argument is not finite, or the two do not broadcast together.
         """
-        v, omega = _numbers(v, "v"), _numbers(omega, "omega")
+        v, omega = _pair(v, "v", omega, "omega")
         return _out(v - 0.5 * self.b * omega), _out(v + 0.5 * self.b * omega)
 
     def curvature(self, v_l: ArrayLike, v_r: ArrayLike) -> _Real:
@@ -404,7 +410,7 @@ class DifferentialDrive(Unicycle):
         Raises
         ------
         KinematicsError
-            If a speed is not finite.
+            If a speed is not finite, or the two do not broadcast together.
         """
         v, omega = self.forward(v_l, v_r)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -428,9 +434,9 @@ class DifferentialDrive(Unicycle):
         Raises
         ------
         KinematicsError
-            If a speed is not finite.
+            If a speed is not finite, or the two do not broadcast together.
         """
-        v_l, v_r = _numbers(v_l, "v_l"), _numbers(v_r, "v_r")
+        v_l, v_r = _pair(v_l, "v_l", v_r, "v_r")
         return _out(np.full(np.broadcast_shapes(v_l.shape, v_r.shape), 1.0 / self.b))
 
 
@@ -475,9 +481,9 @@ class Bicycle(Unicycle):
         Raises
         ------
         KinematicsError
-            If an argument is not finite.
+            If an argument is not finite, or the two do not broadcast together.
         """
-        v, alpha = _numbers(v, "v"), _numbers(alpha, "alpha")
+        v, alpha = _pair(v, "v", alpha, "alpha")
         return _out(v * np.tan(alpha) / self.b)
 
     def steering_angle(self, v: ArrayLike, omega: ArrayLike) -> _Real:
@@ -503,9 +509,9 @@ class Bicycle(Unicycle):
         Raises
         ------
         KinematicsError
-            If an argument is not finite.
+            If an argument is not finite, or the two do not broadcast together.
         """
-        v, omega = _numbers(v, "v"), _numbers(omega, "omega")
+        v, omega = _pair(v, "v", omega, "omega")
         # atan2 of (bω, v) turned into the half plane v ≥ 0: the same tan, the steering range
         alpha = np.arctan2(self.b * omega * np.where(v < 0, -1.0, 1.0), np.abs(v))
         return _out(alpha + 0.0)  # + 0.0: −0.0 becomes 0.0
@@ -530,9 +536,9 @@ class Bicycle(Unicycle):
         Raises
         ------
         KinematicsError
-            If an argument is not finite.
+            If an argument is not finite, or the two do not broadcast together.
         """
-        v, alpha = _numbers(v, "v"), _numbers(alpha, "alpha")
+        v, alpha = _pair(v, "v", alpha, "alpha")
         return _out(v / (self.b * np.cos(alpha) ** 2))
 
 
@@ -553,16 +559,28 @@ def drive_model(description: MobileBase | MobileManipulator) -> WheeledRobot:
     WheeledRobot
         ``DifferentialDrive(b)``, ``Bicycle(b)`` (Ackermann) or ``Omnidirectional()``, with ``b`` the base's
         drive length.
+
+    Raises
+    ------
+    KinematicsError
+        If ``description`` is not a mobile description, or names a drive other than differential, ackermann or
+        omnidirectional.
     """
     check_kind(description, "description", ("drive", "drive_length"), "a MobileBase or MobileManipulator description")
+    check_choice(description.drive, "description.drive", (*DRIVES, "omnidirectional"))
     if description.drive == "omnidirectional":
         return Omnidirectional()
     # not None: only an omnidirectional base has no drive length b
     return DRIVES[description.drive](cast(float, description.drive_length))
 
 
-def _numbers(value: ArrayLike, name: str) -> NDArray[np.float64]:
-    return check_array(value, name, ())
+def _pair(
+    a: ArrayLike, name_a: str, b: ArrayLike, name_b: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Two finite numbers or 1-D arrays that broadcast together (naming the bad one)."""
+    a, b = check_array(a, name_a, ()), check_array(b, name_b, ())
+    check_batch((name_a, a.shape), (name_b, b.shape))
+    return a, b
 
 
 def _out(value: ArrayLike) -> _Real:

@@ -18,8 +18,9 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import KinematicsError
 from ..spatial.angles import wrap_angle, wrap_array
-from ..validation import check_array, check_scalar
+from ..validation import check_array, check_batch, check_kind, check_scalar
 
 __all__ = ["integrate_body_velocity", "simulate", "wrap_angle"]  # wrap_angle: re-exported for kinematics.mobile
 
@@ -56,20 +57,27 @@ def integrate_body_velocity(q: ArrayLike, xi: ArrayLike, dt: float) -> NDArray[n
     Raises
     ------
     KinematicsError
-        If an argument is not finite or of a wrong shape.
+        If an argument is not finite or of a wrong shape, the batch sizes differ, or the pose after ``dt`` is
+        beyond the float range (``|v| dt`` or ``|ω| dt`` overflows).
     """
     q = check_array(q, "q", (3,))
     xi = check_array(xi, "xi", (3,))
     dt = check_scalar(dt, "dt")
-    half = 0.5 * xi[..., 2] * dt
-    heading = q[..., 2] + half
-    scale = np.sinc(half / np.pi) * dt  # np.sinc(x) = sin(πx) / (πx)
-    c, s = np.cos(heading), np.sin(heading)
-    vx, vy = xi[..., 0], xi[..., 1]
+    check_batch(("q", q.shape[:-1]), ("xi", xi.shape[:-1]))
     out = np.empty(np.broadcast_shapes(q.shape, xi.shape))
-    out[..., 0] = q[..., 0] + scale * (c * vx - s * vy)
-    out[..., 1] = q[..., 1] + scale * (s * vx + c * vy)
-    out[..., 2] = wrap_array(q[..., 2] + 2.0 * half)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused below
+        half = 0.5 * xi[..., 2] * dt
+        heading = q[..., 2] + half
+        scale = np.sinc(half / np.pi) * dt  # np.sinc(x) = sin(πx) / (πx)
+        c, s = np.cos(heading), np.sin(heading)
+        vx, vy = xi[..., 0], xi[..., 1]
+        out[..., 0] = q[..., 0] + scale * (c * vx - s * vy)
+        out[..., 1] = q[..., 1] + scale * (s * vx + c * vy)
+        out[..., 2] = q[..., 2] + 2.0 * half
+    if not np.isfinite(out).all():
+        raise KinematicsError(f"the pose after dt = {dt:g} s is beyond the float range: speed × dt overflows "
+                              f"(largest |xi| {np.abs(xi).max():g})")
+    out[..., 2] = wrap_array(out[..., 2])
     return out
 
 
@@ -97,8 +105,12 @@ def simulate(model: _Model, q0: ArrayLike, controls: ArrayLike, dt: ArrayLike) -
     Raises
     ------
     KinematicsError
-        If an argument is not finite or of a wrong shape.
+        If ``model`` is not a wheeled model, or another argument is not finite or of a wrong shape.
     """
+    what = "a wheeled model (e.g. kin.mobile.DifferentialDrive(0.4))"
+    check_kind(model, "model", ("m", "step"), what)
+    if isinstance(model, type):
+        raise KinematicsError(f"model must be {what}, an instance; got the class {model.__name__}")
     q = check_array(q0, "q0", (3,), batch=False)
     controls = check_array(controls, "controls", (None, model.m), batch=False)
     if isinstance(dt, (list, tuple, np.ndarray)):

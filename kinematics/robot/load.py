@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from difflib import get_close_matches
 from pathlib import Path
 
 from ..descriptions import MobileManipulator, load_description
@@ -31,8 +32,8 @@ MJCF_PEEK = 4096
 """Bytes read from the start of a file to see whether its root element is ``<mujoco>``."""
 
 
-def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = None, ee_frame: str | None = None,
-         xacro_args: Mapping[str, str] | None = None,
+def load(source: str | os.PathLike[str] | bytes | DHTable, *, package_dirs: PackageDirs = None,
+         ee_frame: str | None = None, xacro_args: Mapping[str, str] | None = None,
          srdf: str | os.PathLike[str] | bytes | bool | None = None) -> Robot:
     """Load a robot from whatever names or holds a robot description.
 
@@ -45,8 +46,9 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
 
     Parameters
     ----------
-    source : str, os.PathLike or bytes
-        A name of :func:`kinematics.robot_names`, a path, or URDF/MJCF XML text.
+    source : str, os.PathLike, bytes or DHTable
+        A name of :func:`kinematics.robot_names`, a path, URDF/MJCF XML text, or a DH table
+        (:meth:`kinematics.Robot.from_dh`).
     package_dirs : str, os.PathLike or iterable of them, optional
         Folders that contain packages (``package://pkg/x`` → ``DIR/pkg/x``), searched first, then the folders
         beside the file, then ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH``.
@@ -79,6 +81,11 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
     >>> robot.dof, robot.joint_names
     (2, ['joint1', 'joint2'])
     """
+    if isinstance(source, DHTable):
+        robot = Robot.from_dh(source, srdf=srdf)
+        if ee_frame is not None:
+            robot.ee_frame = ee_frame
+        return robot
     folders = _folders(package_dirs)
     if isinstance(source, (str, bytes)) and not source.strip():
         raise URDFError(f"source is empty ({source!r}): give a robot name (kin.robot_names()), a path or URDF text")
@@ -91,6 +98,8 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
         return Robot.from_urdf(urdf_path(source), package_dirs=[*folders, share_dir()], ee_frame=ee_frame, srdf=srdf)
     if isinstance(source, str) and source in shipped_names():
         path = shipped_path(source)
+    if path is not None and isinstance(source, (str, os.PathLike)) and not _exists(path):
+        raise URDFError(_not_found(path))
     if path is not None and path.name.endswith(DESCRIPTION_SUFFIXES):
         description = load_description(path)
         if isinstance(description, DHTable):
@@ -110,12 +119,6 @@ def load(source: str | os.PathLike[str] | bytes, *, package_dirs: PackageDirs = 
         return Robot(Source("mjcf", source, None, folders), ee_frame=ee_frame, srdf=srdf)
     if path is not None and _mjcf_file(path):
         return Robot(Source("mjcf", read_mjcf(path), path, folders), ee_frame=ee_frame, srdf=srdf)
-    if path is not None and isinstance(source, str) and not _exists(source):
-        raise URDFError(
-            f"source must be an example-robot-data name ({', '.join(sorted(ROBOTS))}), a shipped robot's name "
-            f"({', '.join(shipped_names())}), a URDF, xacro, MJCF or description file, or URDF or MJCF text; "
-            f"got {source!r:.80}"
-        )
     return Robot.from_urdf(source, package_dirs=folders, ee_frame=ee_frame, srdf=srdf)
 
 
@@ -152,9 +155,23 @@ def _mjcf_file(path: str | os.PathLike[str]) -> bool:
     return is_mjcf(head.decode("utf-8", errors="replace"))
 
 
-def _exists(path: str) -> bool:
+def _exists(path: Path) -> bool:
     """Whether ``path`` names an existing file or folder (False for names the system cannot look up)."""
     try:
-        return Path(path).exists()
+        return path.exists()
     except (OSError, ValueError):  # a name too long, a NUL byte
         return False
+
+
+def _not_found(path: Path) -> str:
+    """What to tell of a source that is neither a known name nor an existing file: a missing file if it looks
+    like a path (a folder or a suffix), else the names, with the nearest ones first."""
+    names = robot_names()
+    if len(path.parts) > 1 or path.suffix:
+        hint = f" (kin.load({path.stem!r}) loads the robot of that name)" if path.stem in names else ""
+        return f"robot file not found: {os.fspath(path)!s:.200}{hint}"
+    near = get_close_matches(str(path).lower(), names, n=3, cutoff=0.6)
+    guess = f"did you mean {' or '.join(map(repr, near))}? " if near else ""
+    return (f"{str(path)!r:.80} is no robot name and no file: {guess}source must be an example-robot-data name "
+            f"({', '.join(sorted(ROBOTS))}), a shipped robot's name ({', '.join(shipped_names())}), a URDF, xacro, "
+            "MJCF or description file, or URDF or MJCF text")

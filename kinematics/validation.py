@@ -20,6 +20,10 @@ from .errors import KinematicsError
 ROTATION_TOL = 1e-6
 """Default tolerance on orthonormality and ``det = +1`` for input rotations."""
 
+NEAR_ROTATION = 1e-2
+"""Below this ``max|RᵀR − I|`` a refused matrix is a rotation with rounded entries: the message says how to
+project it."""
+
 QUATERNION_TOL = 1e-6
 """Default tolerance on the norm of input unit quaternions."""
 
@@ -369,9 +373,13 @@ def check_rotation(value: ArrayLike, name: str = "R", tol: float = ROTATION_TOL,
     if bad.any():
         index = np.unravel_index(np.argmax(bad), bad.shape) if bad.ndim else ()
         where = f" (matrix {tuple(int(i) for i in index)})" if bad.ndim else ""
+        deviation, d = float(np.asarray(ortho)[index]), float(np.linalg.det(R3[index]))
+        rounded = deviation < NEAR_ROTATION and d > 0.0
         raise KinematicsError(
             f"{name} must be a rotation matrix (orthonormal with det +1 within {tol:g}){where}; "
-            f"got max|RᵀR − I| = {np.asarray(ortho)[index]:.3g} and det = {np.linalg.det(R3[index]):.6g}"
+            f"got max|RᵀR − I| = {deviation:.3g} and det = {d:.6g}"
+            + ("; rounded digits (a printed matrix)? kin.project_to_rotation(R) gives the nearest rotation"
+               if rounded else "")
         )
     return R
 

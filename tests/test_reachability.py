@@ -236,3 +236,11 @@ def test_show_needs_a_viewer_and_sane_numbers():
     m.show(viewer, minimum=0.5)
     np.testing.assert_allclose(viewer.points, [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]])
     assert viewer.size == 0.05  # half the resolution
+
+
+@pytest.mark.parametrize(("name", "moving"), [("planar_2r", 2), ("scara", 4), ("so101", 5)])
+def test_a_frame_moved_by_fewer_than_six_joints_has_no_reachability_index(name, moving):
+    robot = kin.load(name)
+    assert np.linalg.matrix_rank(robot.jacobian(robot.random_q(0))) <= moving  # its poses are a thin set of SE(3)
+    with pytest.raises(kin.KinematicsError, match=f"{moving} degrees of freedom move .* needs at least 6"):
+        kin.workspace.reachability_map(robot, resolution=0.25, orientations=4, rng=0, scheduler="sync")

@@ -158,6 +158,16 @@ def test_end_effector_defaults_to_the_tip_of_the_longest_serial_chain(panda, ur5
     assert kin.Robot.from_urdf(MOBILE_ARM, ee_frame="upper").ee_frame == "upper"
 
 
+@pytest.mark.parametrize(("name", "tool"), [("tiago", "hand_tool_link"), ("tiago_dual", "hand_right_tool_link")])
+def test_a_hands_fingers_are_not_the_end_effector(name, tool):
+    robot = kin.load(name)
+    assert robot.ee_frame == tool  # not the tip of its longest finger (hand_ring_flex_3_link)
+    q = robot.random_q(0)
+    moved = q.copy()
+    moved[[i for i, joint in enumerate(robot.joint_names) if "hand_" in joint]] += 0.3
+    np.testing.assert_allclose(robot.fk(moved), robot.fk(q), atol=1e-12)  # the fingers do not move the tool frame
+
+
 def test_limits_neutral_and_random_configurations(panda):
     model = panda.model
     np.testing.assert_array_equal(panda.lower, model.lowerPositionLimit)
@@ -280,3 +290,18 @@ def test_load_takes_a_dh_table():
     q = reference.random_q(3)
     np.testing.assert_array_equal(robot.fk(q), reference.fk(q))
     assert kin.load(table, ee_frame=reference.frame_names[1]).ee_frame == reference.frame_names[1]
+
+
+def test_pinocchios_q_given_for_the_user_coordinates_is_told_how_to_convert():
+    robot = kin.load("kinova")  # continuous joints: nq 9, dof 6
+    q_pin = pin.neutral(robot.model)
+    for call in (robot.fk, robot.jacobian, lambda q: robot.fk_batch(q[None]), lambda q: robot.jacobian_batch(q[None])):
+        with pytest.raises(kin.KinematicsError, match=r"9 is Pinocchio's nq; robot\.coordinates\.from_pinocchio"):
+            call(q_pin)
+    q = robot.coordinates.from_pinocchio(q_pin)  # the hint's conversion gives the same pose
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, q_pin)
+    np.testing.assert_allclose(robot.fk(q), data.oMf[robot.frame_id(None)].homogeneous, atol=1e-12)
+    with pytest.raises(kin.KinematicsError) as info:  # another wrong length: no hint
+        robot.fk(np.zeros(7))
+    assert "nq" not in str(info.value)

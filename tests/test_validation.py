@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import kinematics as kin
+from kinematics.validation import check_rotation
 
 FOUNDATION = {f"kinematics.spatial.{m}"
               for m in ("rotations", "euler", "axis_angle", "quaternions", "transforms", "se3")}
@@ -297,3 +298,15 @@ def test_the_algebra_takes_non_unit_quaternions():
     np.testing.assert_allclose(kin.quat_multiply(q, n), 7.0 * kin.quat_multiply(Q0, n), atol=1e-13)
     np.testing.assert_allclose(kin.quat_conjugate(q), 7.0 * kin.quat_conjugate(Q0), atol=1e-13)
     np.testing.assert_allclose(kin.quat_inverse(q), kin.quat_inverse(Q0) / 7.0, atol=1e-15)
+
+
+def test_a_rotation_printed_to_six_digits_is_refused_with_the_projection_to_use():
+    R = kin.euler_to_matrix([0.3, -1.1, 2.4], "ZYX")
+    printed = np.round(R, 6)
+    printed[0, 0] += 2e-6  # one printed digit off: max|RᵀR − I| ≈ 2e-6, beyond the tolerance
+    with pytest.raises(kin.KinematicsError, match=r"kin\.project_to_rotation\(R\)"):
+        check_rotation(printed)
+    np.testing.assert_allclose(kin.project_to_rotation(printed), R, atol=1e-5)  # the hint's fix works
+    with pytest.raises(kin.KinematicsError) as info:  # a reflection is no rounded rotation: no hint
+        check_rotation(np.diag([1.0, 1.0, -1.0]))
+    assert "project_to_rotation" not in str(info.value)

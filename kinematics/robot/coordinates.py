@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import URDFError
+from ..errors import KinematicsError, URDFError
 from ..spatial.quaternions import quat_to_axis_angle
 from ..validation import check_array
 
@@ -121,7 +121,21 @@ class Coordinates:
 
     def check(self, q: ArrayLike, name: str = "q") -> NDArray[np.float64]:
         """Validate user coordinates: ``(dof,)`` or ``(N, dof)``, finite."""
-        return check_array(q, name, (self.dof,))
+        try:
+            return check_array(q, name, (self.dof,))
+        except KinematicsError as error:
+            raise KinematicsError(f"{error}{self.nq_hint(q)}") from None
+
+    def nq_hint(self, q: ArrayLike) -> str:
+        """What to add to a refusal of ``q`` when it holds Pinocchio's nq values instead of the dof coordinates."""
+        try:
+            n = np.shape(q)[-1]
+        except (ValueError, IndexError):  # ragged or a scalar
+            return ""
+        if n != self.nq or self.nq == self.dof:
+            return ""
+        return (f" ({self.nq} is Pinocchio's nq; robot.coordinates.from_pinocchio(q) gives the {self.dof} "
+                "coordinates, one per degree of freedom)")
 
     def sample(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
         """``n`` configurations ``(n, dof)`` uniform within the limits (unbounded coordinates within

@@ -18,6 +18,9 @@ GRIPPER_DEPTH = 2
 JAW_WORDS = ("gripper", "jaw", "finger")
 """Words in a joint's or link's name that mark a gripper's moving part."""
 
+HAND_WORDS = ("hand", "finger", "thumb", "index", "middle", "ring", "little", "pinky", "knuckle")
+"""Words in joint names that mark the fingers of a hand (a branch of sub-chains longer than a gripper's)."""
+
 
 def frame_ids(model: pin.Model) -> dict[str, int]:
     """Frame name → Pinocchio frame id; a link (BODY) wins over a joint of the same name."""
@@ -66,8 +69,10 @@ def _tip_link(model: pin.Model) -> str:
     finger: so101's ``gripper`` moving ``moving_jaw_so101_v1_link``, z1's ``jointGripper`` moving
     ``gripperMover``), the tip is the gripper's fixed frame on the link the jaw hangs from, when
     there is one: a frame named with tcp first, then a gripper frame, base or stator
-    (``gripper_frame_link``, ``gripperStator``), then any gripper frame. Otherwise it is the deepest
-    link fixed to the last joint, a name with an end-effector word (tcp, tool, …) preferred.
+    (``gripper_frame_link``, ``gripperStator``), then any gripper frame. If it ends in a hand (a branch
+    whose sub-chains' joints all have finger words: tiago's ``hand_index_flex_1_joint`` …), the last
+    joint is the one the fingers hang from. The tip is then the deepest link fixed to the last joint,
+    a name with an end-effector word (tcp, tool, …) preferred.
     """
     parents = list(model.parents)
     depth = [0] * model.njoints
@@ -83,16 +88,22 @@ def _tip_link(model: pin.Model) -> str:
     def subtree_depth(j: int) -> int:
         return 1 + max((subtree_depth(c) for c in children[j]), default=0)
 
+    def subtree(j: int) -> list[int]:
+        return [j, *(k for c in children[j] for k in subtree(c))]
+
     j = parents[deepest]
     while j > 0 and len(children[j]) < 2:
         j = parents[j]
     if j > 0 and all(subtree_depth(c) <= GRIPPER_DEPTH for c in children[j]):
         joint_frame = model.getFrameId(model.names[children[j][0]], pin.FrameType.JOINT)
         return model.frames[model.frames[joint_frame].parentFrame].name
-    jaw = _gripper_fixed_frame(model, deepest, bodies)
+    hand = j > 0 and all(any(word in model.names[k].lower() for word in HAND_WORDS)
+                         for c in children[j] for k in subtree(c))
+    jaw = None if hand else _gripper_fixed_frame(model, deepest, bodies)
     if jaw is not None:
         return model.frames[jaw].name
-    attached = [f for f in bodies if model.frames[f].parentJoint == deepest]
+    last = j if hand else deepest  # a hand's fingers branch off its palm: the tip is on the link they hang from
+    attached = [f for f in bodies if model.frames[f].parentJoint == last]
 
     def fixed_depth(f: int) -> int:
         n = 0

@@ -450,7 +450,17 @@ class Robot:
         """
         if type(q) is np.ndarray and q.dtype is _FLOAT64 and q.shape == self._q_shape and isfinite(sum(q.tolist())):
             return q
-        return check_array(q, name, self._q_shape, batch=False)
+        try:
+            return check_array(q, name, self._q_shape, batch=False)
+        except KinematicsError as error:
+            raise KinematicsError(f"{error}{self.coordinates.nq_hint(q)}") from None
+
+    def _check_batch(self, Q: ArrayLike) -> NDArray[np.float64]:
+        """Validate N configurations: finite float64 ``(N, dof)``."""
+        try:
+            return check_array(Q, "Q", (None, self.dof), batch=False)
+        except KinematicsError as error:
+            raise KinematicsError(f"{error}{self.coordinates.nq_hint(Q)}") from None
 
     # -- caches ------------------------------------------------------------------------------
     def cache(self, key: Hashable, build: Callable[..., _T], *args: Any) -> _T:
@@ -675,7 +685,7 @@ class Robot:
         KinematicsError
             If ``Q`` is not finite of shape ``(N, dof)`` or ``frame`` is unknown.
         """
-        Q = check_array(Q, "Q", (None, self.dof), batch=False)
+        Q = self._check_batch(Q)
         return self.chain_fk(frame)(Q)
 
     def chain_fk(self, frame: str | None = None) -> ChainFK:
@@ -764,7 +774,7 @@ class Robot:
         KinematicsError
             If ``Q`` is not finite of shape ``(N, dof)``, ``frame`` is unknown or ``reference`` invalid.
         """
-        Q = check_array(Q, "Q", (None, self.dof), batch=False)
+        Q = self._check_batch(Q)
         check_choice(reference, "reference", tuple(REFERENCE_FRAMES))
         chain = self.chain_fk(frame)
         if not chain.has_jacobians:

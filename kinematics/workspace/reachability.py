@@ -591,7 +591,8 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
     ------
     KinematicsError
         If a number or count is out of range, ``method``, ``scheduler`` or ``client`` is not one of the choices
-        (or no scheduler answers at the address ``client``), ``frame`` is unknown, ``rng`` is invalid,
+        (or no scheduler answers at the address ``client``), ``frame`` is unknown or moved by fewer than 6
+        degrees of freedom, ``rng`` is invalid,
         ``collision_free`` is not a bool, or ``method="analytic"`` and the arm has no analytic decomposition for
         ``frame``.
     """
@@ -609,6 +610,14 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
         raise KinematicsError(f"scheduler must be one of processes, threads, sync; got {scheduler!r}")
     fid = robot.frame_id(frame)
     name = robot.model.frames[fid].name
+    model = robot.model
+    moving = sum(model.joints[j].nv for j in list(model.supports[model.frames[fid].parentJoint])[1:])
+    if moving < 6:  # its poses are a set of measure zero in SE(3): every voxel would score 0
+        raise KinematicsError(
+            f"{robot.name}: {moving} degrees of freedom move {name!r}; the reachability index counts orientations "
+            "over SO(3) reached at each voxel and needs at least 6 (with fewer, every voxel scores 0): "
+            "kin.workspace.sample_workspace gives the positions this frame reaches"
+        )
     generator = check_rng(rng)
     held = _analytic_held(robot, name) if method in ("auto", "analytic") else None
     if method == "auto":  # analytic only where it is exact: no chain joint held

@@ -1,4 +1,6 @@
-"""URDF texts shared by several test files."""
+"""URDF texts and checks shared by several test files."""
+
+import numpy as np
 
 MOBILE_ARM = """<robot name="mobile_arm">
   <link name="world"/><link name="base"/><link name="upper"/><link name="slider"/><link name="tip"/>
@@ -12,3 +14,15 @@ MOBILE_ARM = """<robot name="mobile_arm">
   <joint name="tool" type="fixed"><parent link="slider"/><child link="tip"/><origin xyz="0.1 0 0"/></joint>
 </robot>"""
 """A planar base, a continuous shoulder and a prismatic slide: every kind of user coordinate but floating."""
+
+
+def nearest_turns(robot, Q, centre):
+    """Whether every angle of ``Q`` is, of its values a whole turn apart within the limits, the nearest ``centre``."""
+    Q = np.asarray(Q, dtype=float)
+    C = np.broadcast_to(centre, Q.shape)
+    for turn in (-2.0 * np.pi, 2.0 * np.pi):
+        other = Q + turn
+        inside = (other >= robot.lower) & (other <= robot.upper)
+        if np.any(inside & (np.abs(other - C) < np.abs(Q - C) - 1e-12)):
+            return False
+    return True

@@ -211,6 +211,59 @@ def test_degrees_for_every_angle_read_and_printed(capsys, tmp_path):
     assert float(link[3]) == pytest.approx(np.degrees(puma.dh.links[0].alpha), abs=1e-4)
 
 
+TURN_WARNING = "more than a turn in radians; add --degrees if these are degrees\n"
+
+
+def test_radians_beyond_a_turn_get_one_warning_and_the_same_output(capsys):
+    """Degrees typed without --degrees: one line on stderr names the angles beyond 2π, and the command runs on
+    them as radians (legal: a continuous joint turns further)."""
+    status, out, err = cli(capsys, "fk", "planar_2r", "--q", 90, -45, "--json")
+    assert status == 0 and err == "kinematics: warning: --q 90 and -45 are " + TURN_WARNING
+    data = json.loads(out)
+    assert data["q"] == [90, -45] and data["angle_unit"] == "rad"
+    np.testing.assert_allclose(data["transform"], planar_2r_pose([90.0, -45.0]), atol=1e-12)
+    status, out, err = cli(capsys, "fk", "planar_2r", "--q", 90, -45)
+    assert status == 0 and "q = [90, -45]\n" in out and err.count("\n") == 1
+
+    _, out, err = cli(capsys, "jacobian", "planar_2r", "--q", 7, 0, "--json")
+    assert err == "kinematics: warning: --q 7 is " + TURN_WARNING
+    np.testing.assert_allclose(json.loads(out)["jacobian"], planar_2r_jacobian([7.0, 0.0]), atol=1e-12)
+
+    _, _, err = cli(capsys, "fk", "ur5", "--q", 0, -90, 90, 0, 90, 0)
+    assert err == "kinematics: warning: --q -90, 90 and 90 are " + TURN_WARNING
+
+    status, out, err = cli(capsys, "ik", PLANAR_3R, "--position", 0.7, 0.3, 0, "--rpy", 0, 0, 180, "--json")
+    assert err == "kinematics: warning: --rpy 180 is " + TURN_WARNING
+    data = json.loads(out)
+    assert status == 0 and data["success"] is True
+    assert np.angle(np.exp(1j * (sum(data["q"]) - 180.0))) == pytest.approx(0, abs=1e-6)  # 180 rad, not 180°
+    _, _, err = cli(capsys, "ik", PLANAR_2R, "--position", 0.6, 0.4, 0, "--q0", 30, 0.5)
+    assert err == "kinematics: warning: --q0 30 is " + TURN_WARNING
+
+
+def test_no_turn_warning_with_degrees_within_a_turn_or_for_lengths(capsys):
+    for args in (("fk", "planar_2r", "--q", 90, -45, "--degrees"),     # degrees, said so
+                 ("fk", "planar_2r", "--q", 6.28, -6.28),               # within a turn
+                 ("fk", "diff_drive_base", "--q", 10, -20, 1.0),        # x, y in metres; θ within a turn
+                 ("ik", PLANAR_3R, "--position", 0.7, 0.3, 0, "--rpy", 0, 0, 35, "--degrees"),
+                 ("ik", PLANAR_3R, "--position", 0.7, 0.3, 0, "--rpy", 0, 0, 0.6)):
+        status, _, err = cli(capsys, *args)
+        assert status == 0 and err == "", args
+    _, _, err = cli(capsys, "fk", "diff_drive_base", "--q", 10, -20, 100)
+    assert err == "kinematics: warning: --q 100 is " + TURN_WARNING  # θ only
+
+
+def test_help_examples_name_robots_that_load_from_any_folder(capsys):
+    """A newcomer runs the examples anywhere: each names a robot or a file of its own, not a path into the checkout."""
+    names = set(kin.robot_names())
+    for command in ("", *COMMANDS):
+        _, out, _ = cli(capsys, *([command] if command else []), "--help")
+        for line in out.split("examples:")[1].splitlines():
+            words = line.split()
+            if words[:1] == ["kinematics"] and words[1] not in ("demo", "list"):  # ROBOT (or DESCRIPTION) next
+                assert words[2] in names or ("/" not in words[2] and "." in words[2]), line
+
+
 def test_ik_out_of_reach_exits_1_with_the_result(capsys):
     status, out, _ = cli(capsys, "ik", PLANAR_2R, "--position", "2", "0", "0", "--json")
     data = json.loads(out)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from samples import MOBILE_ARM
+from samples import MOBILE_ARM, nearest_turns
 from scipy.spatial.transform import Rotation
 
 import kinematics as kin
@@ -381,3 +381,21 @@ def test_joints_held_at_their_stops_keep_newton_fast():
     finally:
         chain.stops = stops
     assert held <= 10 and projected >= 3 * held  # measured: about 7 against 50
+
+
+def test_answers_are_the_turns_nearest_the_start_and_joints_off_the_chain_keep_theirs(ur5, panda):
+    rng = np.random.default_rng(11)
+    for _ in range(20):  # the UR5's joints turn ±2π: an answer differs from 0, or from q0, by at most half a turn
+        T = ur5.fk(ur5.random_q(rng))
+        q = ur5.ik(T).q
+        assert np.abs(q).max() <= np.pi + 1e-12 and within_limits(ur5, q)
+        np.testing.assert_allclose(ur5.fk(q), T, atol=1e-6)
+        q0 = ur5.random_q(rng)
+        q = ur5.ik(T, q0=q0).q
+        assert nearest_turns(ur5, q, q0) and within_limits(ur5, q)
+        np.testing.assert_allclose(ur5.fk(q), T, atol=1e-6)
+    fingers = [panda.joint_names.index(n) for n in ("panda_finger_joint1", "panda_finger_joint2")]
+    T = panda.fk(panda.random_q(rng))
+    np.testing.assert_array_equal(panda.ik(T, rng=1).q[fingers], 0.0)  # nearest 0 within [0, 0.04], not a seed's
+    q0 = panda.random_q(rng)
+    np.testing.assert_array_equal(panda.ik(T, q0=q0, rng=1).q[fingers], q0[fingers])

@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 import pytest
+from samples import nearest_turns
 from scipy.spatial.transform import Rotation
 
 import kinematics as kin
@@ -285,3 +286,20 @@ def test_far_targets_are_unreachable_with_their_true_errors_and_no_overflow(ur5)
         np.testing.assert_allclose(result.position_error[:3], np.sqrt(3.0) * 1e200, rtol=1e-12)
     for q, target in zip(results[0].q[3:], reachable, strict=True):  # the near ones, by Pinocchio's FK
         assert max(errors(ur5, q, target)) <= TOL
+
+
+def test_batch_answers_are_the_turns_nearest_the_start_and_joints_off_the_chain_keep_theirs(ur5, panda):
+    rng = np.random.default_rng(12)
+    T = ur5.fk_batch(ur5.random_q_batch(100, rng))
+    Q0 = ur5.random_q_batch(100, rng)
+    for q0, centre in ((None, 0.0), (Q0, Q0)):
+        result = ur5.ik_batch(T, q0=q0, rng=3)
+        assert result.success.all()
+        assert nearest_turns(ur5, result.q, centre)  # every UR5 joint turns ±2π
+        assert np.all((result.q >= ur5.lower) & (result.q <= ur5.upper))
+        np.testing.assert_allclose(ur5.fk_batch(result.q), T, atol=1e-6)
+    fingers = [panda.joint_names.index(n) for n in ("panda_finger_joint1", "panda_finger_joint2")]
+    T = panda.fk_batch(panda.random_q_batch(100, rng))
+    np.testing.assert_array_equal(panda.ik_batch(T, rng=3).q[:, fingers], 0.0)
+    Q0 = panda.random_q_batch(100, rng)
+    np.testing.assert_array_equal(panda.ik_batch(T, q0=Q0, rng=3).q[:, fingers], Q0[:, fingers])

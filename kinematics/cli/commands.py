@@ -28,28 +28,29 @@ from ..validation import check_unit_quaternion
 from .demo import has_display, robot_demo, rotation_examples
 from .encoding import tolerant_streams
 from .tables import format_matrix, format_table, number
-from .units import add_degrees_argument, angle_unit, angular, for_display, to_radians
+from .units import add_degrees_argument, angle_unit, angular, for_display, to_radians, typed_angles
 
 EXAMPLES = """examples:
   kinematics demo                                   the main job: FK, Jacobian, IK and the browser preview on the Panda
   kinematics demo --rotations                       the chapter's worked rotation examples (3.4, 3.5)
   kinematics info ur5                               joints, limits and frames of a robot
   kinematics fk panda --q 0 -0.785 0 -2.356 0 1.571 0.785 0 0
-  kinematics fk robots/planar_2r.toml --q -1e-05 0.3 --json
-  kinematics jacobian robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --reference local
-  kinematics ik robots/planar_2r.toml --position 0.6 0.4 0
+  kinematics fk planar_2r --q -1e-05 0.3 --json
+  kinematics jacobian puma560 --q 0 0.5 -0.5 0 0.3 0 --reference local
+  kinematics ik planar_2r --position 0.6 0.4 0
   kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0 --json
   kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 180 0 0 --degrees   angles typed and printed in degrees
-  kinematics urdf robots/puma560.toml -o puma560.urdf
+  kinematics urdf puma560 -o puma560.urdf
   kinematics view panda --port 7001                 serve the robot on http://127.0.0.1:7001/static/
   kinematics teach panda                            drive the robot from the browser (sliders, read-outs, IK)
-  kinematics check robots/scara.toml                Pinocchio vs the DH product and finite differences
+  kinematics check scara                            Pinocchio vs the DH product and finite differences
   kinematics list --json                            every robot name ROBOT may be, with its source
   kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --relative-to base_link    a pose in another frame's axes
   kinematics info robot.urdf.xacro --xacro-arg prefix:=left_           a xacro file with an argument
 
-ROBOT is an example-robot-data name (panda, ur5, ...), a shipped robot's name (puma560, scara, ...),
-a .urdf, .xacro or MJCF file, or a TOML description file like robots/puma560.toml (`kinematics list` prints the names).
+ROBOT is an example-robot-data name (panda, ur5, ...), a shipped robot's name (puma560, scara, ...; `kinematics list`
+prints the names), or a .urdf, .xacro, MJCF or TOML description file (a path, e.g. my_arm.toml or robots/puma560.toml
+in a checkout of the source).
 exit status: 0 success, 1 an IK or check that did not succeed, 2 bad input
 """
 CHECK_CHUNK = 20
@@ -297,13 +298,16 @@ def xacro_pair(text: str) -> tuple[str, str]:
     return name.strip(), value
 
 
-def _q(robot: Robot, q: ArrayLike, name: str = "--q", degrees: bool = False) -> NDArray[np.float64]:
-    """Joint values as typed, checked for their count, in radians (converted from degrees if ``degrees``)."""
+def _q(robot: Robot, q: ArrayLike, name: str = "--q", degrees: bool | None = None) -> NDArray[np.float64]:
+    """Joint values as typed, checked for their count, in radians (converted from degrees if ``degrees``).
+
+    ``degrees`` None: the command has no ``--degrees``, so the values are radians and get no warning.
+    """
     q = np.asarray(q, dtype=float)
     if q.shape != (robot.dof,):
         raise KinematicsError(
             f"{name} must give {robot.dof} numbers for {robot.name} ({', '.join(robot.joint_names)}); got {q.size}")
-    return to_radians(robot, q, degrees)
+    return q if degrees is None else to_radians(robot, q, degrees, name)
 
 
 # -- commands ---------------------------------------------------------------------------------
@@ -473,7 +477,7 @@ def ik(args: argparse.Namespace) -> int:
     frame = robot.ee_frame if args.frame is None else args.frame
     q0 = None if args.q0 is None else _q(robot, args.q0, "--q0", args.degrees)
     if args.rpy is not None:  # roll, pitch, yaw about the fixed x, y, z axes: R = Rz(yaw) Ry(pitch) Rx(roll)
-        rpy = np.radians(args.rpy) if args.degrees else args.rpy
+        rpy = typed_angles(args.rpy, True, args.degrees, "--rpy")
         target = make_transform(euler_to_matrix(rpy, "XYZ", "fixed"), args.position)
     elif args.quat is not None:
         target = make_transform(quat_to_matrix(check_unit_quaternion(args.quat, "--quat")), args.position)
@@ -524,7 +528,7 @@ def robots(args: argparse.Namespace) -> int:
 
 
 def urdf(args: argparse.Namespace) -> int:
-    """Print the URDF of a robots/ description file, or write it to ``-o FILE``.
+    """Print the URDF of a TOML description (a shipped robot's name or a file), or write it to ``-o FILE``.
 
     Parameters
     ----------
@@ -689,8 +693,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     def robot_argument(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("robot", metavar="ROBOT",
-                         help="a robot name (`kinematics list`), a URDF, xacro or MJCF file, or a TOML "
-                              "description file (robots/)")
+                         help="a robot name (`kinematics list`), or a URDF, xacro, MJCF or TOML description file")
         sub.add_argument("--xacro-arg", action="append", type=xacro_pair, metavar="NAME:=VALUE",
                          help="an argument of a .xacro ROBOT (repeatable)")
 
@@ -704,12 +707,12 @@ def build_parser() -> argparse.ArgumentParser:
                      help="viewer HTTP port (default: the first free one from 7000)")
 
     sub = command("info", info, "joints, limits, frames (and the DH table) of a robot",
-                  "  kinematics info panda\n  kinematics info robots/puma560.toml --degrees\n")
+                  "  kinematics info panda\n  kinematics info puma560 --degrees\n")
     robot_argument(sub)
     add_degrees_argument(sub)
 
     sub = command("fk", fk, "forward kinematics: the pose of a frame at q",
-                  "  kinematics fk robots/planar_2r.toml --q 0.5 -0.25\n"
+                  "  kinematics fk planar_2r --q 0.5 -0.25\n"
                   "  kinematics fk ur5 --q 0 -1.57 1.57 0 1.57 0 --frame wrist_1_link --json\n")
     robot_argument(sub)
     sub.add_argument("--q", nargs="*", type=finite_number, default=[], metavar="Q",
@@ -721,7 +724,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_degrees_argument(sub)
 
     sub = command("jacobian", jacobian, "the geometric Jacobian (6 × dof, rows vx vy vz ωx ωy ωz) of a frame at q",
-                  "  kinematics jacobian robots/planar_2r.toml --q 0.5 -0.25\n"
+                  "  kinematics jacobian planar_2r --q 0.5 -0.25\n"
                   "  kinematics jacobian panda --q 0 0 0 -1.5 0 1.5 0 0 0 --reference local --json\n")
     robot_argument(sub)
     sub.add_argument("--q", nargs="*", type=finite_number, default=[], metavar="Q",
@@ -734,7 +737,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub = command("ik", ik,
                   "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
-                  "  kinematics ik robots/planar_2r.toml --position 0.6 0.4 0\n"
+                  "  kinematics ik planar_2r --position 0.6 0.4 0\n"
                   "  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0\n"
                   "  kinematics ik panda --position 0.4 0 0.5 --quat 0 1 0 0 --json\n")
     robot_argument(sub)
@@ -753,13 +756,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_argument("--json", action="store_true", help="print one JSON object")
     add_degrees_argument(sub)
 
-    sub = command("urdf", urdf, "the URDF of a TOML description file (robots/)",
-                  "  kinematics urdf robots/puma560.toml\n  kinematics urdf robots/puma560.toml -o puma560.urdf\n")
-    sub.add_argument("description", metavar="DESCRIPTION", help="path to a description file")
+    sub = command("urdf", urdf, "the URDF of a TOML description: a shipped robot or a description file",
+                  "  kinematics urdf puma560\n  kinematics urdf my_arm.toml -o my_arm.urdf\n")
+    sub.add_argument("description", metavar="DESCRIPTION",
+                     help="a shipped robot's name (puma560, youbot_like, ...) or a TOML description file")
     sub.add_argument("-o", "--output", metavar="FILE", help="write the URDF to FILE instead of printing it")
 
     sub = command("view", view, "show a robot at q in the browser (meshcat, bound to 127.0.0.1)",
-                  "  kinematics view panda\n  kinematics view robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
+                  "  kinematics view panda\n  kinematics view puma560 --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
     robot_argument(sub)
     sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
                      help="joint coordinates (default: the neutral configuration)")
@@ -772,14 +776,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub = command("teach", teach, "drive a robot from the browser: joint sliders, live pose and Jacobian, IK target",
                   "  kinematics teach panda\n"
-                  "  kinematics teach robots/puma560.toml --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
+                  "  kinematics teach puma560 --q 0 0.5 -0.5 0 0.3 0 --port 7001\n")
     robot_argument(sub)
     sub.add_argument("--q", nargs="+", type=finite_number, metavar="Q",
                      help="first joint coordinates (default: the neutral configuration, moved into the limits)")
     sub.add_argument("--port", type=port_number, metavar="P", help="HTTP port (default: the first free one from 7000)")
 
     sub = command("check", check, "Pinocchio vs closed forms and finite differences; exit 1 on mismatch",
-                  "  kinematics check panda\n  kinematics check robots/scara.toml --samples 1000\n")
+                  "  kinematics check panda\n  kinematics check scara --samples 1000\n")
     robot_argument(sub)
     sub.add_argument("--samples", type=sample_count, default=200,
                      help=f"random configurations to compare (default 200, at most {MAX_SAMPLES})")

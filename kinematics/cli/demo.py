@@ -2,8 +2,9 @@
 
 :func:`robot_demo` loads the Franka Panda of example-robot-data, prints its link poses (forward
 kinematics) and its Jacobian at a ready pose, solves an inverse kinematics problem for a hand
-target 10 cm away, and serves the browser preview (the motion to the IK solution, the hand's
-path and sampled workspace points). :func:`rotation_examples` prints the chapter's Examples 3.4
+target moved by ``TARGET_OFFSET`` (10 cm along the world x-axis and 10 cm down: 14 cm away, same
+orientation), and serves the browser preview (the motion to the IK solution, the hand's path and
+sampled workspace points). :func:`rotation_examples` prints the chapter's Examples 3.4
 and 3.5 worked by the library.
 """
 

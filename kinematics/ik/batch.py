@@ -51,6 +51,7 @@ from .analytic import (
     held_within_limits,
     hold_value,
     redundant_hold,
+    representatives,
 )
 from .collision import check_collision_free
 from .protocols import IKRobot
@@ -63,6 +64,7 @@ from .solver import (
     MIN_DAMPING,
     PATIENCE,
     PROGRESS,
+    Chain,
     chain,
     solve_ik,
 )
@@ -344,7 +346,8 @@ def solve_ik_batch(robot: IKRobot, targets: ArrayLike, frame: str | None = None,
     -------
     IKBatchResult
         ``q`` (N, dof), ``success`` (N,), ``iterations`` (N,), ``position_error`` (N,) [m],
-        ``orientation_error`` (N,) [rad], ``message`` and ``in_collision``.
+        ``orientation_error`` (N,) [rad], ``message`` and ``in_collision``. Angles that turn freely and the
+        coordinates off the chain are as ``robot.ik`` leaves them (nearest each target's ``q0``, or 0).
 
     Raises
     ------
@@ -491,6 +494,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if not pairs:  # the stragglers, one by one (robot.ik takes no held joints)
         solver.handoff = lambda target, left: single(target, None, left)
     best_q, success, iterations, position_error, orientation_error = solver.run(Q, restarts, restart)
+    _tidy(chain(robot, fid), best_q, Q0, use_limits)
     if far.any():  # the errors against the real targets
         reached = robot.fk_batch(best_q[far], robot.model.frames[fid].name)[:, :3, 3]
         position_error[far] = position_errors(T[far, :3, 3] if T.ndim == 3 else T[far], reached)
@@ -697,6 +701,20 @@ class _Descent:
                 Jh = J.compress(again, axis=2) * ~held[again].T[None]
                 new[again] = Q[again] + self.increment(Jh, e.compress(again, axis=1), e2[again])
         return limits.project(new)
+
+
+def _tidy(shared: Chain, Q: NDArray[np.float64], Q0: NDArray[np.float64] | None, use_limits: bool) -> None:
+    """As robot.ik leaves its answers, in place: the coordinates off the chain at ``Q0``'s values (nearest 0 within
+    the limits without), the angles that turn freely moved by whole turns to the value within the limits nearest
+    ``Q0`` (nearest 0 without). Neither changes the frame's pose."""
+    off = shared.off_chain
+    if len(off):
+        base = shared.hold[off] if Q0 is None else Q0[:, off]
+        Q[:, off] = np.clip(base, shared.user_lower[off], shared.user_upper[off]) if use_limits else base
+    if shared.turns:
+        cols, lower, upper = (np.array(v) for v in zip(*shared.turns, strict=True))
+        centre = 0.0 if Q0 is None else Q0[:, cols]
+        Q[:, cols] = representatives(Q[:, cols], lower, upper, centre)[0]
 
 
 def analytic_batch(robot: IKRobot, T: NDArray[np.float64], fid: int, Q0: NDArray[np.float64] | None,

@@ -189,7 +189,8 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     respect_limits : bool, default True
         Keep every numerical iterate within the joint limits, as in ``robot.ik``. Keyword only.
     rng : int or numpy.random.Generator, optional
-        Draws the random starts, one generator for the whole path. Keyword only.
+        Draws the random starts, one generator for the whole path; None draws fresh ones, so a path that needs
+        random starts can differ from call to call: give a seed for a repeatable path. Keyword only.
     collision_free : bool, default False
         Take at each pose the nearest branch (or Newton solution) free of self-collision; poses where none is
         free count as unreachable, and ``in_collision`` reports every returned q.

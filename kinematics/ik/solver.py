@@ -69,7 +69,6 @@ from numpy.typing import ArrayLike, NDArray
 from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, log6, updateFramePlacement
 
 from ..errors import KinematicsError
-from ..spatial.angles import wrap_array
 from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
 from .collision import check_collision_free, collides
 from .nearest import analytic_ik
@@ -243,7 +242,20 @@ class Chain:
                       if joint.kind in ("revolute", "prismatic") and not turnable[joint.idx_q]
                       and (np.isfinite(lower[joint.idx_q]) or np.isfinite(upper[joint.idx_q]))]
         """(q index, v index) of the joints that a step can push against a stop."""
-        self.has_continuous = bool(self.continuous.any())
+        revolute = {joint.idx_user for joint in coordinates.joints if joint.kind == "revolute"}
+        low, high = coordinates.lower.tolist(), coordinates.upper.tolist()
+        self.turns = [(u, low[u], high[u]) for u in range(robot.dof)
+                      if self.continuous[u] or (u in revolute and high[u] - low[u] >= _TWO_PI)]
+        """(user index, lower, upper) of the angles that whole turns move within their limits: continuous
+        joints, planar θ, revolute joints whose limits are a turn or more apart."""
+        moving = {joints.idx_user + k for joints in (coordinates.joints[j - 1] for j in
+                                                      list(self.model.supports[self.model.frames[fid].parentJoint])[1:])
+                  for k in range(joints.size)}
+        self.off_chain = np.array([u for u in range(robot.dof) if u not in moving], dtype=np.intp)
+        """User indices of the coordinates that do not move the frame (fingers, other limbs)."""
+        self.user_lower, self.user_upper = coordinates.lower.copy(), coordinates.upper.copy()
+        self.hold = np.clip(0.0, self.user_lower, self.user_upper)
+        """Where the coordinates off the chain stay without q0: the value within their limits nearest 0."""
         self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
         self._seed_table: SeedTable | None = None
         self._local = threading.local()  # .work: each thread's Workspace (the chain itself is read-only, shared)
@@ -444,7 +456,8 @@ def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: Ar
     respect_limits : bool, default True
         Project every iterate onto the joint limits, so that no returned q violates one.
     rng : int or numpy.random.Generator, optional
-        Draws the random starts (after the seed table's); an int seeds a new generator.
+        Draws the random starts (after the seed table's); an int seeds a new generator, None draws fresh ones
+        (a target that needs them may then get another answer on each call).
     orientation_tol : float, optional
         Tolerance [rad] on the orientation error; None is ``tol``.
     mask : array_like of 6 bool, optional
@@ -469,7 +482,10 @@ def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: Ar
     -------
     IKResult
         ``q`` (dof,), ``success``, ``iterations`` over all starts, ``position_error`` [m],
-        ``orientation_error`` [rad], ``message`` and ``in_collision``.
+        ``orientation_error`` [rad], ``message`` and ``in_collision``. In ``q``, an angle that whole turns move
+        within its limits (continuous joints, revolute joints with limits a turn apart) is the value nearest
+        ``q0`` (nearest 0 without), and coordinates that do not move ``frame`` (fingers) keep ``q0``'s values
+        (the values within their limits nearest 0 without).
 
     Raises
     ------
@@ -580,6 +596,9 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
         if limits and chain.outside(first):
             first = chain.project(first)
             note = "; q0 was outside the joint limits and was projected onto them"
+    off = chain.off_chain  # they stay at q0's values (nearest 0 without): every start is given them
+    if len(off):
+        base = chain.hold if q0 is None else np.clip(q0, chain.user_lower, chain.user_upper) if limits else q0
     total, found, best = 0, [], None  # best: (‖e‖², q) of the closest failed start
     colliding: list[tuple[NDArray[np.float64], tuple[float, float]]] = []  # converged, in self-collision
     for attempt in range(restarts + 1):
@@ -590,6 +609,8 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
                 weights = (True, True) if mask is None else (any(mask[:3]), any(mask[3:]))
                 seeds = chain.seed_table.seeds(target, *weights)
             q = next(seeds)  # a new array
+            if len(off):
+                q[off] = base[off]
             if not chain.same_q:
                 q = robot.coordinates.to_pinocchio(q)
             if limits and chain.clamped and chain.outside(q):  # its first and last joints were turned
@@ -597,7 +618,10 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
         else:
             if rng is None:
                 rng = np.random.default_rng()
-            q = chain.to_pin(robot.coordinates.sample(rng, 1)[0])
+            q = robot.coordinates.sample(rng, 1)[0]
+            if len(off):
+                q[off] = base[off]
+            q = chain.to_pin(q)
         q, errors, steps, error2 = _descend(chain, work, goal, settings, q, max_iter)
         if limits and chain.outside(q):  # whole turns of full-turn joints: the pose is unchanged
             q = chain.project(q)
@@ -648,10 +672,21 @@ def _solve(chain: Chain, goal: PoseGoal | MaskedGoal, settings: Settings, target
 
 
 def _unwrap(q: NDArray[np.float64], q0: NDArray[np.float64] | None, chain: Chain) -> NDArray[np.float64]:
-    """Continuous angles moved by whole turns to within π of ``q0``."""
-    if q0 is not None and chain.has_continuous:
-        c = chain.continuous
-        q[c] = q0[c] + wrap_array(q[c] - q0[c])
+    """The angles of ``chain.turns`` moved by whole turns (the same pose) to the value within their limits
+    nearest ``q0`` (nearest 0 without): no answer 2π away from the start, or from 0, that it need not be."""
+    if not chain.turns:
+        return q
+    values = q.tolist()
+    centre = [0.0] * len(values) if q0 is None else q0.tolist()
+    for u, lower, upper in chain.turns:
+        c = centre[u]
+        w = c + (values[u] - c + pi) % _TWO_PI - pi  # within π of c
+        if w < lower:
+            w += _TWO_PI * ceil((lower - w) / _TWO_PI)
+        elif w > upper:
+            w -= _TWO_PI * ceil((w - upper) / _TWO_PI)
+        values[u] = min(max(w, lower), upper)  # a rounding error off a limit a turn away from the other
+    q[:] = values
     return q
 
 

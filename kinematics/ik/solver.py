@@ -676,17 +676,19 @@ def _unwrap(q: NDArray[np.float64], q0: NDArray[np.float64] | None, chain: Chain
     nearest ``q0`` (nearest 0 without): no answer 2π away from the start, or from 0, that it need not be."""
     if not chain.turns:
         return q
-    values = q.tolist()
-    centre = [0.0] * len(values) if q0 is None else q0.tolist()
+    values, centre, turned = q.tolist(), None if q0 is None else q0.tolist(), False
     for u, lower, upper in chain.turns:
-        c = centre[u]
+        c = 0.0 if centre is None else centre[u]
+        if -pi <= values[u] - c <= pi:  # the usual case: already the nearest
+            continue
         w = c + (values[u] - c + pi) % _TWO_PI - pi  # within π of c
         if w < lower:
             w += _TWO_PI * ceil((lower - w) / _TWO_PI)
         elif w > upper:
             w -= _TWO_PI * ceil((w - upper) / _TWO_PI)
-        values[u] = min(max(w, lower), upper)  # a rounding error off a limit a turn away from the other
-    q[:] = values
+        values[u], turned = min(max(w, lower), upper), True  # min/max: a rounding error off a limit
+    if turned:
+        q[:] = values
     return q
 
 

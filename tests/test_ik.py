@@ -399,3 +399,12 @@ def test_answers_are_the_turns_nearest_the_start_and_joints_off_the_chain_keep_t
     np.testing.assert_array_equal(panda.ik(T, rng=1).q[fingers], 0.0)  # nearest 0 within [0, 0.04], not a seed's
     q0 = panda.random_q(rng)
     np.testing.assert_array_equal(panda.ik(T, q0=q0, rng=1).q[fingers], q0[fingers])
+
+
+def test_a_frame_that_no_joint_moves_is_refused_at_once(ur5):
+    base = ur5.fk(ur5.random_q(0), "base")
+    np.testing.assert_array_equal(ur5.fk(ur5.random_q(1), "base"), base)  # the same pose at every q
+    for solve in (lambda: ur5.ik(base, frame="base"), lambda: ur5.ik_batch(base[None], frame="base"),
+                  lambda: ur5.ik_path(base[None], frame="base")):
+        with pytest.raises(kin.KinematicsError, match="no joint moves 'base'.*robot.ee_frame is 'tool0'"):
+            solve()

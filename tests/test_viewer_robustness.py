@@ -203,3 +203,14 @@ def test_warn_mode_keeps_the_package_boundary(tmp_path):
         viewer = Viewer(robot, serve=False, bad_mesh="warn")
     assert [w.category for w in caught] == [MeshWarning]
     assert geometry(viewer)["type"] == "BoxGeometry"
+
+
+def test_a_package_mesh_of_urdf_text_not_found_says_to_pass_package_dirs(tmp_path):
+    urdf = ('<robot name="r"><link name="a"><visual><geometry><mesh filename="package://pkg/meshes/a.stl"/>'
+            "</geometry></visual></link></robot>")
+    with pytest.raises(kin.URDFError, match=r"not found; .*pass package_dirs="):
+        Viewer(kin.load(urdf), serve=False)
+    (tmp_path / "pkg" / "meshes").mkdir(parents=True)
+    (tmp_path / "pkg" / "meshes" / "a.stl").write_bytes(TRIANGLE_STL)
+    viewer = Viewer(kin.load(urdf, package_dirs=[tmp_path]), serve=False)  # the hint's fix
+    assert geometry(viewer)["format"] == "stl"

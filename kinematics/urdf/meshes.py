@@ -95,7 +95,9 @@ def resolve_mesh(
             raise URDFError(
                 f"mesh {filename!r:.80}: cannot look it up in {str(root)!r}: {error.strerror or error}"
             ) from None
-    raise URDFError(f"mesh {filename!r:.80} not found; tried: {', '.join(tried) or 'no package folders'}")
+    hint = ("; pass package_dirs=[the folder that contains the package] (kin.load(..., package_dirs=...))"
+            if filename.startswith("package://") else "")
+    raise URDFError(f"mesh {filename!r:.80} not found; tried: {', '.join(tried) or 'no package folders'}{hint}")
 
 
 def find_package(

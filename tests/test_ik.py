@@ -406,5 +406,5 @@ def test_a_frame_that_no_joint_moves_is_refused_at_once(ur5):
     np.testing.assert_array_equal(ur5.fk(ur5.random_q(1), "base"), base)  # the same pose at every q
     for solve in (lambda: ur5.ik(base, frame="base"), lambda: ur5.ik_batch(base[None], frame="base"),
                   lambda: ur5.ik_path(base[None], frame="base")):
-        with pytest.raises(kin.KinematicsError, match="no joint moves 'base'.*robot.ee_frame is 'tool0'"):
+        with pytest.raises(kin.KinematicsError, match=r"no joint moves 'base'.*robot\.ee_frame is 'tool0'"):
             solve()

@@ -66,7 +66,6 @@ from .solver import (
     PROGRESS,
     Chain,
     chain,
-    moved_chain,
     solve_ik,
 )
 
@@ -434,7 +433,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
         raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r}")
     Q0 = check_q0_batch(robot, q0, n)
     pairs = check_fixed(robot, fixed)
-    moved_chain(robot, fid)
+    chain(robot, fid)  # refuses a frame that no joint moves
     if method == "analytic":
         if T.ndim != 3:
             raise KinematicsError("method='analytic' needs full poses: targets of shape (N, 4, 4)")

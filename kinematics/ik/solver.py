@@ -215,6 +215,11 @@ class Chain:
         The robot.
     fid : int
         Pinocchio frame index of the frame solved for.
+
+    Raises
+    ------
+    KinematicsError
+        If no joint moves the frame (its pose is the same at every q).
     """
 
     def __init__(self, robot: IKRobot, fid: int) -> None:
@@ -256,6 +261,11 @@ class Chain:
         self.user_lower, self.user_upper = coordinates.lower.copy(), coordinates.upper.copy()
         self.hold = np.clip(0.0, self.user_lower, self.user_upper)
         """Where the coordinates off the chain stay without q0: the value within their limits nearest 0."""
+        if len(self.off_chain) == robot.dof:
+            raise KinematicsError(
+                f"no joint moves {self.model.frames[fid].name!r}: its pose is the same at every q, so IK has nothing "
+                f"to solve; give a frame on a moving link (robot.ee_frame is {robot.ee_frame!r})"
+            )
         self.limited = bool(np.isfinite(lower).any() or np.isfinite(upper).any())
         self._seed_table: SeedTable | None = None
         self._local = threading.local()  # .work: each thread's Workspace (the chain itself is read-only, shared)
@@ -381,35 +391,6 @@ def chain(robot: IKRobot, fid: int) -> Chain:
 
 
 # -- argument checks: fast paths for the usual types, the package's validators for the rest ---------
-def moved_chain(robot: IKRobot, fid: int) -> Chain:
-    """:func:`chain`, for a frame that some joint moves.
-
-    Parameters
-    ----------
-    robot : Robot
-        The robot.
-    fid : int
-        Pinocchio frame index.
-
-    Returns
-    -------
-    Chain
-        The robot's shared chain of the frame.
-
-    Raises
-    ------
-    KinematicsError
-        If no joint moves the frame (its pose is the same at every q: IK has nothing to solve).
-    """
-    shared = chain(robot, fid)
-    if len(shared.off_chain) == robot.dof:
-        raise KinematicsError(
-            f"no joint moves {robot.model.frames[fid].name!r}: its pose is the same at every q, so IK has nothing to "
-            f"solve; give a frame on a moving link (robot.ee_frame is {robot.ee_frame!r})"
-        )
-    return shared
-
-
 def _check_target(target: ArrayLike) -> tuple[NDArray[np.float64], bool]:
     """(array, is_pose): a 4×4 homogeneous transform or a 3-vector position."""
     if type(target) is np.ndarray and target.shape == (4, 4):
@@ -561,7 +542,7 @@ def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: Ar
         mask = _check_mask(mask, pose)
         pose = mask == _POSE_MASK
 
-    ik_chain = moved_chain(robot, fid)
+    ik_chain = chain(robot, fid)
     far, given = _distance(target), target
     if far > FAR_TARGET:  # solve towards it at FAR_TARGET, where every square stays finite; report the true errors
         target = _scaled(given, FAR_TARGET / far)

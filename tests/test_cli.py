@@ -498,3 +498,25 @@ def test_check_bounds_the_sample_count_and_ik_names_a_bad_quaternion(capsys):
     assert status == 2 and "--samples" in err
     status, _, err = cli(capsys, "ik", "ur5", "--position", 0.3, 0.2, 0.4, "--quat", 1, 0, 0, 0.5)
     assert status == 2 and err.count("\n") == 1 and "--quat" in err and "norm" in err
+
+
+def test_ik_all_prints_every_analytic_branch_and_method_analytic_one(capsys):
+    robot = kin.load("ur5")
+    q = robot.random_q(4)
+    T = robot.fk(q)
+    roll, pitch, yaw = kin.matrix_to_euler(T[:3, :3], "XYZ", "fixed")
+    pose = ("--position", *T[:3, 3], "--rpy", roll, pitch, yaw)
+    status, out, _ = cli(capsys, "ik", "ur5", *pose, "--all", "--json")
+    rows = np.array(json.loads(out)["solutions"])
+    assert status == 0
+    np.testing.assert_allclose(rows, robot.ik_solutions(T), atol=1e-9)  # the branches of the pose typed
+    assert np.min(np.abs(kin.wrap_angle(rows - q)).max(axis=1)) < 1e-6  # q's own branch among them (mod 2π)
+    status, out, _ = cli(capsys, "ik", "ur5", *pose, "--all")
+    assert status == 0 and f": {len(rows)}" in out.splitlines()[0] and f"branch {len(rows)}" in out
+    status, out, _ = cli(capsys, "ik", "ur5", *pose, "--method", "analytic", "--q0", *q, "--json")
+    np.testing.assert_allclose(json.loads(out)["q"], q, atol=1e-9)  # the branch nearest q0 is q's
+    far = ("--position", 4.0, 0.0, 0.3, "--rpy", 0, 0, 0)
+    status, out, _ = cli(capsys, "ik", "ur5", *far, "--all", "--json")
+    assert status == 1 and json.loads(out)["solutions"] == []
+    status, _, err = cli(capsys, "ik", "ur5", "--position", 0.4, 0.2, 0.3, "--all")
+    assert status == 2 and "need a full pose" in err

@@ -460,18 +460,19 @@ def ik(args: argparse.Namespace) -> int:
     ----------
     args : argparse.Namespace
         The parsed command line: ``robot``, ``xacro_arg``, ``position``, ``rpy`` or ``quat``, ``frame``,
-        ``q0``, ``seed``, ``json`` and ``degrees``.
+        ``q0``, ``seed``, ``method``, ``all``, ``json`` and ``degrees``.
 
     Returns
     -------
     int
-        The exit status: 0 if solved, else 1.
+        The exit status: 0 if solved (with ``all``: if a branch reaches the target), else 1.
 
     Raises
     ------
     KinematicsError
         If the robot cannot be loaded, ``q0`` has not one value per degree of freedom, ``quat`` is not a unit
-        quaternion, or ``frame`` is unknown.
+        quaternion, ``frame`` is unknown, ``all`` or the analytic method is given a position only, or the
+        arm has no analytic solution.
     """
     robot = _load(args.robot, args)
     frame = robot.ee_frame if args.frame is None else args.frame
@@ -483,7 +484,11 @@ def ik(args: argparse.Namespace) -> int:
         target = make_transform(quat_to_matrix(check_unit_quaternion(args.quat, "--quat")), args.position)
     else:
         target = np.asarray(args.position)
-    result = robot.ik(target, frame=frame, q0=q0, rng=args.seed)
+    if (args.all or args.method == "analytic") and target.ndim == 1:
+        raise KinematicsError("--all and --method analytic need a full pose: give --rpy or --quat")
+    if args.all:
+        return _all_branches(robot, frame, target, args)
+    result = robot.ik(target, frame=frame, q0=q0, rng=args.seed, method=args.method)
     shown = for_display(robot, result.q, args.degrees)
     if args.json:
         _json({"robot": args.robot, "frame": frame, "success": bool(result.success), "q": shown,
@@ -504,6 +509,19 @@ def ik(args: argparse.Namespace) -> int:
         if not result.success:
             print(f"  {result.message}")
     return 0 if result.success else 1
+
+
+def _all_branches(robot: Robot, frame: str, target: NDArray[np.float64], args: argparse.Namespace) -> int:
+    """``ik --all``: print every analytic branch (``robot.ik_solutions``); exit status 0 if there is one."""
+    rows = [for_display(robot, q, args.degrees) for q in robot.ik_solutions(target, frame=frame)]
+    if args.json:
+        _json({"robot": args.robot, "frame": frame, "solutions": rows, "angle_unit": angle_unit(args.degrees)})
+    else:
+        print(f"{robot.name}: every analytic IK branch of {frame} to {_vector(args.position)} m: {len(rows)}")
+        unit = " [deg or m]" if args.degrees else ""
+        print(format_table([[name, *(number(q[i], 6) for q in rows)] for i, name in enumerate(robot.joint_names)],
+                           ["joint" + unit, *(f"branch {k + 1}" for k in range(len(rows)))]))
+    return 0 if rows else 1
 
 
 def robots(args: argparse.Namespace) -> int:
@@ -739,7 +757,8 @@ def build_parser() -> argparse.ArgumentParser:
                   "inverse kinematics: q that puts a frame at a position (and orientation); exit 1 if not solved",
                   "  kinematics ik planar_2r --position 0.6 0.4 0\n"
                   "  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0\n"
-                  "  kinematics ik panda --position 0.4 0 0.5 --quat 0 1 0 0 --json\n")
+                  "  kinematics ik panda --position 0.4 0 0.5 --quat 0 1 0 0 --json\n"
+                  "  kinematics ik ur5 --position 0.4 0.2 0.3 --rpy 3.1416 0 0 --all   # every analytic branch\n")
     robot_argument(sub)
     sub.add_argument("--position", nargs=3, type=finite_number, required=True, metavar=("X", "Y", "Z"),
                      help="target position [m] in the world")
@@ -753,6 +772,12 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_argument("--q0", nargs="+", type=finite_number, metavar="Q",
                      help="initial guess (default: the nearest of a table of samples)")
     sub.add_argument("--seed", type=seed_number, default=0, help="random seed for restarts (default 0)")
+    sub.add_argument("--method", choices=("dls", "pinv", "transpose", "analytic"), default="dls",
+                     help="damped least squares (default), pseudo-inverse, Jacobian transpose, or the analytic "
+                          "branch nearest --q0 (arms EAIK decomposes; needs an orientation)")
+    sub.add_argument("--all", action="store_true",
+                     help="print every analytic branch instead of one solution (robot.ik_solutions; needs an "
+                          "orientation)")
     sub.add_argument("--json", action="store_true", help="print one JSON object")
     add_degrees_argument(sub)
 

@@ -530,6 +530,31 @@ def check_batch(*named_shapes: tuple[str, tuple[int, ...]]) -> tuple[int, ...]:
         raise KinematicsError(f"batch sizes must match or be single items; got {listed}") from None
 
 
+def check_flag(value: object, name: str) -> bool:
+    """Validate a True/False argument (numpy's bools too; not 0, 1 or a string).
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    name : str
+        The argument's name in error messages.
+
+    Returns
+    -------
+    bool
+        The flag.
+
+    Raises
+    ------
+    KinematicsError
+        If ``value`` is not a bool.
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise KinematicsError(f"{name} must be True or False; got {value!r:.80}")
+    return bool(value)
+
+
 def check_fraction(value: ArrayLike, name: str = "t") -> NDArray[np.float64]:
     """Validate a fraction argument: finite float64 number(s) in [0, 1].
 

@@ -338,3 +338,20 @@ def test_property_round_trip(order, frame, alpha, beta, gamma):
         assert E[2] == 0.0
     tol = 3 * LOCK_TOL if locked else 1e-12
     np.testing.assert_allclose(kin.euler_to_matrix(E, order, frame), R, atol=tol)
+
+
+@pytest.mark.parametrize("frame", ["current", "fixed"])
+def test_degrees_are_taken_and_given_as_scipy_does(frame):
+    rng = np.random.default_rng(3)
+    for order in ORDERS:
+        deg = rng.uniform(-80.0, 80.0, size=(5, 3)) + np.array([0.0, 0.0 if order[0] != order[2] else 90.0, 0.0])
+        R = kin.euler_to_matrix(deg, order, frame, degrees=True)
+        np.testing.assert_allclose(R, kin.euler_to_matrix(np.radians(deg), order, frame), atol=1e-15)
+        seq = order if frame == "current" else order.lower()  # scipy: upper case intrinsic, lower extrinsic
+        np.testing.assert_allclose(R, Rotation.from_euler(seq, deg, degrees=True).as_matrix(), atol=1e-12)
+        np.testing.assert_allclose(kin.matrix_to_euler(R, order, frame, degrees=True), deg, atol=1e-9)
+    for bad in (1, "yes", None):
+        with pytest.raises(kin.KinematicsError, match="degrees must be True or False"):
+            kin.euler_to_matrix([0.1, 0.2, 0.3], degrees=bad)
+        with pytest.raises(kin.KinematicsError, match="degrees must be True or False"):
+            kin.matrix_to_euler(np.eye(3), degrees=bad)

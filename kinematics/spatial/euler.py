@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import GimbalLockWarning
-from ..validation import check_array, check_choice, check_rotation, check_scalar
+from ..validation import check_array, check_choice, check_flag, check_rotation, check_scalar
 from .angles import wrap_array
 from .quaternions import hamilton, unit_quat_to_matrix
 from .rotations import axis_rotation
@@ -43,18 +43,21 @@ def _elementary_quat(axis: int, angle: NDArray[np.float64]) -> NDArray[np.float6
     return q
 
 
-def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current") -> NDArray[np.float64]:
+def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current", *,
+                    degrees: bool = False) -> NDArray[np.float64]:
     """Rotation matrix of Euler angles ``(α, β, γ)`` in any of the 12 orders.
 
     Parameters
     ----------
     angles : array_like, shape (3,) or (N, 3)
-        ``(α, β, γ)`` [rad], about the axes ``order[0]``, ``order[1]``, ``order[2]``.
+        ``(α, β, γ)`` [rad, or deg with ``degrees``], about the axes ``order[0]``, ``order[1]``, ``order[2]``.
     order : str, default "ZYX"
         One of ``XYZ XZY YXZ YZX ZXY ZYX XYX XZX YXY YZY ZXZ ZYZ``.
     frame : {"current", "fixed"}, default "current"
         ``"current"`` (intrinsic, postmultiply, chapter Eq. 3.72): ``R = R_a(α) R_b(β) R_c(γ)``;
         ``"fixed"`` (extrinsic, premultiply, Eq. 3.73): ``R = R_c(γ) R_b(β) R_a(α)``.
+    degrees : bool, default False
+        The angles are in degrees (as scipy's ``Rotation.from_euler(..., degrees=True)``). Keyword only.
 
     Returns
     -------
@@ -64,9 +67,12 @@ def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current
     Raises
     ------
     KinematicsError
-        If ``order`` or ``frame`` is not one of the choices, or ``angles`` is not finite or of a wrong shape.
+        If ``order`` or ``frame`` is not one of the choices, ``angles`` is not finite or of a wrong shape, or
+        ``degrees`` is not a bool.
     """
     angles = check_array(angles, "angles", (3,))
+    if check_flag(degrees, "degrees"):
+        angles = np.radians(angles)
     a, b, c = _axes(order)
     check_choice(frame, "frame", FRAMES)
     qa = _elementary_quat(a, angles[..., 0])
@@ -77,7 +83,7 @@ def euler_to_matrix(angles: ArrayLike, order: str = "ZYX", frame: str = "current
 
 
 def matrix_to_euler(
-    R: ArrayLike, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL
+    R: ArrayLike, order: str = "ZYX", frame: str = "current", lock_tol: float = LOCK_TOL, *, degrees: bool = False
 ) -> NDArray[np.float64]:
     """Euler angles ``(α, β, γ)`` of a rotation matrix in any of the 12 orders.
 
@@ -96,16 +102,19 @@ def matrix_to_euler(
         As for :func:`euler_to_matrix` (chapter Eqs. 3.72–3.73).
     lock_tol : float, default 1e-10
         Gimbal-lock threshold on ``|cos β|`` (Tait–Bryan) or ``|sin β|`` (proper Euler), > 0.
+    degrees : bool, default False
+        Return the angles in degrees. Keyword only.
 
     Returns
     -------
     ndarray, shape (3,) or (N, 3)
-        ``(α, β, γ)`` [rad] in (−π, π], with β in [−π/2, π/2] (Tait–Bryan orders) or [0, π] (proper Euler).
+        ``(α, β, γ)`` [rad, or deg with ``degrees``] in (−π, π], with β in [−π/2, π/2] (Tait–Bryan orders) or
+        [0, π] (proper Euler).
 
     Raises
     ------
     KinematicsError
-        If ``R`` is not a rotation matrix, or ``order``, ``frame`` or ``lock_tol`` is invalid.
+        If ``R`` is not a rotation matrix, or ``order``, ``frame``, ``lock_tol`` or ``degrees`` is invalid.
 
     Warns
     -----
@@ -116,6 +125,7 @@ def matrix_to_euler(
     axes = _axes(order)
     check_choice(frame, "frame", FRAMES)
     lock_tol = check_scalar(lock_tol, "lock_tol", positive=True)
+    in_degrees = check_flag(degrees, "degrees")
     angles, locked = rotation_to_euler(R, axes, frame, lock_tol)
     if locked.any():
         where = "β = ±π/2" if axes[0] != axes[2] else "β = 0 or π"
@@ -126,7 +136,7 @@ def matrix_to_euler(
             GimbalLockWarning,
             stacklevel=2,
         )
-    return angles
+    return np.degrees(angles) if in_degrees else angles
 
 
 def rotation_to_euler(

@@ -132,6 +132,17 @@ def open_page(driver, url: str, robot) -> None:
         time.sleep(0.25)
 
 
+MOVES_PER_CALL = 20
+"""Slider moves per script call: each call must answer within the WebDriver client's read timeout (120 s), also on
+a slow machine where software rendering takes a second a move."""
+
+
+def run_moves(driver, moves: list[list], link: str | None) -> list[dict]:
+    """The MOVE script over ``moves``, in calls of MOVES_PER_CALL, its results concatenated."""
+    return [result for start in range(0, len(moves), MOVES_PER_CALL)
+            for result in driver.execute_async_script(MOVE, moves[start:start + MOVES_PER_CALL], UPDATE_TIMEOUT, link)]
+
+
 def slider_moves(driver, rng: np.random.Generator, count: int) -> list[list]:
     ranges = driver.execute_script(
         "return Array.from(document.querySelectorAll('input[type=range][data-joint]'))"
@@ -238,7 +249,7 @@ def test_kinematics_teach_ur5_drives_the_robot_in_the_browser(browser):
         check_scene_axes(browser)
         assert sliders_of(browser) == list(zip(robot.joint_names, robot.lower, robot.upper, strict=True))
         moves = slider_moves(browser, np.random.default_rng(15), 100)
-        results = browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame)
+        results = run_moves(browser, moves, robot.ee_frame)
         check_moves(robot, results, robot.ee_frame)
         record_latency("ur5", results)
 
@@ -275,7 +286,7 @@ def test_teach_drives_a_dh_arm_and_a_mobile_manipulator(browser, name):
         check_scene_axes(browser)
         assert [s[0] for s in sliders_of(browser)] == robot.joint_names
         moves = slider_moves(browser, np.random.default_rng(3), 2 * robot.dof)
-        check_moves(robot, browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame), robot.ee_frame)
+        check_moves(robot, run_moves(browser, moves, robot.ee_frame), robot.ee_frame)
         if robot.dh is not None:  # the page's numbers are the DH product's too
             text = browser.execute_script("return document.getElementById('ee-position').textContent")
             np.testing.assert_allclose([float(x) for x in text.split()], robot.dh.fk(page.q)[:3, 3], atol=1e-4)
@@ -293,7 +304,7 @@ def test_teach_panda_latency_and_the_readme_screenshot(browser):
     with kin.viewer.teach(robot, quiet=True) as page:
         open_page(browser, page.url, robot)
         moves = slider_moves(browser, np.random.default_rng(7), 100)
-        results = browser.execute_async_script(MOVE, moves, UPDATE_TIMEOUT, robot.ee_frame)
+        results = run_moves(browser, moves, robot.ee_frame)
         check_moves(robot, results, robot.ee_frame)
         record_latency("panda", results)
 

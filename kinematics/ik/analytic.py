@@ -47,7 +47,7 @@ from numpy.typing import ArrayLike, NDArray
 from pinocchio import forwardKinematics, updateFramePlacement
 
 from ..errors import KinematicsError
-from ..validation import check_array, check_scalar, check_transform
+from ..validation import check_array, check_flag, check_scalar, check_transform
 from .collision import check_collision_free, drop_colliding
 from .protocols import IKRobot
 
@@ -742,8 +742,7 @@ def ik_solutions(robot: IKRobot, target: ArrayLike, frame: str | None = None,
         raise KinematicsError(f"target must be one 4×4 pose; got shape {shape} (robot.ik takes a position, "
                               "robot.ik_batch many poses)")
     T = check_transform(target, "target")
-    if verify is not True and verify is not False:
-        raise KinematicsError(f"verify must be True or False; got {verify!r:.40}")
+    verify = check_flag(verify, "verify")
     collision_free = check_collision_free(collision_free)
     held, values = (tuple(u for u, _ in pairs), tuple(v for _, v in pairs)) if pairs else ((), ())
     if held:

@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
 from ..spatial.quaternions import rotation_to_quat, unit_quat_to_axis_angle
-from ..validation import check_array, check_choice, check_count, check_rng, check_scalar
+from ..validation import check_array, check_choice, check_count, check_flag, check_rng, check_scalar
 from .analytic import (
     BATCH_THREADS,
     MAX_JOINTS,
@@ -429,11 +429,10 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     check_choice(method, "method", METHODS)
     tol_p = check_scalar(tol, "tol", positive=True)
     tol_o = tol_p if orientation_tol is None else check_scalar(orientation_tol, "orientation_tol", positive=True)
-    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
-        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r}")
+    respect_limits = check_flag(respect_limits, "respect_limits")
     Q0 = check_q0_batch(robot, q0, n)
     pairs = check_fixed(robot, fixed)
-    chain(robot, fid)  # refuses a frame that no joint moves
+    shared = chain(robot, fid)  # refuses a frame that no joint moves
     if method == "analytic":
         if T.ndim != 3:
             raise KinematicsError("method='analytic' needs full poses: targets of shape (N, 4, 4)")
@@ -466,7 +465,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     use_limits = bool(respect_limits) and limits.limited
     towards, far = _towards(T)  # targets beyond FAR_TARGET are solved for in their direction, as robot.ik does
     if Q0 is None:
-        table = chain(robot, fid).seed_table
+        table = shared.seed_table
         table_seeds = table.nearest(towards, True, T.ndim == 3, None, BATCH_TABLE_STARTS)  # the window of robot.ik
         Q = table_seeds[0].copy()
     else:
@@ -495,7 +494,7 @@ def _solve_batch(robot: IKRobot, targets: ArrayLike, frame: str | None, q0: Arra
     if not pairs:  # the stragglers, one by one (robot.ik takes no held joints)
         solver.handoff = lambda target, left: single(target, None, left)
     best_q, success, iterations, position_error, orientation_error = solver.run(Q, restarts, restart)
-    _tidy(chain(robot, fid), best_q, Q0, use_limits)
+    _tidy(shared, best_q, Q0, use_limits)
     if far.any():  # the errors against the real targets
         reached = robot.fk_batch(best_q[far], robot.model.frames[fid].name)[:, :3, 3]
         position_error[far] = position_errors(T[far, :3, 3] if T.ndim == 3 else T[far], reached)

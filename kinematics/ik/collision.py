@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import KinematicsError
+from ..validation import check_flag
 from .protocols import IKRobot
 
 
@@ -39,9 +39,7 @@ def check_collision_free(value: object) -> bool:
     KinematicsError
         If ``value`` is not True or False.
     """
-    if value is True or value is False or isinstance(value, np.bool_):
-        return bool(value)
-    raise KinematicsError(f"collision_free must be True or False; got {value!r:.80}")
+    return check_flag(value, "collision_free")
 
 
 def collides(robot: IKRobot, q: ArrayLike) -> bool:

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import KinematicsError
-from ..validation import check_choice, check_count, check_rng, check_scalar
+from ..validation import check_choice, check_count, check_flag, check_rng, check_scalar
 from .analytic import analytic_chain, check_fixed, check_targets
 from .batch import position_errors, rotation_error, solve_ik_batch
 from .collision import check_collision_free, collision_free_mask
@@ -221,8 +221,7 @@ def solve_ik_path(robot: IKRobot, poses: ArrayLike, frame: str | None = None, q0
     generator = check_rng(rng) if rng is not None else None  # one generator for the whole path
     max_iter = None if max_iter is None else check_count(max_iter, "max_iter", 1)
     restarts = None if restarts is None else check_count(restarts, "restarts", 0)
-    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
-        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r:.80}")
+    respect_limits = check_flag(respect_limits, "respect_limits")
     n, dof = len(T), robot.dof
     name = robot.model.frames[fid].name
     chain, note = None, ""

@@ -69,7 +69,7 @@ from numpy.typing import ArrayLike, NDArray
 from pinocchio import computeFrameJacobian, forwardKinematics, integrate, log3, log6, updateFramePlacement
 
 from ..errors import KinematicsError
-from ..validation import check_array, check_choice, check_count, check_rng, check_scalar, check_transform
+from ..validation import check_array, check_choice, check_count, check_flag, check_rng, check_scalar, check_transform
 from .collision import check_collision_free, collides
 from .nearest import analytic_ik
 from .protocols import IKRobot
@@ -253,9 +253,9 @@ class Chain:
                       if self.continuous[u] or (u in revolute and high[u] - low[u] >= _TWO_PI)]
         """(user index, lower, upper) of the angles that whole turns move within their limits: continuous
         joints, planar θ, revolute joints whose limits are a turn or more apart."""
-        moving = {joints.idx_user + k for joints in (coordinates.joints[j - 1] for j in
-                                                      list(self.model.supports[self.model.frames[fid].parentJoint])[1:])
-                  for k in range(joints.size)}
+        support = list(self.model.supports[self.model.frames[fid].parentJoint])[1:]  # joint ids, root first
+        moving = {joint.idx_user + k for joint in (coordinates.joints[j - 1] for j in support)
+                  for k in range(joint.size)}
         self.off_chain = np.array([u for u in range(robot.dof) if u not in moving], dtype=np.intp)
         """User indices of the coordinates that do not move the frame (fingers, other limbs)."""
         self.user_lower, self.user_upper = coordinates.lower.copy(), coordinates.upper.copy()
@@ -528,8 +528,7 @@ def solve_ik(robot: IKRobot, target: ArrayLike, frame: str | None = None, q0: Ar
     patience = PATIENCE[method] if patience is None else check_count(patience, "patience", 1)
     if type(solutions) is not int or solutions != 1:
         solutions = check_count(solutions, "solutions", 1)
-    if respect_limits is not True and respect_limits is not False and not isinstance(respect_limits, np.bool_):
-        raise KinematicsError(f"respect_limits must be True or False; got {respect_limits!r:.80}")
+    respect_limits = check_flag(respect_limits, "respect_limits")
     if callback is not None and not callable(callback):
         raise KinematicsError(f"callback must be callable or None; got {callback!r:.80}")
     if q0 is not None:

@@ -33,7 +33,7 @@ from ..errors import KinematicsError, UnreachableError
 from ..mobile import Bicycle, DifferentialDrive
 from ..spatial import euler_to_matrix, rot_x, rot_y, rot_z
 from ..spatial.euler import ORDERS
-from ..validation import check_array, check_choice, check_scalar
+from ..validation import check_array, check_choice, check_flag, check_scalar
 from ._axes import detached_figure, drawn, gids
 from .chains import dh_steps, plot_chain, plot_dh_construction
 from .ellipses import ellipse_axes, plot_ellipse
@@ -100,9 +100,7 @@ class Control:
         if self.kind == "choice":
             return check_choice(value, what, self.options)
         if self.kind == "bool":
-            if not isinstance(value, (bool, np.bool_)):
-                raise KinematicsError(f"{what} must be True or False; got {value!r}")
-            return bool(value)
+            return check_flag(value, what)
         number = check_scalar(value, what)
         if not self.low - 1e-12 <= number <= self.high + 1e-12:
             raise KinematicsError(f"{what} must lie in [{self.low:g}, {self.high:g}]; got {number:g}")

@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import KinematicsError
 from ..ik.batch import analytic_batch
 from ..ik.collision import check_collision_free
+from ..ik.solver import chain
 from ..spatial.quaternions import matrix_to_quat, unit_quat_to_matrix
 from ..validation import (
     ROBOT,
@@ -610,8 +611,7 @@ def reachability_map(robot: Robot, resolution: float = 0.05, orientations: int =
         raise KinematicsError(f"scheduler must be one of processes, threads, sync; got {scheduler!r}")
     fid = robot.frame_id(frame)
     name = robot.model.frames[fid].name
-    model = robot.model
-    moving = sum(model.joints[j].nv for j in list(model.supports[model.frames[fid].parentJoint])[1:])
+    moving = robot.dof - len(chain(robot, fid).off_chain)  # the IK chain's count (it refuses 0 itself)
     if moving < 6:  # its poses are a set of measure zero in SE(3): every voxel would score 0
         raise KinematicsError(
             f"{robot.name}: {moving} degrees of freedom move {name!r}; the reachability index counts orientations "
